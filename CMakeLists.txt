@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.25)
+project(fastshade VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FASTSHADE_WERROR "Treat warnings as errors" OFF)
+option(FASTSHADE_BUILD_TESTS "Build the tests" ON)
+option(FASTSHADE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(FASTSHADE_SANITIZE "Build with ASan+UBSan" OFF)
+
+include(GNUInstallDirs)
+
+find_package(PkgConfig REQUIRED)
+find_package(hwy REQUIRED)
+find_package(TBB REQUIRED)
+find_package(assimp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+
+# One set of flags for everything we compile. -ffp-contract=off keeps a*b+c two roundings
+# on every target, so the SIMD kernels and the scalar reference compute the same floats.
+add_library(fastshade_flags INTERFACE)
+target_compile_options(fastshade_flags INTERFACE -Wall -Wextra -Wshadow -Wno-psabi -ffp-contract=off
+  $<$<BOOL:${FASTSHADE_WERROR}>:-Werror>)
+if(FASTSHADE_SANITIZE)
+  target_compile_options(fastshade_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(fastshade_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_library(fastshade STATIC
+  src/geometry/math.cc
+  src/geometry/mesh.cc
+  src/geometry/camera.cc
+  src/geometry/transform.cc
+  src/geometry/clip.cc
+  src/raster/setup.cc
+  src/raster/bin.cc
+  src/shade/span_kernels.cc
+  src/shade/reference/span_reference.cc
+  src/render/renderer.cc
+  src/render/scene_enums.cc
+  src/io/model_loader.cc
+  src/io/scene_json.cc
+  src/io/image_io.cc
+  src/io/teapot.cc
+  src/io/builtin_scene.cc
+)
+add_library(fastshade::fastshade ALIAS fastshade)
+target_include_directories(fastshade
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(fastshade
+  PRIVATE $<BUILD_INTERFACE:fastshade_flags> hwy::hwy hwy::hwy_contrib assimp::assimp nlohmann_json::nlohmann_json PkgConfig::SPNG
+  PUBLIC TBB::tbb)
+set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
+
+add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc)
+set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
+target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags)
+target_link_libraries(fastshade_cli PRIVATE CLI11::CLI11)
+
+add_executable(fastshade_example examples/render_model.cc)
+target_link_libraries(fastshade_example PRIVATE fastshade fastshade_flags)
+
+# Install: the library, its headers and a CMake package for find_package(fastshade).
+install(TARGETS fastshade EXPORT fastshadeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS fastshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/fastshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT fastshadeTargets NAMESPACE fastshade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fastshade)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/fastshadeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/fastshadeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fastshade)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fastshadeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fastshadeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fastshadeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fastshade)
+
+if(FASTSHADE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FASTSHADE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

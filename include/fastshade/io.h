@@ -1,0 +1,41 @@
+#pragma once
+
+#include <string>
+
+#include "fastshade/mesh.h"
+#include "fastshade/scene.h"
+
+namespace fastshade {
+
+struct LoadOptions {
+  // Used when the file has no normals; see ComputeSmoothNormals.
+  float crease_angle_deg = 180.0f;
+  // Refuse a model with more triangles than this (a resource budget, not a format limit).
+  size_t max_triangles = 50'000'000;
+};
+
+// Loads OBJ, PLY (ascii/binary), STL (ascii/binary), glTF 2.0 (.gltf/.glb) through assimp.
+// All meshes of the file are merged into one with their node transforms applied.
+// Throws Error ("PATH: problem") on a missing, unknown, malformed or empty file.
+Mesh LoadModel(const std::string& path, const LoadOptions& options = {});
+
+// Parses a scene file (docs/scene-format.md) and loads its models; paths are relative to
+// the scene file. Unknown keys and wrong types are errors naming the key.
+Scene LoadScene(const std::string& path, const LoadOptions& options = {});
+// The same from text; model paths are relative to baseDir; `source` names it in messages.
+Scene ParseScene(const std::string& jsonText, const std::string& baseDir,
+                 const std::string& source, const LoadOptions& options = {});
+
+// A scene with one model from a file, the automatic camera and the default light.
+Scene SceneFromModel(const std::string& path, const LoadOptions& options = {});
+
+// The Utah teapot, tessellated from its 32 public-domain Bezier patches with `segments`
+// steps per patch side, with analytic normals. Object space: z up as in the original
+// data is turned to y up, base on y = 0, about 3 units tall (the original scale).
+Mesh BuildTeapotMesh(int segments = 16);
+
+// The built-in scene of `fastshade render` with no arguments: the teapot on a ground
+// plane, lit by a key light, 1280x720, exact Phong.
+Scene BuiltinScene();
+
+}  // namespace fastshade

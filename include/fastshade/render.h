@@ -1,0 +1,48 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fastshade/image.h"
+#include "fastshade/scene.h"
+
+namespace fastshade {
+
+// Largest accepted image side, in pixels.
+inline constexpr int kMaxImageSide = 16384;
+
+struct RenderOptions {
+  int threads = 0;  // 0: all cores. The output is the same bytes at any count.
+  // Force the portable scalar reference kernels instead of the SIMD ones (tests, checks).
+  bool scalar_reference = false;
+};
+
+struct RenderStats {
+  uint64_t triangles_in = 0;      // triangles submitted
+  uint64_t triangles_setup = 0;   // triangles that reached rasterization after clip/cull
+  uint64_t pixels_shaded = 0;     // pixels that passed the depth test and were shaded
+  double ms_transform = 0, ms_setup = 0, ms_raster = 0, ms_total = 0;
+};
+
+// The one entry point: renders `scene` into an image of scene.width x scene.height.
+// Throws Error for an invalid scene (size 0 or over kMaxImageSide, unknown method, ...).
+Image Render(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
+
+// The camera matrices a frame uses (the scene's camera or the automatic one), for tools
+// that must reproduce fastshade's projection exactly (the llvmpipe comparison).
+struct FrameCamera {
+  Camera camera;
+  Mat4 viewFromWorld;
+  Mat4 clipFromView;
+  Vec3 toViewer;  // V = normalize(eye - target), the viewer at infinity
+};
+FrameCamera ComputeFrameCamera(const Scene& scene);
+
+// Name of the SIMD target the dispatcher picks on this machine (e.g. "AVX2").
+std::string ActiveSimdTarget();
+
+// Validates size, method and numbers of a scene; throws Error with a clear message.
+void ValidateScene(const Scene& scene);
+
+}  // namespace fastshade

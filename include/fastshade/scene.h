@@ -1,0 +1,82 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fastshade/math.h"
+#include "fastshade/mesh.h"
+
+namespace fastshade {
+
+struct Camera {
+  Vec3 eye{0, 0.5f, 3};
+  Vec3 target{0, 0, 0};
+  Vec3 up{0, 1, 0};
+  float fov_y = 40;  // degrees, vertical
+  float near = 0.05f;
+  float far = 100;
+};
+
+// Directional light: `direction` points from the surface toward the light (L), world space.
+struct DirectionalLight {
+  Vec3 direction{0.3f, 0.6f, 1.0f};
+  Vec3 color{1, 1, 1};
+};
+
+struct Material {
+  Vec3 ambient{0.8f, 0.6f, 0.5f};
+  Vec3 diffuse{0.8f, 0.6f, 0.5f};
+  Vec3 specular{0.5f, 0.5f, 0.5f};
+  float shininess = 64;
+};
+
+// worldFromObject = translate * Rz * Ry * Rx * scale.
+struct Transform {
+  float scale = 1;
+  Vec3 rotate_deg{0, 0, 0};
+  Vec3 translate{0, 0, 0};
+  Mat4 WorldFromObject() const;
+};
+
+struct Model {
+  Mesh mesh;
+  Transform transform;
+  Material material;
+  std::string source;  // file it came from, for messages
+};
+
+enum class ShadingModel { kFlat, kGouraud, kPhong };
+enum class CullMode { kBack, kNone };
+
+struct ShadingOptions {
+  ShadingModel model = ShadingModel::kPhong;
+  // Method of the shading model (METHODS.md). Empty picks the default: "exact" for phong,
+  // "lanes" for gouraud, "face" for flat. See SupportedMethods().
+  std::string method;
+  bool perspective_correct = false;
+};
+
+struct Scene {
+  int width = 1280;
+  int height = 720;
+  Vec3 background{0.05f, 0.05f, 0.08f};
+  std::optional<Camera> camera;  // empty: automatic three-quarter view of the models
+  Vec3 ambient{0.1f, 0.1f, 0.1f};
+  std::vector<DirectionalLight> lights{DirectionalLight{}};
+  std::vector<Model> models;
+  ShadingOptions shading;
+  CullMode cull = CullMode::kBack;
+  bool two_sided = false;
+};
+
+const char* ToString(ShadingModel model);
+std::optional<ShadingModel> ParseShadingModel(const std::string& name);
+// Methods each shading model accepts; the first is the default.
+std::vector<std::string> SupportedMethods(ShadingModel model);
+
+// The automatic camera: a three-quarter view (azimuth 35 degrees, elevation 25 degrees
+// above the +z side) that frames the bounding sphere of all models in world space.
+Camera AutoCamera(const Scene& scene);
+
+}  // namespace fastshade
