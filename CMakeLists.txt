@@ -42,8 +42,9 @@ add_library(fastshade STATIC
   src/geometry/clip.cc
   src/raster/setup.cc
   src/raster/bin.cc
-  src/shade/span_kernels.cc
-  src/shade/reference/span_reference.cc
+  src/render/tile_worker.cc
+  src/shade/reference/tile_reference.cc
+  src/render/frame_setup.cc
   src/render/renderer.cc
   src/render/scene_enums.cc
   src/io/model_loader.cc

@@ -1,1 +1,64 @@
-// placeholder: being written
+// Cameras: the scene's own, or the automatic three-quarter view that frames the models.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "fastshade/render.h"
+#include "fastshade/scene.h"
+
+namespace fastshade {
+
+Mat4 Transform::WorldFromObject() const {
+  return Mat4::Translate(translate) * Mat4::RotateZ(rotate_deg.z) * Mat4::RotateY(rotate_deg.y) *
+         Mat4::RotateX(rotate_deg.x) * Mat4::Scale({scale, scale, scale});
+}
+
+Camera AutoCamera(const Scene& scene) {
+  // Bounding sphere of all models in world space: centre of the world-space box, radius
+  // the largest distance of a vertex from it (tight enough to frame, cheap to compute).
+  Bounds box;
+  for (const Model& model : scene.models) {
+    const Mat4 worldFromObject = model.transform.WorldFromObject();
+    for (const Vec3& p : model.mesh.positions) box.Extend(worldFromObject.TransformPoint(p));
+  }
+  Camera camera;
+  if (box.Empty()) return camera;
+  const Vec3 centre = (box.lo + box.hi) * 0.5f;
+  float radius2 = 0;
+  for (const Model& model : scene.models) {
+    const Mat4 worldFromObject = model.transform.WorldFromObject();
+    for (const Vec3& p : model.mesh.positions) {
+      const Vec3 d = worldFromObject.TransformPoint(p) - centre;
+      radius2 = std::max(radius2, Dot(d, d));
+    }
+  }
+  const float radius = std::max(std::sqrt(radius2), 1e-6f);
+  // Distance at which the sphere fits the narrower of the two fields of view, with 5% margin.
+  const float aspect = float(scene.width) / float(std::max(scene.height, 1));
+  const float halfFovY = camera.fov_y * 0.5f * std::numbers::pi_v<float> / 180.0f;
+  const float halfFovX = std::atan(std::tan(halfFovY) * aspect);
+  const float distance = 1.05f * radius / std::sin(std::min(halfFovY, halfFovX));
+  constexpr float kAzimuth = 35.0f * std::numbers::pi_v<float> / 180.0f;
+  constexpr float kElevation = 25.0f * std::numbers::pi_v<float> / 180.0f;
+  const Vec3 toEye{std::cos(kElevation) * std::sin(kAzimuth), std::sin(kElevation),
+                   std::cos(kElevation) * std::cos(kAzimuth)};
+  camera.target = centre;
+  camera.eye = centre + toEye * distance;
+  camera.up = {0, 1, 0};
+  camera.near = std::max(distance - radius * 1.5f, distance * 1e-3f);
+  camera.far = distance + radius * 1.5f;
+  return camera;
+}
+
+FrameCamera ComputeFrameCamera(const Scene& scene) {
+  FrameCamera frame;
+  frame.camera = scene.camera ? *scene.camera : AutoCamera(scene);
+  const Camera& c = frame.camera;
+  frame.viewFromWorld = Mat4::LookAt(c.eye, c.target, c.up);
+  frame.clipFromView =
+      Mat4::Perspective(c.fov_y, float(scene.width) / float(std::max(scene.height, 1)), c.near, c.far);
+  frame.toViewer = Normalize(c.eye - c.target);
+  return frame;
+}
+
+}  // namespace fastshade

@@ -1,1 +1,30 @@
-// placeholder: being written
+#include "fastshade/scene.h"
+
+namespace fastshade {
+
+const char* ToString(ShadingModel model) {
+  switch (model) {
+    case ShadingModel::kFlat: return "flat";
+    case ShadingModel::kGouraud: return "gouraud";
+    case ShadingModel::kPhong: return "phong";
+  }
+  return "?";
+}
+
+std::optional<ShadingModel> ParseShadingModel(const std::string& name) {
+  if (name == "flat") return ShadingModel::kFlat;
+  if (name == "gouraud") return ShadingModel::kGouraud;
+  if (name == "phong") return ShadingModel::kPhong;
+  return std::nullopt;
+}
+
+std::vector<std::string> SupportedMethods(ShadingModel model) {
+  switch (model) {
+    case ShadingModel::kFlat: return {"face"};
+    case ShadingModel::kGouraud: return {"reference"};
+    case ShadingModel::kPhong: return {"exact"};
+  }
+  return {};
+}
+
+}  // namespace fastshade

@@ -1,1 +1,177 @@
-int main() { return 0; }
+// fastshade: the command line, a thin layer over the library.
+//   fastshade render [SCENE.json | MODEL] [-o out.png] [overrides]
+//   fastshade bench  [SCENE.json | MODEL] [--frames N] [--json] [overrides]
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "cli.h"
+
+namespace fastshade::cli {
+namespace {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+void ParseSize(const std::string& text, int* w, int* h) {
+  int a = 0, b = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X'))
+    throw UsageError("--size: expected WIDTHxHEIGHT, got '" + text + "'");
+  if (a < 1 || b < 1 || a > kMaxImageSide || b > kMaxImageSide)
+    throw UsageError("--size: " + text + " is out of range (1 to " + std::to_string(kMaxImageSide) + " per side)");
+  *w = a;
+  *h = b;
+}
+
+Vec3 ParseColor(const std::string& text) {
+  float v[3];
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%f,%f,%f%c", &v[0], &v[1], &v[2], &extra) != 3)
+    throw UsageError("--background: expected R,G,B with values in [0, 1], got '" + text + "'");
+  for (float c : v)
+    if (!(c >= 0.0f && c <= 1.0f)) throw UsageError("--background: values must be in [0, 1], got '" + text + "'");
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+Scene LoadSceneWithOverrides(const SceneOverrides& o) {
+  LoadOptions load;
+  load.crease_angle_deg = o.creaseAngle;
+  Scene scene;
+  if (o.input.empty()) {
+    scene = BuiltinScene();
+  } else if (Lower(std::filesystem::path(o.input).extension().string()) == ".json") {
+    scene = LoadScene(o.input, load);
+  } else {
+    scene = SceneFromModel(o.input, load);
+  }
+  if (!o.size.empty()) ParseSize(o.size, &scene.width, &scene.height);
+  if (!o.shading.empty()) {
+    const auto model = ParseShadingModel(o.shading);
+    if (!model) throw UsageError("--shading: expected flat, gouraud or phong, got '" + o.shading + "'");
+    if (*model != scene.shading.model) scene.shading.method.clear();  // the scene's method was for another model
+    scene.shading.model = *model;
+  }
+  if (!o.method.empty()) scene.shading.method = o.method;
+  if (o.shininess) {
+    if (!(*o.shininess >= 0.0f)) throw UsageError("--shininess: must be >= 0");
+    for (Model& m : scene.models) m.material.shininess = *o.shininess;
+  }
+  if (!o.background.empty()) scene.background = ParseColor(o.background);
+  if (!o.cull.empty()) {
+    if (o.cull == "back") scene.cull = CullMode::kBack;
+    else if (o.cull == "none") scene.cull = CullMode::kNone;
+    else throw UsageError("--cull: expected back or none, got '" + o.cull + "'");
+  }
+  if (o.twoSided) scene.two_sided = true;
+  if (o.perspectiveCorrect) scene.shading.perspective_correct = true;
+  // Reject an unknown method as a usage error before any work.
+  const auto methods = SupportedMethods(scene.shading.model);
+  if (!o.method.empty() && std::find(methods.begin(), methods.end(), o.method) == methods.end()) {
+    std::string list;
+    for (const auto& m : methods) list += (list.empty() ? "" : ", ") + m;
+    throw UsageError("--method: unknown method '" + o.method + "' for " + ToString(scene.shading.model) +
+                     " shading (supported: " + list + ")");
+  }
+  return scene;
+}
+
+}  // namespace fastshade::cli
+
+namespace {
+
+using namespace fastshade;
+
+void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
+  cmd->add_option("input", o->input, "Scene file (.json) or model (.obj .ply .stl .gltf .glb); none: the built-in teapot scene");
+  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT");
+  cmd->add_option("--shading", o->shading, "Shading model: flat, gouraud or phong");
+  cmd->add_option("--method", o->method, "Method of the shading model (see docs/scene-format.md)");
+  cmd->add_option("--shininess", o->shininess, "Specular exponent for every material");
+  cmd->add_option("--background", o->background, "Background colour R,G,B in [0, 1]");
+  cmd->add_option("--cull", o->cull, "Face culling: back or none");
+  cmd->add_flag("--two-sided", o->twoSided, "Light back faces with flipped normals");
+  cmd->add_flag("--perspective-correct", o->perspectiveCorrect, "Interpolate perspective-correctly");
+  cmd->add_option("--crease-angle", o->creaseAngle, "Crease angle in degrees for computed normals (default 180: smooth)");
+}
+
+double MsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fastshade: shaded images of 3D models on the CPU"};
+  app.set_version_flag("--version", "fastshade 0.1.0");
+  app.require_subcommand(0, 1);
+
+  cli::SceneOverrides renderOpts;
+  std::string output = "fastshade.png";
+  int renderThreads = 0;
+  bool timings = false, renderScalar = false;
+  CLI::App* render = app.add_subcommand("render", "Render a scene or model to an image (PNG or PPM)");
+  AddSceneOptions(render, &renderOpts);
+  render->add_option("-o,--output", output, "Output image (.png or .ppm)");
+  render->add_option("--threads", renderThreads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  render->add_flag("--timings", timings, "Print load, render and encode times to stderr");
+  render->add_flag("--scalar-reference", renderScalar, "Use the scalar reference kernels instead of SIMD");
+
+  cli::SceneOverrides benchOpts;
+  int benchThreads = 0, frames = 20, warmup = 2;
+  bool json = false, benchScalar = false;
+  CLI::App* bench = app.add_subcommand("bench", "Render repeatedly and report frame time and throughput");
+  AddSceneOptions(bench, &benchOpts);
+  bench->add_option("--threads", benchThreads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  bench->add_option("--frames", frames, "Timed frames")->check(CLI::PositiveNumber);
+  bench->add_option("--warmup", warmup, "Untimed frames first")->check(CLI::NonNegativeNumber);
+  bench->add_flag("--json", json, "Machine-readable output (one JSON object)");
+  bench->add_flag("--scalar-reference", benchScalar, "Use the scalar reference kernels instead of SIMD");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*bench) return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar);
+    // `fastshade` alone renders the built-in scene, as `fastshade render` does.
+    const auto t0 = std::chrono::steady_clock::now();
+    ImageFormatFromPath(output);  // fail on a bad extension before any work
+    const Scene scene = cli::LoadSceneWithOverrides(renderOpts);
+    const double msLoad = MsSince(t0);
+    const auto t1 = std::chrono::steady_clock::now();
+    RenderOptions options;
+    options.threads = renderThreads;
+    options.scalar_reference = renderScalar;
+    RenderStats stats;
+    const Image image = Render(scene, options, &stats);
+    const double msRender = MsSince(t1);
+    const auto t2 = std::chrono::steady_clock::now();
+    WriteImage(image, output);
+    const double msEncode = MsSince(t2);
+    if (timings) {
+      std::fprintf(stderr,
+                   "load %.2f ms, render %.2f ms (transform %.2f, setup %.2f, raster+shade %.2f), "
+                   "encode %.2f ms; %llu triangles, %llu pixels shaded\n",
+                   msLoad, msRender, stats.ms_transform, stats.ms_setup, stats.ms_raster, msEncode,
+                   static_cast<unsigned long long>(stats.triangles_in),
+                   static_cast<unsigned long long>(stats.pixels_shaded));
+    }
+    return 0;
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "fastshade: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fastshade: error: %s\n", e.what());
+    return 1;
+  }
+}

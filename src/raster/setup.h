@@ -1,0 +1,83 @@
+// Triangle setup: fixed-point edge functions (top-left rule) and the attribute planes of
+// METHODS.md §1, computed once per triangle from its snapped screen vertices.
+#pragma once
+
+#include <cstdint>
+
+namespace fastshade::raster {
+
+// Sub-pixel precision of snapped vertex positions: 1/256 pixel.
+inline constexpr int kSubpixelBits = 8;
+inline constexpr int kSubpixel = 1 << kSubpixelBits;
+
+// A linear function of the pixel grid: value at the centre of pixel (ox + dx, oy + dy) is
+// a0 + ax*dx + ay*dy. ax, ay are the constant increments ΔI_h and ΔI_v of METHODS.md §1.
+// The row value is computed first and the pixel value from it, always in this order and
+// with two roundings each (the build disables FMA contraction), so every SIMD target and
+// the scalar reference get the same float for the same pixel.
+struct Plane {
+  float a0 = 0, ax = 0, ay = 0;
+  float Row(int dy) const { return a0 + ay * float(dy); }
+  float At(float row, int dx) const { return row + ax * float(dx); }
+};
+
+// Edge i is inside where e00[i] + stepX[i]*x + stepY[i]*y >= 0 for pixel (x, y): the edge
+// function at the pixel centre, in 1/256-pixel units squared, with the top-left bias
+// folded into e00 (a pixel whose centre lies exactly on a shared edge goes to exactly one
+// of the two triangles). All exact integers, so coverage never depends on rounding.
+struct EdgeSetup {
+  int64_t e00[3];
+  int64_t stepX[3];
+  int64_t stepY[3];
+};
+
+// Up to four attribute planes; their meaning depends on the shading model:
+//   gouraud: r, g, b intensity (and 1/w when perspective-correct, r,g,b then divided by w);
+//   phong:   world normal x, y, z (and 1/w likewise).
+inline constexpr int kMaxPlanes = 4;
+
+struct TriangleSetup {
+  EdgeSetup edges;
+  int32_t minX, minY, maxX, maxY;  // pixel bounding box, half-open, clamped to the image
+  int32_t ox, oy;                  // origin pixel of the planes
+  Plane depth;                     // window depth in [0, 1]
+  Plane planes[kMaxPlanes];
+  uint32_t flatColor;  // packed RGBA8 for flat shading
+  uint16_t material;   // index into the frame's materials
+  uint16_t flags;      // kBackFacing
+};
+
+inline constexpr uint16_t kBackFacing = 1;
+
+// One projected vertex ready for setup: screen position in pixels (x right, y down),
+// window depth, 1/w, and the attribute values to interpolate.
+struct ScreenVertex {
+  float x, y, z, invW;
+  float attr[6];
+};
+
+struct SetupOptions {
+  int numPlanes = 0;             // attributes to interpolate (at most 3 with perspective)
+  bool perspectiveCorrect = false;
+  bool cullBack = false;
+  // Two-sided lighting: for a back-facing triangle take attributes from attr[backOffset+k]
+  // (gouraud's back colours), or negate them (phong's normals), instead of attr[k].
+  int backOffset = -1;
+  bool negateBack = false;
+};
+
+// Result of SetupTriangle.
+enum class SetupResult { kOk, kCulled, kDegenerate, kOffscreen };
+
+// Snaps the vertices, culls, orients the edges, computes the bounding box inside
+// [0, width) x [0, height) and the attribute planes (with perspectiveCorrect the
+// attributes are interpolated as attr/w and plane numPlanes holds 1/w). Vertices must lie
+// within the guard band (|x|, |y| <= kGuardBandPixels), which clipping guarantees.
+// Fills everything of `out` but flatColor and material.
+SetupResult SetupTriangle(const ScreenVertex v[3], int width, int height,
+                          const SetupOptions& options, TriangleSetup* out);
+
+// Largest screen coordinate magnitude setup accepts; clipping keeps vertices inside it.
+inline constexpr float kGuardBandPixels = 65536.0f;
+
+}  // namespace fastshade::raster

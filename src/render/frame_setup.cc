@@ -1,0 +1,173 @@
+#include "render/frame_setup.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/clip.h"
+#include "raster/setup.h"
+#include "shade/lighting.h"
+
+namespace fastshade::render {
+namespace {
+
+using geometry::ClipVertex;
+using raster::ScreenVertex;
+
+// Viewport transform (OpenGL's, with row 0 at the top): NDC -> pixels, depth -> [0, 1].
+ScreenVertex ToScreen(const ClipVertex& v, int numAttrs, float width, float height) {
+  ScreenVertex s;
+  s.invW = 1.0f / v.clip.w;
+  s.x = (v.clip.x * s.invW * 0.5f + 0.5f) * width;
+  s.y = (0.5f - v.clip.y * s.invW * 0.5f) * height;
+  s.z = v.clip.z * s.invW * 0.5f + 0.5f;
+  for (int k = 0; k < numAttrs; ++k) s.attr[k] = v.attr[k];
+  return s;
+}
+
+bool Finite(const Vec4& c) {
+  return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
+}
+
+// What each shading model interpolates, and where two-sided lighting finds back faces.
+struct AttributeLayout {
+  int numAttrs = 0;  // per clip vertex
+  raster::SetupOptions setup;
+};
+
+AttributeLayout MakeLayout(const FrameShading& shading, bool cullBack, bool twoSided) {
+  AttributeLayout layout;
+  layout.setup.cullBack = cullBack;
+  switch (shading.model) {
+    case ShadingModel::kFlat:
+      break;
+    case ShadingModel::kGouraud:
+      layout.numAttrs = twoSided ? 6 : 3;  // front colour, back colour
+      layout.setup.numPlanes = 3;
+      layout.setup.backOffset = twoSided ? 3 : -1;
+      break;
+    case ShadingModel::kPhong:
+      layout.numAttrs = 3;  // world normal
+      layout.setup.numPlanes = 3;
+      layout.setup.negateBack = twoSided;
+      break;
+  }
+  layout.setup.perspectiveCorrect = shading.perspectiveCorrect && layout.setup.numPlanes > 0;
+  return layout;
+}
+
+// Sets up one (clipped) triangle and appends it. Returns whether it was kept.
+bool EmitTriangle(const ScreenVertex v[3], int width, int height, const raster::SetupOptions& options,
+                  uint16_t material, uint32_t frontColor, uint32_t backColor, BinnedChunk* chunk) {
+  raster::TriangleSetup tri;
+  if (raster::SetupTriangle(v, width, height, options, &tri) != raster::SetupResult::kOk) return false;
+  tri.material = material;
+  tri.flatColor = (tri.flags & raster::kBackFacing) ? backColor : frontColor;
+  chunk->tris.push_back(tri);
+  return true;
+}
+
+}  // namespace
+
+std::vector<BinnedChunk> SetupAndBinTriangles(const std::vector<ModelInput>& models,
+                                              const FrameShading& shading, int width, int height,
+                                              bool cullBack, bool twoSided, const TileGrid& grid,
+                                              SetupStats* stats) {
+  std::vector<size_t> firstTriangle(models.size() + 1, 0);
+  for (size_t m = 0; m < models.size(); ++m)
+    firstTriangle[m + 1] = firstTriangle[m] + models[m].mesh->TriangleCount();
+  const size_t total = firstTriangle.back();
+  const size_t numChunks = (total + kChunkTriangles - 1) / kChunkTriangles;
+  std::vector<BinnedChunk> chunks(numChunks);
+  std::vector<uint64_t> setupCounts(numChunks, 0);
+  const AttributeLayout layout = MakeLayout(shading, cullBack, twoSided);
+  const geometry::ClipVolume volume = geometry::MakeClipVolume(width, height);
+  const float fw = float(width), fh = float(height);
+  const bool flat = shading.model == ShadingModel::kFlat;
+
+  tbb::parallel_for(size_t(0), numChunks, [&](size_t c) {
+    BinnedChunk& chunk = chunks[c];
+    const size_t begin = c * kChunkTriangles, end = std::min(total, begin + kChunkTriangles);
+    chunk.tris.reserve(end - begin);
+    size_t m = std::upper_bound(firstTriangle.begin(), firstTriangle.end(), begin) - firstTriangle.begin() - 1;
+    for (size_t g = begin; g < end; ++g) {
+      while (g >= firstTriangle[m + 1]) ++m;
+      const ModelInput& model = models[m];
+      const geometry::VertexStream& vs = *model.verts;
+      const uint32_t* idx = &model.mesh->indices[(g - firstTriangle[m]) * 3];
+      ClipVertex cv[3];
+      bool finite = true;
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t k = idx[i];
+        cv[i].clip = vs.clip[k];
+        finite = finite && Finite(cv[i].clip);
+        if (shading.model == ShadingModel::kGouraud) {
+          const Vec3 f = vs.colorFront[k];
+          cv[i].attr[0] = f.x, cv[i].attr[1] = f.y, cv[i].attr[2] = f.z;
+          if (twoSided) {
+            const Vec3 b = vs.colorBack[k];
+            cv[i].attr[3] = b.x, cv[i].attr[4] = b.y, cv[i].attr[5] = b.z;
+          }
+        } else if (shading.model == ShadingModel::kPhong) {
+          const Vec3 n = vs.normal[k];
+          cv[i].attr[0] = n.x, cv[i].attr[1] = n.y, cv[i].attr[2] = n.z;
+        }
+      }
+      if (!finite) continue;
+      const uint32_t c0 = geometry::OutCode(cv[0].clip, volume), c1 = geometry::OutCode(cv[1].clip, volume),
+                     c2 = geometry::OutCode(cv[2].clip, volume);
+      if (c0 & c1 & c2) continue;  // wholly outside one plane
+
+      // Flat: lit once per input triangle with its world-space face normal (CCW front),
+      // before clipping, so every clipped piece gets the same colour.
+      uint32_t frontColor = 0, backColor = 0;
+      if (flat) {
+        const Vec3 p0 = vs.world[idx[0]], p1 = vs.world[idx[1]], p2 = vs.world[idx[2]];
+        const Vec3 n = Normalize(Cross(p1 - p0, p2 - p0));
+        const shade::FrameMaterial& mat = shading.materials[model.material];
+        const int nl = int(shading.lights.size());
+        frontColor = shade::PackColor(shade::ShadeBlinnPhong(n, mat, shading.lights.data(), nl));
+        backColor = twoSided ? shade::PackColor(shade::ShadeBlinnPhong(-n, mat, shading.lights.data(), nl))
+                             : frontColor;
+      }
+
+      ScreenVertex sv[geometry::kMaxClipVerts];
+      if ((c0 | c1 | c2) == 0) {
+        for (int i = 0; i < 3; ++i) sv[i] = ToScreen(cv[i], layout.numAttrs, fw, fh);
+        setupCounts[c] += EmitTriangle(sv, width, height, layout.setup, model.material, frontColor, backColor, &chunk);
+        continue;
+      }
+      ClipVertex poly[geometry::kMaxClipVerts];
+      const int n = geometry::ClipPolygon(cv, layout.numAttrs, c0 | c1 | c2, volume, poly);
+      for (int i = 0; i < n; ++i) sv[i] = ToScreen(poly[i], layout.numAttrs, fw, fh);
+      for (int i = 1; i + 1 < n; ++i) {
+        const ScreenVertex fan[3] = {sv[0], sv[i], sv[i + 1]};
+        setupCounts[c] += EmitTriangle(fan, width, height, layout.setup, model.material, frontColor, backColor, &chunk);
+      }
+    }
+    BinTriangles(grid, &chunk);
+  });
+  if (stats) {
+    stats->trianglesIn = total;
+    for (uint64_t n : setupCounts) stats->trianglesSetup += n;
+  }
+  return chunks;
+}
+
+std::vector<BinnedChunk> SetupAndBinScreenTriangles(const std::vector<ScreenVertex>& verts, int width,
+                                                    int height, bool cullBack, const TileGrid& grid) {
+  const size_t total = verts.size() / 3;
+  const size_t numChunks = (total + kChunkTriangles - 1) / kChunkTriangles;
+  std::vector<BinnedChunk> chunks(numChunks);
+  raster::SetupOptions options;
+  options.cullBack = cullBack;
+  tbb::parallel_for(size_t(0), numChunks, [&](size_t c) {
+    const size_t begin = c * kChunkTriangles, end = std::min(total, begin + kChunkTriangles);
+    for (size_t t = begin; t < end; ++t) EmitTriangle(&verts[t * 3], width, height, options, 0, 0, 0, &chunks[c]);
+    BinTriangles(grid, &chunks[c]);
+  });
+  return chunks;
+}
+
+}  // namespace fastshade::render

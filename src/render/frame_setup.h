@@ -1,0 +1,36 @@
+// The triangle stage of a frame: assemble triangles from the transformed vertices, clip,
+// cull, set up (src/raster/setup.h) and bin them, in parallel over fixed-size chunks.
+#pragma once
+
+#include <vector>
+
+#include "geometry/transform.h"
+#include "render/frame.h"
+
+namespace fastshade::render {
+
+struct ModelInput {
+  const Mesh* mesh;
+  const geometry::VertexStream* verts;
+  uint16_t material;
+};
+
+struct SetupStats {
+  uint64_t trianglesIn = 0, trianglesSetup = 0;
+};
+
+// Triangles per chunk: fixed, so binning order (and the image) never depends on threads.
+inline constexpr size_t kChunkTriangles = 4096;
+
+std::vector<BinnedChunk> SetupAndBinTriangles(const std::vector<ModelInput>& models,
+                                              const FrameShading& shading, int width, int height,
+                                              bool cullBack, bool twoSided, const TileGrid& grid,
+                                              SetupStats* stats);
+
+// Sets up and bins triangles given directly in screen space (pixels, y down), 3
+// vertices each: the same setup, binning and tile path as a frame, for the coverage tests.
+std::vector<BinnedChunk> SetupAndBinScreenTriangles(const std::vector<raster::ScreenVertex>& verts,
+                                                    int width, int height, bool cullBack,
+                                                    const TileGrid& grid);
+
+}  // namespace fastshade::render

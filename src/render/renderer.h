@@ -1,0 +1,17 @@
+// Internal entry points of the frame pipeline used by tests and tools.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "raster/setup.h"
+
+namespace fastshade::render {
+
+// How many times each pixel (row-major, width*height) is covered by the given screen-space
+// triangles (3 vertices each, pixels, y down), through the frame's setup, binning and
+// tile workers with `threads` threads (0: all).
+std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& verts, int width,
+                                     int height, int threads, bool cullBack = false);
+
+}  // namespace fastshade::render

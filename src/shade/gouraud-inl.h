@@ -1,0 +1,48 @@
+// Gouraud shading, method "reference": the intensity plane of METHODS.md §1 evaluated per
+// pixel (row value + ΔI_h · dx), lit per vertex in the geometry stage.
+#if defined(FASTSHADE_SHADE_GOURAUD_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef FASTSHADE_SHADE_GOURAUD_INL_H_
+#undef FASTSHADE_SHADE_GOURAUD_INL_H_
+#else
+#define FASTSHADE_SHADE_GOURAUD_INL_H_
+#endif
+
+#include "shade/span_common-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace fastshade::shade::HWY_NAMESPACE {
+
+// kPerspective: the planes hold I/w and 1/w; a pixel's intensity is their quotient.
+template <bool kPerspective>
+class GouraudShader {
+ public:
+  struct Row {
+    float r, g, b, q;
+  };
+  void BeginTriangle(const raster::TriangleSetup& tri) { tri_ = &tri; }
+  Row BeginRow(const raster::TriangleSetup& tri, int dy) const {
+    return {tri.planes[0].Row(dy), tri.planes[1].Row(dy), tri.planes[2].Row(dy),
+            kPerspective ? tri.planes[3].Row(dy) : 1.0f};
+  }
+  VU Shade(const Row& row, VF dx) const {
+    const raster::Plane* p = tri_->planes;
+    VF r = EvalPlane(row.r, p[0].ax, dx);
+    VF g = EvalPlane(row.g, p[1].ax, dx);
+    VF b = EvalPlane(row.b, p[2].ax, dx);
+    if constexpr (kPerspective) {
+      const VF q = EvalPlane(row.q, p[3].ax, dx);
+      r = hn::Div(r, q);
+      g = hn::Div(g, q);
+      b = hn::Div(b, q);
+    }
+    return PackColor(r, g, b);
+  }
+
+ private:
+  const raster::TriangleSetup* tri_ = nullptr;
+};
+
+}  // namespace fastshade::shade::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // FASTSHADE_SHADE_GOURAUD_INL_H_

@@ -1,0 +1,54 @@
+// The lighting model of docs/scene-format.md in scalar form: used per vertex (Gouraud),
+// per triangle (flat) and per pixel by the scalar reference of Phong shading.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "fastshade/math.h"
+
+namespace fastshade::shade {
+
+// A directional light with everything a pixel needs precomputed: L and H are unit
+// vectors (viewer at infinity, so H is the same for every pixel).
+struct FrameLight {
+  Vec3 L, H, color;
+};
+
+// A material with the ambient product folded in: ambientTerm = ka * scene ambient.
+struct FrameMaterial {
+  Vec3 ambientTerm, kd, ks;
+  float shininess;
+};
+
+inline float ClampUnit(float v) { return std::min(std::max(v, 0.0f), 1.0f); }
+
+// Blinn-Phong for a unit (or zero) normal; each channel clamped to [0, 1]:
+//   I = ka*ambient + sum color * (kd * max(0, N.L) + ks * max(0, N.H)^n)
+inline Vec3 ShadeBlinnPhong(Vec3 n, const FrameMaterial& m, const FrameLight* lights, int count) {
+  Vec3 c = m.ambientTerm;
+  for (int i = 0; i < count; ++i) {
+    const float ndl = std::max(0.0f, Dot(n, lights[i].L));
+    const float ndh = std::max(0.0f, Dot(n, lights[i].H));
+    const float spec = std::pow(ndh, m.shininess);
+    c.x = c.x + lights[i].color.x * (m.kd.x * ndl + m.ks.x * spec);
+    c.y = c.y + lights[i].color.y * (m.kd.y * ndl + m.ks.y * spec);
+    c.z = c.z + lights[i].color.z * (m.kd.z * ndl + m.ks.z * spec);
+  }
+  return {ClampUnit(c.x), ClampUnit(c.y), ClampUnit(c.z)};
+}
+
+// 8-bit value of an intensity: round(255 * clamp(I)), ties to even as the SIMD
+// conversion does.
+inline uint32_t ToByte(float intensity) {
+  return uint32_t(std::nearbyint(ClampUnit(intensity) * 255.0f));
+}
+
+// Framebuffer pixel: R | G << 8 | B << 16 | 0xFF << 24.
+inline uint32_t PackColor(uint32_t r, uint32_t g, uint32_t b) {
+  return r | (g << 8) | (b << 16) | 0xFF000000u;
+}
+inline uint32_t PackColor(Vec3 c) { return PackColor(ToByte(c.x), ToByte(c.y), ToByte(c.z)); }
+
+}  // namespace fastshade::shade

@@ -1,0 +1,200 @@
+// Rasterization: exact span stepping and watertight coverage, counted through the frame's
+// own setup, binning and tile workers (render::CoverageCounts).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "raster/setup.h"
+#include "raster/span_walker.h"
+#include "render/renderer.h"
+
+namespace fastshade {
+namespace {
+
+using raster::ScreenVertex;
+
+ScreenVertex V(float x, float y) {
+  ScreenVertex v{};
+  v.x = x;
+  v.y = y;
+  v.z = 0.5f;
+  v.invW = 1.0f;
+  return v;
+}
+
+void AddTri(std::vector<ScreenVertex>* out, ScreenVertex a, ScreenVertex b, ScreenVertex c) {
+  out->push_back(a);
+  out->push_back(b);
+  out->push_back(c);
+}
+
+// A grid of (cols+1) x (rows+1) points over [x0, x1] x [y0, y1], interior points jittered
+// by up to `jitter` of a cell, each cell split into two triangles along an alternating
+// diagonal. Edges shared by two cells are the same points, so the mesh is watertight.
+std::vector<ScreenVertex> JitteredGrid(int cols, int rows, float x0, float y0, float x1, float y1,
+                                       float jitter, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-jitter, jitter);
+  const float cw = (x1 - x0) / cols, ch = (y1 - y0) / rows;
+  std::vector<ScreenVertex> pts;
+  for (int j = 0; j <= rows; ++j)
+    for (int i = 0; i <= cols; ++i) {
+      const bool border = i == 0 || j == 0 || i == cols || j == rows;
+      pts.push_back(V(x0 + i * cw + (border ? 0 : u(rng) * cw), y0 + j * ch + (border ? 0 : u(rng) * ch)));
+    }
+  std::vector<ScreenVertex> tris;
+  auto P = [&](int i, int j) { return pts[size_t(j) * (cols + 1) + i]; };
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i) {
+      if ((i + j) % 2) {
+        AddTri(&tris, P(i, j), P(i + 1, j), P(i + 1, j + 1));
+        AddTri(&tris, P(i, j), P(i + 1, j + 1), P(i, j + 1));
+      } else {
+        AddTri(&tris, P(i, j), P(i + 1, j), P(i, j + 1));
+        AddTri(&tris, P(i + 1, j), P(i + 1, j + 1), P(i, j + 1));
+      }
+    }
+  return tris;
+}
+
+// Expects every pixel of the image to be covered exactly once; reports the first few
+// offenders.
+void ExpectCoveredOnce(const std::vector<ScreenVertex>& tris, int w, int h, int threads = 0) {
+  const std::vector<uint32_t> counts = render::CoverageCounts(tris, w, h, threads);
+  int bad = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const uint32_t c = counts[size_t(y) * w + x];
+      if (c != 1 && bad++ < 10) ADD_FAILURE() << "pixel (" << x << ", " << y << ") covered " << c << " times";
+    }
+  EXPECT_EQ(bad, 0) << "pixels not covered exactly once";
+}
+
+TEST(FloorStepper, MatchesDivisionEveryRow) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int64_t> m(-(int64_t(1) << 40), int64_t(1) << 40);
+  std::uniform_int_distribution<int64_t> d(1, int64_t(1) << 30);
+  for (int trial = 0; trial < 2000; ++trial) {
+    int64_t value = m(rng);
+    const int64_t div = d(rng), delta = m(rng) >> (trial % 20);
+    raster::FloorStepper s(value, div, delta);
+    for (int row = 0; row < 50; ++row) {
+      const int64_t expect = value / div - ((value % div != 0) && (value < 0) ? 1 : 0);
+      ASSERT_EQ(s.value(), expect) << "trial " << trial << " row " << row;
+      s.Step();
+      value += delta;
+    }
+  }
+}
+
+TEST(Watertight, JitteredGridsCoverEveryPixelOnce) {
+  // Grids larger than the image (the border is outside) at several densities, including
+  // cells smaller than a pixel.
+  const int w = 257, h = 193;
+  int seed = 1;
+  for (int cells : {3, 17, 64, 300}) {
+    SCOPED_TRACE(cells);
+    ExpectCoveredOnce(JitteredGrid(cells, cells, -3.3f, -2.7f, w + 4.1f, h + 3.9f, 0.4f, seed++), w, h);
+  }
+}
+
+TEST(Watertight, PixelCentreAlignedGridUsesTopLeftRule) {
+  // Every vertex on a pixel centre: many centres lie exactly on shared edges, including
+  // horizontal and vertical ones, and the fill rule alone decides who draws them.
+  const int w = 128, h = 96;
+  ExpectCoveredOnce(JitteredGrid(16, 12, -0.5f - 8, -0.5f - 8, w - 0.5f + 8, h - 0.5f + 8, 0.0f, 1), w, h);
+  // The same with axis-aligned cells of one and two pixels.
+  ExpectCoveredOnce(JitteredGrid(w + 2, h + 2, -1.5f, -1.5f, w + 0.5f, h + 0.5f, 0.0f, 1), w, h);
+}
+
+TEST(Watertight, FanAroundSharedVertex) {
+  const int w = 200, h = 150;
+  for (const auto centre : {V(100.5f, 75.5f), V(37.25f, 91.125f), V(0.5f, 0.5f)}) {
+    std::vector<ScreenVertex> tris;
+    const int n = 97;  // odd: spokes at every angle, some exactly through pixel centres
+    // Outer polygon: a big circle around the image, so the fan covers everything.
+    std::vector<ScreenVertex> ring;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * std::numbers::pi * i / n;
+      ring.push_back(V(float(100 + 400 * std::cos(a)), float(75 + 400 * std::sin(a))));
+    }
+    for (int i = 0; i < n; ++i) AddTri(&tris, centre, ring[i], ring[(i + 1) % n]);
+    ExpectCoveredOnce(tris, w, h);
+  }
+}
+
+TEST(Watertight, ThinSlivers) {
+  // One row of 1000 slivers per band: points along the top and bottom edge of each band,
+  // offset so every triangle is a needle a fraction of a pixel wide.
+  const int w = 160, h = 120;
+  std::vector<ScreenVertex> tris;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const int bands = 7, n = 1000;
+  for (int b = 0; b < bands; ++b) {
+    const float y0 = b == 0 ? -2.0f : float(b) * h / bands + 0.37f * u(rng);
+    const float y1 = b == bands - 1 ? h + 2.0f : float(b + 1) * h / bands;
+    (void)y1;
+  }
+  // Band boundaries shared between neighbouring bands.
+  std::vector<float> ys{-2.0f};
+  for (int b = 1; b < bands; ++b) ys.push_back(float(b) * h / bands + 0.37f * u(rng));
+  ys.push_back(h + 2.0f);
+  for (int b = 0; b < bands; ++b) {
+    std::vector<float> top, bottom;
+    for (int i = 0; i <= n; ++i) {
+      top.push_back(-2.0f + (w + 4.0f) * i / n);
+      bottom.push_back(-2.0f + (w + 4.0f) * (i + 0.5f * (i > 0 && i < n)) / n);
+    }
+    for (int i = 0; i < n; ++i) {
+      AddTri(&tris, V(top[i], ys[b]), V(top[i + 1], ys[b]), V(bottom[i], ys[b + 1]));
+      AddTri(&tris, V(top[i + 1], ys[b]), V(bottom[i + 1], ys[b + 1]), V(bottom[i], ys[b + 1]));
+    }
+  }
+  ExpectCoveredOnce(tris, w, h);
+}
+
+TEST(Watertight, SubPixelTrianglesAndThreads) {
+  const int w = 96, h = 80;
+  const auto tris = JitteredGrid(400, 330, -1.0f, -1.0f, w + 1.0f, h + 1.0f, 0.45f, 11);
+  ExpectCoveredOnce(tris, w, h, 1);
+  EXPECT_EQ(render::CoverageCounts(tris, w, h, 1), render::CoverageCounts(tris, w, h, 2));
+}
+
+TEST(Raster, TilesAndImageEdges) {
+  // A quad covering exactly pixels [10, 150) x [5, 70): centres 10.5..149.5 lie inside
+  // [10, 150]; the right and bottom edges are not top-left, so x = 150 is left out.
+  const int w = 200, h = 100;
+  std::vector<ScreenVertex> tris;
+  AddTri(&tris, V(10, 5), V(150, 5), V(150, 70));
+  AddTri(&tris, V(10, 5), V(150, 70), V(10, 70));
+  const auto counts = render::CoverageCounts(tris, w, h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const uint32_t expect = (x >= 10 && x < 150 && y >= 5 && y < 70) ? 1 : 0;
+      ASSERT_EQ(counts[size_t(y) * w + x], expect) << x << "," << y;
+    }
+}
+
+TEST(Raster, BackFacesCulledOnRequest) {
+  // Screen y points down, so (0,0) (10,0) (0,10) is clockwise on screen: counter-clockwise
+  // in OpenGL's y-up window space, a front face.
+  std::vector<ScreenVertex> front, back;
+  AddTri(&front, V(0, 0), V(64, 0), V(0, 64));
+  AddTri(&back, V(0, 0), V(0, 64), V(64, 0));
+  auto covered = [](const std::vector<uint32_t>& c) {
+    uint64_t s = 0;
+    for (uint32_t v : c) s += v;
+    return s;
+  };
+  EXPECT_GT(covered(render::CoverageCounts(front, 64, 64, 1, true)), 0u);
+  EXPECT_EQ(covered(render::CoverageCounts(back, 64, 64, 1, true)), 0u);
+  EXPECT_EQ(covered(render::CoverageCounts(back, 64, 64, 1, false)),
+            covered(render::CoverageCounts(front, 64, 64, 1, false)));
+}
+
+}  // namespace
+}  // namespace fastshade
