@@ -33,7 +33,8 @@ void AddTri(std::vector<ScreenVertex>* out, ScreenVertex a, ScreenVertex b, Scre
 
 // A grid of (cols+1) x (rows+1) points over [x0, x1] x [y0, y1], interior points jittered
 // by up to `jitter` of a cell, each cell split into two triangles along an alternating
-// diagonal. Edges shared by two cells are the same points, so the mesh is watertight.
+// diagonal. Edges shared by two cells are the same points, so the mesh is watertight; a
+// jitter below 1/4 keeps every cell convex, so no triangle folds over its neighbour.
 std::vector<ScreenVertex> JitteredGrid(int cols, int rows, float x0, float y0, float x1, float y1,
                                        float jitter, uint32_t seed) {
   std::mt19937 rng(seed);
@@ -97,7 +98,7 @@ TEST(Watertight, JitteredGridsCoverEveryPixelOnce) {
   int seed = 1;
   for (int cells : {3, 17, 64, 300}) {
     SCOPED_TRACE(cells);
-    ExpectCoveredOnce(JitteredGrid(cells, cells, -3.3f, -2.7f, w + 4.1f, h + 3.9f, 0.4f, seed++), w, h);
+    ExpectCoveredOnce(JitteredGrid(cells, cells, -3.3f, -2.7f, w + 4.1f, h + 3.9f, 0.24f, seed++), w, h);
   }
 }
 
@@ -134,11 +135,6 @@ TEST(Watertight, ThinSlivers) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   const int bands = 7, n = 1000;
-  for (int b = 0; b < bands; ++b) {
-    const float y0 = b == 0 ? -2.0f : float(b) * h / bands + 0.37f * u(rng);
-    const float y1 = b == bands - 1 ? h + 2.0f : float(b + 1) * h / bands;
-    (void)y1;
-  }
   // Band boundaries shared between neighbouring bands.
   std::vector<float> ys{-2.0f};
   for (int b = 1; b < bands; ++b) ys.push_back(float(b) * h / bands + 0.37f * u(rng));
@@ -159,7 +155,7 @@ TEST(Watertight, ThinSlivers) {
 
 TEST(Watertight, SubPixelTrianglesAndThreads) {
   const int w = 96, h = 80;
-  const auto tris = JitteredGrid(400, 330, -1.0f, -1.0f, w + 1.0f, h + 1.0f, 0.45f, 11);
+  const auto tris = JitteredGrid(400, 330, -1.0f, -1.0f, w + 1.0f, h + 1.0f, 0.24f, 11);
   ExpectCoveredOnce(tris, w, h, 1);
   EXPECT_EQ(render::CoverageCounts(tris, w, h, 1), render::CoverageCounts(tris, w, h, 2));
 }
@@ -180,11 +176,11 @@ TEST(Raster, TilesAndImageEdges) {
 }
 
 TEST(Raster, BackFacesCulledOnRequest) {
-  // Screen y points down, so (0,0) (10,0) (0,10) is clockwise on screen: counter-clockwise
-  // in OpenGL's y-up window space, a front face.
+  // Screen y points down: (0,0) (0,64) (64,0) runs counter-clockwise as seen on the
+  // image, the front face (OpenGL's CCW in y-up window space is the same picture).
   std::vector<ScreenVertex> front, back;
-  AddTri(&front, V(0, 0), V(64, 0), V(0, 64));
-  AddTri(&back, V(0, 0), V(0, 64), V(64, 0));
+  AddTri(&front, V(0, 0), V(0, 64), V(64, 0));
+  AddTri(&back, V(0, 0), V(64, 0), V(0, 64));
   auto covered = [](const std::vector<uint32_t>& c) {
     uint64_t s = 0;
     for (uint32_t v : c) s += v;

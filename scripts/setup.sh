@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# One-step set-up on Debian 12: installs every dependency from Debian's packages, builds
+# fastshade in release mode and renders the built-in scene to fastshade.png.
+#   bash scripts/setup.sh            # deps + build + render
+#   bash scripts/setup.sh --deps     # only the packages (what CI and the tests need)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# The one list of what fastshade needs. Build: compiler, CMake, Highway (SIMD), oneTBB
+# (threads), assimp (models), libspng (PNG), nlohmann-json (scene files), CLI11 (command
+# line). Tests and benchmarks: GoogleTest, Google Benchmark, Mesa's llvmpipe through
+# OSMesa (the independent reference renderer), hyperfine.
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libhwy-dev libtbb-dev libassimp-dev libspng-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libosmesa6-dev libgl-dev
+  hyperfine
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "Installing: ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+[ "${1:-}" = "--deps" ] && exit 0
+
+cmake --preset release
+cmake --build --preset release -j"$(nproc)"
+./build/release/fastshade render -o fastshade.png
+echo "Rendered the built-in scene to $(pwd)/fastshade.png"
