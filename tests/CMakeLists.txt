@@ -9,7 +9,7 @@ file(MAKE_DIRECTORY ${FASTSHADE_TEST_OUT})
 function(fastshade_add_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE fastshade fastshade_flags hwy::hwy GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE fastshade fastshade_flags hwy::hwy GTest::gmock GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     FASTSHADE_TEST_DATA="${FASTSHADE_TEST_DATA}" FASTSHADE_TEST_OUT="${FASTSHADE_TEST_OUT}"
     FASTSHADE_CLI="$<TARGET_FILE:fastshade_cli>")
@@ -17,5 +17,20 @@ function(fastshade_add_test name)
 endfunction()
 
 # --- core pipeline (raster, shading, render) ---
+fastshade_add_test(test_raster test_raster.cc)
+fastshade_add_test(test_render test_render.cc)
+fastshade_add_test(test_cli test_cli.cc)
+add_dependencies(test_cli fastshade_cli)
+fastshade_add_test(test_golden test_golden.cc)
 # --- io (loaders, scene file, images, CLI errors) ---
+fastshade_add_test(test_loaders test_loaders.cc)
+fastshade_add_test(test_scene_json test_scene_json.cc)
+fastshade_add_test(test_image_io test_image_io.cc)
+fastshade_add_test(test_teapot test_teapot.cc)
 # --- llvmpipe comparison ---
+add_subdirectory(llvmpipe)
+
+# --- the installed package: find_package(fastshade) from a consumer project ---
+add_test(NAME install_consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)

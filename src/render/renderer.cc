@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "fastshade/error.h"
 #include "fastshade/render.h"
@@ -34,6 +35,29 @@ double Ms(Clock::time_point a, Clock::time_point b) {
 
 TileGrid MakeGrid(int width, int height) {
   return {(width + kTileSize - 1) / kTileSize, (height + kTileSize - 1) / kTileSize};
+}
+
+// The framebuffer of the last frame rendered on this thread, reused while the size stays
+// the same: a fresh 1080p colour+depth buffer costs thousands of page faults per frame.
+// Buffers over 4096x4096 are released after their frame, so a one-off huge render does
+// not keep its memory.
+std::unique_ptr<Framebuffer>& CachedFramebuffer() {
+  thread_local std::unique_ptr<Framebuffer> cached;
+  return cached;
+}
+
+Framebuffer& AcquireFramebuffer(int width, int height) {
+  std::unique_ptr<Framebuffer>& cached = CachedFramebuffer();
+  if (!cached || cached->width != width || cached->height != height) {
+    cached.reset();
+    cached = std::make_unique<Framebuffer>(width, height);
+  }
+  return *cached;
+}
+
+void ReleaseFramebufferIfLarge() {
+  std::unique_ptr<Framebuffer>& cached = CachedFramebuffer();
+  if (cached && int64_t(cached->width) * cached->height > int64_t(4096) * 4096) cached.reset();
 }
 
 int ThreadCount(int requested) {
@@ -162,9 +186,10 @@ Image Render(const Scene& scene, const RenderOptions& options, RenderStats* stat
                                                            scene.cull == CullMode::kBack, scene.two_sided,
                                                            grid, &setupStats);
     const auto t2 = Clock::now();
-    Framebuffer fb(scene.width, scene.height);
+    Framebuffer& fb = AcquireFramebuffer(scene.width, scene.height);
     const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, &fb};
     local.pixels_shaded = ShadeTiles(ctx, options.scalar_reference, &image);
+    ReleaseFramebufferIfLarge();
     const auto t3 = Clock::now();
     local.triangles_in = setupStats.trianglesIn;
     local.triangles_setup = setupStats.trianglesSetup;

@@ -1,0 +1,155 @@
+// The command line as a user meets it: exit status, one error line naming the file and
+// the problem, and never a partial or replaced output file on failure.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "fastshade/image.h"
+
+namespace fastshade {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Result {
+  int status;
+  std::string err;
+};
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(FASTSHADE_TEST_OUT) / ("cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+
+  // Runs the CLI with `args` (shell words), stdout discarded, stderr captured.
+  Result Run(const std::string& args) {
+    const fs::path errFile = dir_ / "stderr.txt";
+    const std::string cmd = std::string(FASTSHADE_CLI) + " " + args + " >/dev/null 2>" + errFile.string();
+    const int raw = std::system(cmd.c_str());
+    std::ifstream in(errFile);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+  }
+
+  static std::string Data(const std::string& rel) { return std::string(FASTSHADE_TEST_DATA) + "/" + rel; }
+
+  // One failure: the given status, exactly one line on stderr containing every `parts`.
+  void ExpectFailure(const std::string& args, int status, std::initializer_list<std::string> parts) {
+    SCOPED_TRACE(args);
+    const Result r = Run(args);
+    EXPECT_EQ(r.status, status);
+    ASSERT_FALSE(r.err.empty());
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    for (const std::string& p : parts) EXPECT_THAT(r.err, HasSubstr(p));
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(CliTest, RendersAModelToPngAndPpm) {
+  const fs::path png = dir_ / "cube.png", ppm = dir_ / "cube.ppm";
+  EXPECT_EQ(Run("render " + Data("models/cube.obj") + " -o " + png.string() + " --size 96x64").status, 0);
+  const Image a = ReadImage(png.string());
+  EXPECT_EQ(a.width, 96);
+  EXPECT_EQ(a.height, 64);
+  EXPECT_EQ(Run("render " + Data("models/cube.obj") + " -o " + ppm.string() + " --size 96x64").status, 0);
+  EXPECT_EQ(ReadImage(ppm.string()).rgb, a.rgb);
+  // Something was drawn: not every pixel is the background.
+  int differing = 0;
+  for (size_t i = 3; i < a.rgb.size(); i += 3) differing += a.rgb[i] != a.rgb[0];
+  EXPECT_GT(differing, 500);
+}
+
+TEST_F(CliTest, BadModelsFailWithOneLine) {
+  const std::string out = " -o " + (dir_ / "out.png").string();
+  ExpectFailure("render " + Data("models/does_not_exist.obj") + out, 1, {"does_not_exist.obj"});
+  ExpectFailure("render " + Data("bad/model.xyz") + out, 1, {"model.xyz"});
+  ExpectFailure("render " + Data("bad/garbage.obj") + out, 1, {"garbage.obj"});
+  ExpectFailure("render " + Data("bad/truncated_binary.stl") + out, 1, {"truncated_binary.stl"});
+  ExpectFailure("render " + Data("bad/truncated.ply") + out, 1, {"truncated.ply"});
+  ExpectFailure("render " + Data("bad/nan.obj") + out, 1, {"nan.obj"});
+  ExpectFailure("render " + Data("bad/out_of_range.obj") + out, 1, {"out_of_range.obj"});
+  ExpectFailure("render " + Data("bad/empty.obj") + out, 1, {"empty.obj", "no triangles"});
+  ExpectFailure("render " + Data("bad/huge_claim.ply") + out, 1, {"huge_claim.ply"});
+  EXPECT_FALSE(fs::exists(dir_ / "out.png"));
+}
+
+TEST_F(CliTest, BadScenesFailWithOneLine) {
+  const fs::path scene = dir_ / "scene.json";
+  const std::string out = " -o " + (dir_ / "out.png").string();
+  fs::copy_file(Data("models/cube.obj"), dir_ / "cube.obj");
+  std::ofstream(scene) << R"({"models": [{"file": "cube.obj"}], "colour": 1})";
+  ExpectFailure("render " + scene.string() + out, 1, {"scene.json", "colour"});
+  std::ofstream(scene) << R"({"models": [{"file": "cube.obj", "material": {"shininess": "high"}}]})";
+  ExpectFailure("render " + scene.string() + out, 1, {"scene.json", "shininess"});
+  std::ofstream(scene) << R"({"image": {"width": 0, "height": 10}, "models": [{"file": "cube.obj"}]})";
+  ExpectFailure("render " + scene.string() + out, 1, {"width"});
+  std::ofstream(scene) << R"({"models": [{"file": "cube.obj"}])";
+  ExpectFailure("render " + scene.string() + out, 1, {"scene.json"});
+  std::ofstream(scene) << R"({"models": [{"file": "cube.obj"}]})";
+  EXPECT_EQ(Run("render " + scene.string() + out).status, 0);
+}
+
+TEST_F(CliTest, UsageErrorsExitWithTwo) {
+  const std::string model = Data("models/cube.obj") + " -o " + (dir_ / "out.png").string();
+  ExpectFailure("render " + model + " --size 0x0", 2, {"--size"});
+  ExpectFailure("render " + model + " --size 20000x100", 2, {"--size"});
+  ExpectFailure("render " + model + " --size big", 2, {"--size"});
+  ExpectFailure("render " + model + " --shading toon", 2, {"toon"});
+  ExpectFailure("render " + model + " --method nonsense", 2, {"nonsense"});
+  ExpectFailure("render " + model + " --background 1,2", 2, {"--background"});
+  EXPECT_EQ(Run("render " + model + " --no-such-flag").status, 2);
+  EXPECT_EQ(Run("frobnicate").status, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "out.png"));
+}
+
+TEST_F(CliTest, UnwritableOutputLeavesNothing) {
+  ExpectFailure("render " + Data("models/cube.obj") + " -o " + (dir_ / "missing_dir" / "out.png").string(), 1,
+                {"out.png"});
+  ExpectFailure("render " + Data("models/cube.obj") + " -o " + (dir_ / "out.gif").string(), 1, {"out.gif"});
+  EXPECT_FALSE(fs::exists(dir_ / "out.gif"));
+  EXPECT_FALSE(fs::exists(dir_ / "missing_dir"));
+}
+
+TEST_F(CliTest, FailureNeverReplacesAnExistingImage) {
+  const fs::path out = dir_ / "keep.png";
+  std::ofstream(out) << "previous contents";
+  ExpectFailure("render " + Data("bad/garbage.obj") + " -o " + out.string(), 1, {"garbage.obj"});
+  std::ifstream in(out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "previous contents");
+  // Nothing else (no temporary file) was left in the directory.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) files += e.path().filename() != "stderr.txt";
+  EXPECT_EQ(files, 1);
+}
+
+TEST_F(CliTest, BuiltinSceneAndBenchJson) {
+  const fs::path png = dir_ / "builtin.png";
+  EXPECT_EQ(Run("render -o " + png.string() + " --size 160x90").status, 0);
+  EXPECT_EQ(ReadImage(png.string()).width, 160);
+  const fs::path json = dir_ / "bench.json";
+  const std::string cmd = std::string(FASTSHADE_CLI) + " bench --size 160x90 --frames 3 --warmup 1 --json --threads 2 > " +
+                          json.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(json);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(text, HasSubstr("\"median_ms\":"));
+  EXPECT_THAT(text, HasSubstr("\"threads\":2"));
+  EXPECT_THAT(text, HasSubstr("\"simd_target\":"));
+}
+
+}  // namespace
+}  // namespace fastshade

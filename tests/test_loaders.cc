@@ -1,0 +1,467 @@
+// LoadModel on every supported format, ComputeSmoothNormals, ValidateMesh, and the error
+// for each kind of bad file. Data: tests/data/models and tests/data/bad, written by
+// tests/data/models/make_models.py.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "fastshade/error.h"
+#include "fastshade/io.h"
+#include "fastshade/mesh.h"
+
+namespace fastshade {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
+
+std::string Model(const std::string& name) {
+  return std::string(FASTSHADE_TEST_DATA) + "/models/" + name;
+}
+std::string Bad(const std::string& name) { return std::string(FASTSHADE_TEST_DATA) + "/bad/" + name; }
+
+constexpr float kEps = 1e-5f;
+
+void ExpectVec(Vec3 actual, Vec3 expected, float eps = kEps) {
+  EXPECT_NEAR(actual.x, expected.x, eps);
+  EXPECT_NEAR(actual.y, expected.y, eps);
+  EXPECT_NEAR(actual.z, expected.z, eps);
+}
+
+void ExpectBounds(const Bounds& b, Vec3 lo, Vec3 hi) {
+  ASSERT_FALSE(b.Empty());
+  ExpectVec(b.lo, lo);
+  ExpectVec(b.hi, hi);
+}
+
+void ExpectUnitNormals(const Mesh& mesh) {
+  ASSERT_EQ(mesh.normals.size(), mesh.positions.size());
+  for (size_t i = 0; i < mesh.normals.size(); ++i) {
+    EXPECT_NEAR(Length(mesh.normals[i]), 1.0f, 1e-5f) << "vertex " << i;
+  }
+}
+
+// Geometric (winding) normal of triangle t, unnormalized.
+Vec3 FaceNormal(const Mesh& mesh, size_t t) {
+  const Vec3 a = mesh.positions[mesh.indices[3 * t]];
+  const Vec3 b = mesh.positions[mesh.indices[3 * t + 1]];
+  const Vec3 c = mesh.positions[mesh.indices[3 * t + 2]];
+  return Cross(b - a, c - a);
+}
+
+// Each normal is a unit axis vector equal to the faces' direction (flat cube shading).
+void ExpectFlatCubeNormals(const Mesh& mesh) {
+  for (size_t t = 0; t < mesh.TriangleCount(); ++t) {
+    const Vec3 face = Normalize(FaceNormal(mesh, t));
+    for (int k = 0; k < 3; ++k) ExpectVec(mesh.normals[mesh.indices[3 * t + k]], face);
+  }
+}
+
+// Every normal points along its vertex's position from the center (cube corner
+// diagonals for a cube centered at `center`).
+void ExpectRadialNormals(const Mesh& mesh, Vec3 center = {}) {
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    ExpectVec(mesh.normals[i], Normalize(mesh.positions[i] - center));
+  }
+}
+
+// Triangles face outward: winding normal agrees with the vertex normals.
+void ExpectWindingMatchesNormals(const Mesh& mesh) {
+  for (size_t t = 0; t < mesh.TriangleCount(); ++t) {
+    const Vec3 face = FaceNormal(mesh, t);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GT(Dot(face, mesh.normals[mesh.indices[3 * t + k]]), 0.0f) << "triangle " << t;
+    }
+  }
+}
+
+// The unit cube [-0.5, 0.5]^3: 8 shared vertices, 12 triangles, outward winding.
+Mesh CubeMesh() {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.positions.emplace_back((i & 1) ? 0.5f : -0.5f, (i & 2) ? 0.5f : -0.5f,
+                             (i & 4) ? 0.5f : -0.5f);
+  }
+  const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    m.indices.insert(m.indices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+  }
+  return m;
+}
+
+// --- good files ---------------------------------------------------------------------
+
+TEST(LoadModel, ObjCubeKeepsFileNormals) {
+  const Mesh m = LoadModel(Model("cube.obj"));
+  EXPECT_EQ(m.TriangleCount(), 12u);  // 6 quads, triangulated
+  EXPECT_EQ(m.positions.size(), 24u);  // a corner per face normal
+  ExpectBounds(ComputeBounds(m), {-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f});
+  ExpectUnitNormals(m);
+  ExpectFlatCubeNormals(m);
+}
+
+TEST(LoadModel, ObjWithoutNormalsGetsSmoothNormals) {
+  const Mesh m = LoadModel(Model("tetra_nonormals.obj"));
+  EXPECT_EQ(m.TriangleCount(), 4u);
+  EXPECT_EQ(m.positions.size(), 4u);
+  ExpectBounds(ComputeBounds(m), {0, 0, 0}, {1, 1, 1});
+  ExpectUnitNormals(m);
+  ExpectWindingMatchesNormals(m);
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    // The origin corner sees three right angles of the -x, -y, -z faces.
+    if (Length(m.positions[i]) == 0.0f) ExpectVec(m.normals[i], Normalize(Vec3(-1, -1, -1)));
+  }
+}
+
+TEST(LoadModel, CreaseAngleOptionSplitsSharpEdges) {
+  LoadOptions options;
+  options.crease_angle_deg = 30;
+  const Mesh m = LoadModel(Model("tetra_nonormals.obj"), options);
+  EXPECT_EQ(m.TriangleCount(), 4u);
+  EXPECT_EQ(m.positions.size(), 12u);  // every corner of the tetrahedron is sharp
+  ExpectUnitNormals(m);
+  for (size_t t = 0; t < m.TriangleCount(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      ExpectVec(m.normals[m.indices[3 * t + k]], Normalize(FaceNormal(m, t)));
+    }
+  }
+}
+
+TEST(LoadModel, ObjMultipleObjectsAreMerged) {
+  const Mesh m = LoadModel(Model("multi_group.obj"));
+  EXPECT_EQ(m.TriangleCount(), 6u);  // quad (2) + tetrahedron (4)
+  ExpectBounds(ComputeBounds(m), {0, 0, 0}, {4, 1, 1});
+  ExpectUnitNormals(m);
+  ExpectWindingMatchesNormals(m);
+}
+
+TEST(LoadModel, PlyAsciiWithoutNormals) {
+  const Mesh m = LoadModel(Model("cube_ascii.ply"));
+  EXPECT_EQ(m.TriangleCount(), 12u);
+  EXPECT_EQ(m.positions.size(), 8u);
+  ExpectBounds(ComputeBounds(m), {-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f});
+  ExpectUnitNormals(m);
+  ExpectRadialNormals(m);
+}
+
+TEST(LoadModel, PlyBinaryWithNormals) {
+  const Mesh m = LoadModel(Model("cube_binary.ply"));
+  EXPECT_EQ(m.TriangleCount(), 12u);
+  EXPECT_EQ(m.positions.size(), 8u);
+  ExpectBounds(ComputeBounds(m), {-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f});
+  ExpectUnitNormals(m);
+  ExpectRadialNormals(m);  // the file's normals are the corner diagonals
+}
+
+TEST(LoadModel, StlAsciiKeepsFacetNormals) {
+  const Mesh m = LoadModel(Model("cube_ascii.stl"));
+  EXPECT_EQ(m.TriangleCount(), 12u);
+  EXPECT_EQ(m.positions.size(), 24u);
+  ExpectBounds(ComputeBounds(m), {-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f});
+  ExpectUnitNormals(m);
+  ExpectFlatCubeNormals(m);
+}
+
+TEST(LoadModel, StlBinaryWithZeroNormalsGetsComputedNormals) {
+  const Mesh m = LoadModel(Model("cube_binary.stl"));
+  EXPECT_EQ(m.TriangleCount(), 12u);
+  EXPECT_EQ(m.positions.size(), 8u);  // STL corners are welded
+  ExpectBounds(ComputeBounds(m), {-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f});
+  ExpectUnitNormals(m);
+  ExpectRadialNormals(m);
+}
+
+// scene.gltf/.glb: node "parent" (translate (0,1,0), scale 2) holds a unit cube and has a
+// child (translate (3,0,0)) with the same cube, so the child lands at x in [5, 7].
+void ExpectGltfScene(const Mesh& m) {
+  EXPECT_EQ(m.TriangleCount(), 24u);
+  ExpectBounds(ComputeBounds(m), {-1, 0, -1}, {7, 2, 1});
+  Bounds child, parent;
+  for (const Vec3& p : m.positions) (p.x > 3 ? child : parent).Extend(p);
+  ExpectBounds(child, {5, 0, -1}, {7, 2, 1});
+  ExpectBounds(parent, {-1, 0, -1}, {1, 2, 1});
+  ExpectUnitNormals(m);
+  ExpectWindingMatchesNormals(m);
+}
+
+TEST(LoadModel, GltfEmbeddedBufferAppliesNodeTransforms) {
+  const Mesh m = LoadModel(Model("scene.gltf"));
+  ExpectGltfScene(m);
+  EXPECT_EQ(m.positions.size(), 48u);
+  ExpectFlatCubeNormals(m);  // file normals, carried through the scale
+}
+
+TEST(LoadModel, GltfExternalBuffer) {
+  const Mesh m = LoadModel(Model("scene_external.gltf"));
+  ExpectGltfScene(m);
+  ExpectFlatCubeNormals(m);
+}
+
+TEST(LoadModel, GlbWithoutNormals) {
+  const Mesh m = LoadModel(Model("scene.glb"));
+  ExpectGltfScene(m);
+  EXPECT_EQ(m.positions.size(), 16u);
+  for (const Vec3& p : m.positions) {
+    const Vec3 center = p.x > 3 ? Vec3(6, 1, 0) : Vec3(0, 1, 0);
+    ExpectVec(m.normals[&p - m.positions.data()], Normalize(p - center));
+  }
+}
+
+TEST(LoadModel, MirroringNodeKeepsTrianglesFrontFacing) {
+  const Mesh m = LoadModel(Model("mirrored.gltf"));
+  ASSERT_EQ(m.TriangleCount(), 1u);
+  ExpectBounds(ComputeBounds(m), {-1, 0, 0}, {0, 1, 0});
+  ExpectUnitNormals(m);
+  for (const Vec3& n : m.normals) ExpectVec(n, {0, 0, 1});
+  ExpectWindingMatchesNormals(m);
+}
+
+TEST(LoadModel, TriangleBudget) {
+  LoadOptions options;
+  options.max_triangles = 12;
+  EXPECT_EQ(LoadModel(Model("cube.obj"), options).TriangleCount(), 12u);
+  options.max_triangles = 11;
+  for (const char* name : {"cube.obj", "cube_ascii.ply", "cube_binary.ply", "cube_ascii.stl",
+                           "cube_binary.stl"}) {
+    try {
+      LoadModel(Model(name), options);
+      ADD_FAILURE() << name << " loaded despite the budget";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("12 triangles, more than the limit of 11")) << name;
+    }
+  }
+  options.max_triangles = 23;  // 12 per instance, two instances
+  EXPECT_THROW(LoadModel(Model("scene.gltf"), options), Error);
+}
+
+// --- ComputeSmoothNormals -----------------------------------------------------------
+
+TEST(ComputeSmoothNormals, CubeWithCreaseIsFlat) {
+  Mesh m = CubeMesh();
+  ComputeSmoothNormals(m, 30);
+  EXPECT_EQ(m.TriangleCount(), 12u);
+  EXPECT_EQ(m.positions.size(), 24u);
+  ExpectUnitNormals(m);
+  ExpectFlatCubeNormals(m);
+  for (const Vec3& n : m.normals) {
+    EXPECT_NEAR(std::abs(n.x) + std::abs(n.y) + std::abs(n.z), 1.0f, kEps);  // axis-aligned
+  }
+}
+
+TEST(ComputeSmoothNormals, CubeFullySmoothGivesDiagonals) {
+  Mesh m = CubeMesh();
+  ComputeSmoothNormals(m, 180);
+  EXPECT_EQ(m.TriangleCount(), 12u);
+  EXPECT_EQ(m.positions.size(), 8u);
+  ExpectUnitNormals(m);
+  ExpectRadialNormals(m);
+}
+
+TEST(ComputeSmoothNormals, CreaseThresholdIsInclusiveOfSmallerAngles) {
+  // Cube faces meet at 90 degrees: split below that, smooth above.
+  Mesh sharp = CubeMesh();
+  ComputeSmoothNormals(sharp, 89);
+  EXPECT_EQ(sharp.positions.size(), 24u);
+  Mesh smooth = CubeMesh();
+  ComputeSmoothNormals(smooth, 91);
+  EXPECT_EQ(smooth.positions.size(), 8u);
+  ExpectRadialNormals(smooth);
+}
+
+TEST(ComputeSmoothNormals, UnsharedCornersAtOnePositionAreWelded) {
+  // The cube as an STL would store it: three fresh vertices per triangle.
+  const Mesh shared = CubeMesh();
+  Mesh soup;
+  for (uint32_t i : shared.indices) {
+    soup.indices.push_back(static_cast<uint32_t>(soup.positions.size()));
+    soup.positions.push_back(shared.positions[i]);
+  }
+  ComputeSmoothNormals(soup);
+  EXPECT_EQ(soup.positions.size(), 8u);
+  ExpectRadialNormals(soup);
+}
+
+TEST(ComputeSmoothNormals, WeightsByCornerAngle) {
+  // At the origin: the +z side is two triangles of 45 degrees each, the +y side one of 90.
+  // Angle weighting gives them equal say; counting faces or area would not.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.indices = {0, 1, 2, 0, 2, 3, 0, 4, 1};
+  ComputeSmoothNormals(m);
+  ASSERT_EQ(m.positions.size(), 5u);
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    if (Length(m.positions[i]) == 0.0f) ExpectVec(m.normals[i], Normalize(Vec3(0, 1, 1)));
+  }
+}
+
+TEST(ComputeSmoothNormals, DegenerateTrianglesContributeNothing) {
+  Mesh reference = CubeMesh();
+  ComputeSmoothNormals(reference);
+
+  Mesh m = CubeMesh();
+  m.positions.push_back({0.5f, 0.5f, 0.5f});  // 8: a duplicate of corner 7
+  m.positions.push_back({2, 2, 2});           // 9: used only by degenerate triangles
+  m.indices.insert(m.indices.end(), {0, 7, 7,     // repeated index
+                                     0, 7, 8,     // zero area via a duplicate position
+                                     0, 0, 9,     // only degenerate faces touch vertex 9
+                                     9, 9, 9});
+  ComputeSmoothNormals(m);
+  ASSERT_EQ(m.TriangleCount(), 16u);
+  ExpectUnitNormals(m);
+  // Corners of the cube keep exactly the normals they had without the degenerate faces.
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    if (m.positions[i].x == 2.0f) continue;
+    ExpectVec(m.normals[i], Normalize(m.positions[i]));
+  }
+  for (size_t i = 0; i < m.normals.size(); ++i) {
+    EXPECT_TRUE(std::isfinite(m.normals[i].x) && std::isfinite(m.normals[i].y) &&
+                std::isfinite(m.normals[i].z));
+  }
+}
+
+TEST(ComputeSmoothNormals, OpposingFacesFallBackToAFaceNormal) {
+  // A triangle and its back side: the sums cancel, yet no normal may be zero.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.indices = {0, 1, 2, 0, 2, 1};
+  ComputeSmoothNormals(m);
+  ExpectUnitNormals(m);
+}
+
+// --- ValidateMesh ---------------------------------------------------------------------
+
+TEST(ValidateMesh, AcceptsAGoodMesh) {
+  Mesh m = CubeMesh();
+  ComputeSmoothNormals(m);
+  EXPECT_NO_THROW(ValidateMesh(m, "cube"));
+}
+
+TEST(ValidateMesh, Messages) {
+  auto message = [](const Mesh& m) -> std::string {
+    try {
+      ValidateMesh(m, "model.obj");
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  m.indices = {0, 1, 2, 0, 1, 99};
+  EXPECT_EQ(message(m), "model.obj: triangle 1 has vertex index 99 out of range (3 vertices)");
+  m.indices = {0, 1, 2, 0};
+  EXPECT_EQ(message(m), "model.obj: index count 4 is not a multiple of 3");
+  m.indices = {0, 1, 2};
+  m.positions[1].y = NAN;
+  EXPECT_EQ(message(m), "model.obj: vertex 1 has a non-finite position (1, nan, 0)");
+  m.positions[1].y = 0;
+  m.normals.pop_back();
+  EXPECT_EQ(message(m), "model.obj: 2 normals for 3 vertices");
+  m.normals.push_back({INFINITY, 0, 0});
+  EXPECT_EQ(message(m), "model.obj: vertex 2 has a non-finite normal (inf, 0, 0)");
+}
+
+// --- bad files ------------------------------------------------------------------------
+
+std::string LoadError(const std::string& path) {
+  try {
+    LoadModel(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(loaded without error)";
+}
+
+struct BadCase {
+  const char* file;
+  const char* problem;
+};
+
+class BadFile : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadFile, ThrowsOneLineNamingTheFile) {
+  const std::string path = Bad(GetParam().file);
+  const std::string message = LoadError(path);
+  EXPECT_THAT(message, StartsWith(path + ": "));
+  EXPECT_THAT(message, HasSubstr(GetParam().problem));
+  EXPECT_THAT(message, Not(HasSubstr("\n")));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    LoadModel, BadFile,
+    ::testing::Values(
+        BadCase{"does_not_exist.obj", "no such file"},
+        BadCase{"model.xyz", "unknown model format '.xyz'"},
+        BadCase{"truncated_binary.stl",
+                "truncated binary STL: header claims 12 triangles (684 bytes), the file has "
+                "351 bytes"},
+        BadCase{"huge_claim.stl", "truncated binary STL: header claims 1000000000 triangles"},
+        BadCase{"truncated_ascii.stl", "truncated ASCII STL: no 'endsolid' at the end"},
+        BadCase{"garbage.stl", "contains no triangles"},
+        BadCase{"truncated.ply", "truncated PLY: header claims 6 'face' elements, the file "
+                                 "ends after 3"},
+        BadCase{"truncated_ascii.ply", "truncated PLY: header claims 6 'face' elements, the "
+                                       "file ends after 0"},
+        BadCase{"huge_claim.ply", "truncated PLY: header claims 1000000000 'vertex' "
+                                  "elements, the file ends after 4"},
+        BadCase{"garbage.obj", "not a text OBJ file"},
+        BadCase{"truncated.obj", "line 6: face with only 2 vertices"},
+        BadCase{"out_of_range.obj", "line 5: face uses vertex 9 but the file has only 3 "
+                                    "vertices"},
+        BadCase{"nan.obj", "non-finite coordinates (nan, 0, 0)"},
+        BadCase{"empty.obj", "contains no triangles"},
+        BadCase{"missing_buffer.gltf", "could not open referenced file \"missing.bin\""},
+        BadCase{"truncated.gltf", "malformed glTF JSON: parse error at line"},
+        BadCase{"truncated.glb", "truncated GLB: header says 1196 bytes, the file has 700"}),
+    [](const ::testing::TestParamInfo<BadCase>& param) {
+      std::string name = param.param.file;
+      for (char& c : name) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      }
+      return name;
+    });
+
+TEST(LoadModel, DirectoryIsNotAModel) {
+  const std::string path = std::string(FASTSHADE_TEST_DATA) + "/models";
+  EXPECT_THAT(LoadError(path), HasSubstr(path + ": is a directory"));
+}
+
+TEST(LoadModel, HugeClaimsAreRefusedQuickly) {
+  // Refused from the header against the file size, before anything is allocated for the
+  // claim (assimp alone would try to allocate for 10^9 PLY vertices).
+  for (const char* name : {"huge_claim.ply", "huge_claim.stl"}) {
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_THROW(LoadModel(Bad(name)), Error);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 1.0) << name;
+  }
+}
+
+TEST(LoadModel, PrintsNothing) {
+  // assimp must stay silent: the caller's one error line is the only output.
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  for (const char* name : {"cube.obj", "scene.gltf", "scene.glb", "cube_ascii.stl"}) {
+    LoadModel(Model(name));
+  }
+  for (const char* name : {"garbage.obj", "garbage.stl", "truncated.ply", "empty.obj",
+                           "missing_buffer.gltf", "out_of_range.obj", "nan.obj"}) {
+    LoadError(Bad(name));
+  }
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(err, "");
+}
+
+}  // namespace
+}  // namespace fastshade
