@@ -51,8 +51,8 @@ enum class CullMode { kBack, kNone };
 
 struct ShadingOptions {
   ShadingModel model = ShadingModel::kPhong;
-  // Method of the shading model (METHODS.md). Empty picks the default: "exact" for phong,
-  // "lanes" for gouraud, "face" for flat. See SupportedMethods().
+  // Method of the shading model (METHODS.md). Empty picks the model's default, the first
+  // entry of SupportedMethods(model).
   std::string method;
   bool perspective_correct = false;
 };

@@ -1,11 +1,11 @@
 #include "fastshade/mesh.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -39,24 +39,43 @@ std::string Format3(Vec3 v) {
   return buf;
 }
 
-// Weld: group id per vertex, equal for vertices at bit-identical positions. Loaders and
-// users often split a vertex for reasons that do not matter for shading (texture seams,
-// per-material meshes, STL's unshared corners); smoothing across those splits is what
-// "smooth normals" means to a viewer.
+uint64_t Mix(uint64_t h) {
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  return h;
+}
+
+uint64_t Hash(const Key3& k) { return Mix((uint64_t{k.x} << 32 | k.y) ^ Mix(k.z)); }
+
+// Weld: group id per vertex, equal for vertices at bit-identical positions, numbered in
+// vertex order. Loaders and users often split a vertex for reasons that do not matter for
+// shading (texture seams, per-material meshes, STL's unshared corners); smoothing across
+// those splits is what "smooth normals" means to a viewer. An open-addressing hash table
+// (not a sort) because this runs on every loaded model: ~3M vertices for a 1M-triangle STL.
 std::vector<uint32_t> WeldByPosition(const std::vector<Vec3>& positions, uint32_t* groupCount) {
   const size_t n = positions.size();
-  std::vector<Key3> keys(n);
-  for (size_t i = 0; i < n; ++i) keys[i] = KeyOf(positions[i]);
-  std::vector<uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
-  });
+  const size_t capacity = std::bit_ceil(std::max<size_t>(16, 2 * n));
+  const size_t mask = capacity - 1;
+  constexpr uint32_t kEmpty = UINT32_MAX;
+  std::vector<uint32_t> table(capacity, kEmpty);  // a vertex index per used slot
   std::vector<uint32_t> group(n);
   uint32_t groups = 0;
   for (size_t i = 0; i < n; ++i) {
-    if (i == 0 || keys[order[i]] != keys[order[i - 1]]) ++groups;
-    group[order[i]] = groups - 1;
+    const Key3 key = KeyOf(positions[i]);
+    for (size_t slot = Hash(key) & mask;; slot = (slot + 1) & mask) {
+      if (table[slot] == kEmpty) {
+        table[slot] = static_cast<uint32_t>(i);
+        group[i] = groups++;
+        break;
+      }
+      if (KeyOf(positions[table[slot]]) == key) {
+        group[i] = group[table[slot]];
+        break;
+      }
+    }
   }
   *groupCount = groups;
   return group;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "fastshade/scene.h"
@@ -18,6 +19,9 @@ inline constexpr int kTileSize = 64;
 
 struct FrameShading {
   ShadingModel model = ShadingModel::kPhong;
+  // The method of the model (SupportedMethods), resolved: never empty. Tile workers pick
+  // the span shader from (model, method).
+  std::string method;
   bool perspectiveCorrect = false;
   bool coverageCount = false;  // tests: count writes per pixel, no depth test, no shading
   std::vector<shade::FrameMaterial> materials;

@@ -154,6 +154,7 @@ Image Render(const Scene& scene, const RenderOptions& options, RenderStats* stat
 
   FrameShading shading;
   shading.model = scene.shading.model;
+  shading.method = scene.shading.method.empty() ? SupportedMethods(shading.model).front() : scene.shading.method;
   shading.perspectiveCorrect = scene.shading.perspective_correct;
   shading.background = shade::PackColor(scene.background);
   for (const DirectionalLight& l : scene.lights) {
