@@ -13,6 +13,8 @@ option(FASTSHADE_WERROR "Treat warnings as errors" OFF)
 option(FASTSHADE_BUILD_TESTS "Build the tests" ON)
 option(FASTSHADE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(FASTSHADE_SANITIZE "Build with ASan+UBSan" OFF)
+option(FASTSHADE_TSAN "Build with ThreadSanitizer" OFF)
+option(FASTSHADE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan+UBSan)" OFF)
 
 include(GNUInstallDirs)
 
@@ -30,7 +32,20 @@ add_library(fastshade_flags INTERFACE)
 target_compile_options(fastshade_flags INTERFACE -Wall -Wextra -Wshadow -Wno-psabi -ffp-contract=off
   $<$<BOOL:${FASTSHADE_WERROR}>:-Werror>)
 if(FASTSHADE_SANITIZE)
-  target_compile_options(fastshade_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # float-cast-overflow (not in GCC's "undefined"): a NaN or out-of-range float converted
+  # to an integer, e.g. a NaN intensity reaching an 8-bit pixel, is reported.
+  target_compile_options(fastshade_flags INTERFACE -fsanitize=address,undefined,float-cast-overflow
+    -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(fastshade_flags INTERFACE -fsanitize=address,undefined,float-cast-overflow)
+endif()
+if(FASTSHADE_TSAN)
+  target_compile_options(fastshade_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(fastshade_flags INTERFACE -fsanitize=thread)
+endif()
+if(FASTSHADE_FUZZ)
+  # Coverage instrumentation for everything we compile; the fuzz targets link libFuzzer.
+  target_compile_options(fastshade_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(fastshade_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -44,6 +59,10 @@ add_library(fastshade STATIC
   src/raster/bin.cc
   src/render/tile_worker.cc
   src/shade/reference/tile_reference.cc
+  src/shade/reference/gouraud_reference.cc
+  src/shade/gouraud_span_kernels.cc
+  src/shade/specular.cc
+  src/shade/specular_simd.cc
   src/render/frame_setup.cc
   src/render/renderer.cc
   src/render/scene_enums.cc
@@ -62,7 +81,8 @@ target_link_libraries(fastshade
   PUBLIC TBB::tbb)
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
 
-add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc)
+add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc
+  tools/fastshade/plot.cc)
 set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags)
@@ -90,4 +110,7 @@ if(FASTSHADE_BUILD_TESTS)
 endif()
 if(FASTSHADE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FASTSHADE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -22,11 +22,15 @@ fastshade_add_test(test_render test_render.cc)
 fastshade_add_test(test_cli test_cli.cc)
 add_dependencies(test_cli fastshade_cli)
 fastshade_add_test(test_golden test_golden.cc)
+fastshade_add_test(test_gouraud_methods test_gouraud_methods.cc)
 # --- io (loaders, scene file, images, CLI errors) ---
 fastshade_add_test(test_loaders test_loaders.cc)
 fastshade_add_test(test_scene_json test_scene_json.cc)
 fastshade_add_test(test_image_io test_image_io.cc)
 fastshade_add_test(test_teapot test_teapot.cc)
+# --- hard cases: numeric robustness, resource limits, output safety (docs/ROBUSTNESS.md) ---
+fastshade_add_test(test_robustness test_robustness.cc)
+add_dependencies(test_robustness fastshade_cli)
 # --- llvmpipe comparison ---
 add_subdirectory(llvmpipe)
 

@@ -24,7 +24,9 @@ using ::testing::StartsWith;
 std::string Model(const std::string& name) {
   return std::string(FASTSHADE_TEST_DATA) + "/models/" + name;
 }
-std::string Bad(const std::string& name) { return std::string(FASTSHADE_TEST_DATA) + "/bad/" + name; }
+std::string Bad(const std::string& name) {
+  return std::string(FASTSHADE_TEST_DATA) + "/bad/" + name;
+}
 
 constexpr float kEps = 1e-5f;
 
@@ -100,7 +102,7 @@ Mesh CubeMesh() {
 
 TEST(LoadModel, ObjCubeKeepsFileNormals) {
   const Mesh m = LoadModel(Model("cube.obj"));
-  EXPECT_EQ(m.TriangleCount(), 12u);  // 6 quads, triangulated
+  EXPECT_EQ(m.TriangleCount(), 12u);   // 6 quads, triangulated
   EXPECT_EQ(m.positions.size(), 24u);  // a corner per face normal
   ExpectBounds(ComputeBounds(m), {-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f});
   ExpectUnitNormals(m);
@@ -140,6 +142,13 @@ TEST(LoadModel, ObjMultipleObjectsAreMerged) {
   ExpectBounds(ComputeBounds(m), {0, 0, 0}, {4, 1, 1});
   ExpectUnitNormals(m);
   ExpectWindingMatchesNormals(m);
+}
+
+TEST(LoadModel, PointsAndLinesAreSkipped) {
+  const Mesh m = LoadModel(Model("mixed_primitives.obj"));
+  EXPECT_EQ(m.TriangleCount(), 4u);  // the tetrahedron; its "l" and "p" lines are dropped
+  ExpectBounds(ComputeBounds(m), {0, 0, 0}, {1, 1, 1});
+  ExpectUnitNormals(m);
 }
 
 TEST(LoadModel, PlyAsciiWithoutNormals) {
@@ -228,8 +237,8 @@ TEST(LoadModel, TriangleBudget) {
   options.max_triangles = 12;
   EXPECT_EQ(LoadModel(Model("cube.obj"), options).TriangleCount(), 12u);
   options.max_triangles = 11;
-  for (const char* name : {"cube.obj", "cube_ascii.ply", "cube_binary.ply", "cube_ascii.stl",
-                           "cube_binary.stl"}) {
+  for (const char* name :
+       {"cube.obj", "cube_ascii.ply", "cube_binary.ply", "cube_ascii.stl", "cube_binary.stl"}) {
     try {
       LoadModel(Model(name), options);
       ADD_FAILURE() << name << " loaded despite the budget";
@@ -306,11 +315,11 @@ TEST(ComputeSmoothNormals, DegenerateTrianglesContributeNothing) {
   ComputeSmoothNormals(reference);
 
   Mesh m = CubeMesh();
-  m.positions.push_back({0.5f, 0.5f, 0.5f});  // 8: a duplicate of corner 7
-  m.positions.push_back({2, 2, 2});           // 9: used only by degenerate triangles
-  m.indices.insert(m.indices.end(), {0, 7, 7,     // repeated index
-                                     0, 7, 8,     // zero area via a duplicate position
-                                     0, 0, 9,     // only degenerate faces touch vertex 9
+  m.positions.push_back({0.5f, 0.5f, 0.5f});   // 8: a duplicate of corner 7
+  m.positions.push_back({2, 2, 2});            // 9: used only by degenerate triangles
+  m.indices.insert(m.indices.end(), {0, 7, 7,  // repeated index
+                                     0, 7, 8,  // zero area via a duplicate position
+                                     0, 0, 9,  // only degenerate faces touch vertex 9
                                      9, 9, 9});
   ComputeSmoothNormals(m);
   ASSERT_EQ(m.TriangleCount(), 16u);
@@ -406,18 +415,23 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"huge_claim.stl", "truncated binary STL: header claims 1000000000 triangles"},
         BadCase{"truncated_ascii.stl", "truncated ASCII STL: no 'endsolid' at the end"},
         BadCase{"garbage.stl", "contains no triangles"},
-        BadCase{"truncated.ply", "truncated PLY: header claims 6 'face' elements, the file "
-                                 "ends after 3"},
-        BadCase{"truncated_ascii.ply", "truncated PLY: header claims 6 'face' elements, the "
-                                       "file ends after 0"},
-        BadCase{"huge_claim.ply", "truncated PLY: header claims 1000000000 'vertex' "
-                                  "elements, the file ends after 4"},
+        BadCase{"truncated.ply",
+                "truncated PLY: header claims 6 'face' elements, the file "
+                "ends after 3"},
+        BadCase{"truncated_ascii.ply",
+                "truncated PLY: header claims 6 'face' elements, the "
+                "file ends after 0"},
+        BadCase{"huge_claim.ply",
+                "truncated PLY: header claims 1000000000 'vertex' "
+                "elements, the file ends after 4"},
         BadCase{"garbage.obj", "not a text OBJ file"},
         BadCase{"truncated.obj", "line 6: face with only 2 vertices"},
-        BadCase{"out_of_range.obj", "line 5: face uses vertex 9 but the file has only 3 "
-                                    "vertices"},
+        BadCase{"out_of_range.obj",
+                "line 5: face uses vertex 9 but the file has only 3 "
+                "vertices"},
         BadCase{"nan.obj", "non-finite coordinates (nan, 0, 0)"},
         BadCase{"empty.obj", "contains no triangles"},
+        BadCase{"lines_only.obj", "contains no triangles"},
         BadCase{"missing_buffer.gltf", "could not open referenced file \"missing.bin\""},
         BadCase{"truncated.gltf", "malformed glTF JSON: parse error at line"},
         BadCase{"truncated.glb", "truncated GLB: header says 1196 bytes, the file has 700"}),

@@ -28,6 +28,10 @@ struct RenderStats {
 // The one entry point: renders `scene` into an image of scene.width x scene.height.
 // Throws Error for an invalid scene (size 0 or over kMaxImageSide, unknown method, ...).
 Image Render(const Scene& scene, const RenderOptions& options = {}, RenderStats* stats = nullptr);
+// The same into `image`, reusing its storage when the size is unchanged (no allocation
+// per frame for a caller that renders repeatedly).
+void RenderInto(const Scene& scene, Image* image, const RenderOptions& options = {},
+                RenderStats* stats = nullptr);
 
 // The camera matrices a frame uses (the scene's camera or the automatic one), for tools
 // that must reproduce fastshade's projection exactly (the llvmpipe comparison).

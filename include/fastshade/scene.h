@@ -55,6 +55,14 @@ struct ShadingOptions {
   // entry of SupportedMethods(model).
   std::string method;
   bool perspective_correct = false;
+  // Evaluator of the specular power max(0, N.H)^n (docs/SPECULAR.md): "exact", "cosk",
+  // "schlick", "schlick-k", "poly2", "poly3", "lyon", optionally with its parameter
+  // ("cosk:3", "lyon:7"), or "auto". Empty: exact pow for the exact/reference methods,
+  // auto for the accelerated ones.
+  std::string specular;
+  // Max absolute error of the specular power that auto (and a name without a parameter)
+  // may choose, in (0, 1].
+  float specular_tolerance = 1.0f / 255.0f;
 };
 
 struct Scene {

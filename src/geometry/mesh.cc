@@ -177,7 +177,8 @@ void ComputeSmoothNormals(Mesh& mesh, float creaseAngleDegrees) {
     // Fully smooth: one normal per welded vertex.
     std::vector<Vec3> sum(groupCount);
     for (size_t c = 0; c < cornerCount; ++c) {
-      sum[group[mesh.indices[c]]] = sum[group[mesh.indices[c]]] + faceNormal[c / 3] * cornerWeight[c];
+      sum[group[mesh.indices[c]]] =
+          sum[group[mesh.indices[c]]] + faceNormal[c / 3] * cornerWeight[c];
     }
     constexpr uint32_t kUnset = UINT32_MAX;
     std::vector<uint32_t> outOfGroup(groupCount, kUnset);

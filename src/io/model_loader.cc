@@ -9,7 +9,9 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
+#include <bit>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -18,13 +20,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "fastshade/error.h"
 #include "fastshade/io.h"
@@ -43,8 +44,8 @@ std::string OneLine(std::string_view text) {
   std::string out;
   bool space = false;
   for (char ch : text) {
-    const bool isSpace = ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\f' ||
-                         ch == '\v';
+    const bool isSpace =
+        ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\f' || ch == '\v';
     if (isSpace) {
       space = !out.empty();
       continue;
@@ -133,8 +134,8 @@ void PrecheckStl(const std::string& path, const LoadOptions& options) {
     }
     if (!LooksLikeAsciiStl(head, size)) {
       Fail(path, std::string(expected > size ? "truncated" : "malformed") +
-                     " binary STL: header claims " + Str(count) + " triangles (" +
-                     Str(expected) + " bytes), the file has " + Str(size) + " bytes");
+                     " binary STL: header claims " + Str(count) + " triangles (" + Str(expected) +
+                     " bytes), the file has " + Str(size) + " bytes");
     }
   } else if (!LooksLikeAsciiStl(head, size)) {
     Fail(path, "not an STL file: too small for a binary STL (" + Str(size) +
@@ -165,9 +166,9 @@ void PrecheckStl(const std::string& path, const LoadOptions& options) {
 
 struct PlyProperty {
   bool isList = false;
-  int countSize = 0;   // list length type, bytes
+  int countSize = 0;  // list length type, bytes
   bool countSigned = false;
-  int valueSize = 0;   // scalar (or list item) type, bytes
+  int valueSize = 0;  // scalar (or list item) type, bytes
   std::string name;
 };
 
@@ -467,6 +468,24 @@ void PrecheckObj(const std::string& path, const LoadOptions& options) {
 // suitable reader found" (its glTF readers refuse it in their format sniffing), so the
 // container is checked here for a message that says what is wrong.
 
+// External buffers must lie in the model's directory or below it: a file that nobody
+// checked must not make a server read /etc/passwd or a device as vertex data. (Data URIs
+// are inline; images are never read by fastshade.)
+void CheckBufferUris(const std::string& path, const nlohmann::json& doc) {
+  if (!doc.is_object() || !doc.contains("buffers") || !doc["buffers"].is_array()) return;
+  for (const auto& buffer : doc["buffers"]) {
+    if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string()) continue;
+    const std::string uri = buffer["uri"].get<std::string>();
+    if (uri.rfind("data:", 0) == 0) continue;
+    const std::filesystem::path p(uri);
+    bool escapes = p.is_absolute() || uri.find(':') != std::string::npos || uri.find('\\') != std::string::npos;
+    for (const auto& part : p) escapes = escapes || part == "..";
+    if (escapes) {
+      Fail(path, "buffer uri '" + OneLine(uri) + "' points outside the model's directory");
+    }
+  }
+}
+
 void PrecheckGlb(const std::string& path) {
   const uint64_t size = std::filesystem::file_size(path);
   const std::string head = ReadBytes(path, 12);
@@ -479,12 +498,23 @@ void PrecheckGlb(const std::string& path) {
     Fail(path, std::string(length > size ? "truncated" : "malformed") + " GLB: header says " +
                    Str(length) + " bytes, the file has " + Str(size));
   }
+  // The JSON chunk comes first; assimp reports its own errors, we only look at the URIs.
+  const std::string chunk = ReadBytes(path, 20);
+  uint32_t jsonLength = 0;
+  if (chunk.size() == 20) std::memcpy(&jsonLength, chunk.data() + 12, 4);
+  if (chunk.size() == 20 && chunk.compare(16, 4, "JSON") == 0 && 20 + uint64_t{jsonLength} <= size) {
+    const std::string json = ReadBytes(path, 20 + size_t{jsonLength}).substr(20);
+    CheckBufferUris(path, nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false));
+  }
 }
 
 void PrecheckGltf(const std::string& path) {
   const std::string text = ReadBytes(path);
   // accept() validates without building a document; parse() only to explain a failure.
-  if (nlohmann::json::accept(text)) return;
+  if (nlohmann::json::accept(text)) {
+    CheckBufferUris(path, nlohmann::json::parse(text));
+    return;
+  }
   try {
     [[maybe_unused]] const auto doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
@@ -543,8 +573,8 @@ std::vector<Instance> CollectInstances(const aiScene* scene) {
 
 // The raw scene, before post-processing: every index in range (assimp's post-processing
 // steps would read out of bounds otherwise), every used coordinate finite, and the
-// triangle count (counting instances) within budget. NaN is checked here because
-// JoinIdenticalVertices could otherwise fold a NaN vertex into a neighbour.
+// triangle count (counting instances) within budget. Checking before post-processing
+// also means the message is about the file's data, not a derived mesh.
 void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOptions& options) {
   uint64_t triangles = 0;
   for (const Instance& inst : CollectInstances(scene)) {
@@ -582,6 +612,65 @@ bool UsableNormals(const aiMesh* mesh) {
     if (!Finite(n) || !(n.SquareLength() > 1e-24f)) return false;
   }
   return true;
+}
+
+uint64_t Mix(uint64_t h) {
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  return h;
+}
+
+// Bits of a float with -0 folded into +0.
+uint32_t Bits(float f) {
+  if (f == 0.0f) f = 0.0f;
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+// Merges vertices with bit-identical position and normal, numbering the survivors in
+// order of first use. This replaces aiProcess_JoinIdenticalVertices: that step compares
+// every attribute with a spatial sort and took 5 s of a 6 s load of a 1M-triangle STL;
+// this open-addressing table does the same job for our two attributes in a fraction.
+void JoinIdenticalVertices(Mesh& mesh) {
+  const size_t n = mesh.positions.size();
+  auto key = [&](uint32_t v) {
+    const Vec3 p = mesh.positions[v], q = mesh.normals[v];
+    return std::array<uint32_t, 6>{Bits(p.x), Bits(p.y), Bits(p.z),
+                                   Bits(q.x), Bits(q.y), Bits(q.z)};
+  };
+  const size_t capacity = std::bit_ceil(std::max<size_t>(16, 2 * n));
+  const size_t mask = capacity - 1;
+  constexpr uint32_t kEmpty = UINT32_MAX;
+  std::vector<uint32_t> table(capacity, kEmpty);  // an input vertex per used slot
+  std::vector<uint32_t> remap(n, kEmpty);         // input vertex -> output vertex
+  std::vector<Vec3> positions, normals;
+  for (uint32_t& index : mesh.indices) {
+    if (remap[index] == kEmpty) {
+      const auto k = key(index);
+      uint64_t h = 0;
+      for (uint32_t word : k) h = Mix(h ^ word);
+      for (size_t slot = h & mask;; slot = (slot + 1) & mask) {
+        if (table[slot] == kEmpty) {
+          table[slot] = index;
+          remap[index] = static_cast<uint32_t>(positions.size());
+          positions.push_back(mesh.positions[index]);
+          normals.push_back(mesh.normals[index]);
+          break;
+        }
+        if (key(table[slot]) == k) {
+          remap[index] = remap[table[slot]];
+          break;
+        }
+      }
+    }
+    index = remap[index];
+  }
+  mesh.positions = std::move(positions);
+  mesh.normals = std::move(normals);
 }
 
 void Append(Mesh& to, const Mesh& from) {
@@ -653,6 +742,7 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
     ComputeSmoothNormals(computed, options.crease_angle_deg);
   }
   if (withNormals.indices.empty()) return computed;
+  JoinIdenticalVertices(withNormals);
   Append(withNormals, computed);
   return withNormals;
 }
@@ -668,15 +758,32 @@ Mesh LoadModel(const std::string& path, const LoadOptions& options) {
   const std::optional<Format> format = FormatOf(path);
   if (!format) {
     const std::string ext = std::filesystem::path(path).extension().string();
-    Fail(path, (ext.empty() ? std::string("no file extension") : "unknown model format '" + ext + "'") +
-                   " (expected .obj, .ply, .stl, .gltf or .glb)");
+    Fail(path,
+         (ext.empty() ? std::string("no file extension") : "unknown model format '" + ext + "'") +
+             " (expected .obj, .ply, .stl, .gltf or .glb)");
   }
-  switch (*format) {
-    case Format::kObj: PrecheckObj(path, options); break;
-    case Format::kPly: PrecheckPly(path, options); break;
-    case Format::kStl: PrecheckStl(path, options); break;
-    case Format::kGltf: PrecheckGltf(path); break;
-    case Format::kGlb: PrecheckGlb(path); break;
+  try {
+    switch (*format) {
+      case Format::kObj:
+        PrecheckObj(path, options);
+        break;
+      case Format::kPly:
+        PrecheckPly(path, options);
+        break;
+      case Format::kStl:
+        PrecheckStl(path, options);
+        break;
+      case Format::kGltf:
+        PrecheckGltf(path);
+        break;
+      case Format::kGlb:
+        PrecheckGlb(path);
+        break;
+    }
+  } catch (const std::filesystem::filesystem_error& e) {
+    Fail(path, e.code().message());
+  } catch (const std::bad_alloc&) {
+    Fail(path, "out of memory while reading");
   }
 
   // No DefaultLogger is created: assimp then logs to its NullLogger, so nothing but our
@@ -700,8 +807,9 @@ Mesh LoadModel(const std::string& path, const LoadOptions& options) {
     }
     CheckRawScene(path, scene, options);
     // Deliberately no aiProcess_GenNormals/GenSmoothNormals: ComputeSmoothNormals is ours.
-    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                         aiProcess_SortByPType);
+    // Nor aiProcess_JoinIdenticalVertices: far too slow on big meshes, and both of our
+    // paths weld vertices themselves (JoinIdenticalVertices here, ComputeSmoothNormals).
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
     if (scene == nullptr) Fail(path, OneLine(importer.GetErrorString()));
   } catch (const Error&) {
     throw;

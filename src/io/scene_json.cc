@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -149,9 +150,15 @@ class SceneReader {
     if (!root.is_object()) Fail("a scene must be a JSON object");
     CheckKeys(root, "",
               {"version", "image", "camera", "ambient", "lights", "models", "shading", "cull",
-               "two_sided"});
+               "two_sided", "max_triangles"});
     Scene scene;
     if (const Json* v = Find(root, "version")) ReadVersion(*v);
+    // The triangle budget is for the whole scene; the file may lower the caller's budget
+    // (LoadOptions::max_triangles, fastshade --max-triangles), never raise it.
+    uint64_t budget = options_.max_triangles;
+    if (const Json* v = Find(root, "max_triangles")) {
+      budget = std::min<uint64_t>(budget, uint64_t(PositiveInt(*v, "max_triangles")));
+    }
     if (const Json* v = Find(root, "image")) ReadImage(*v, "image", scene);
     if (const Json* v = Find(root, "camera")) scene.camera = ReadCamera(*v, "camera");
     if (const Json* v = Find(root, "ambient")) scene.ambient = Vector(*v, "ambient");
@@ -164,9 +171,23 @@ class SceneReader {
     if (const Json* v = Find(root, "two_sided")) scene.two_sided = Bool(*v, "two_sided");
 
     // LoadModel's errors already name the model file, so they pass through unchanged.
+    uint64_t used = 0;
     for (const ModelSpec& spec : specs) {
       Model model;
-      model.mesh = LoadModel(spec.path, spec.options);
+      LoadOptions options = spec.options;
+      options.max_triangles = size_t(budget - used);
+      try {
+        model.mesh = LoadModel(spec.path, options);
+      } catch (const Error& e) {
+        const std::string what = e.what();
+        if (used == 0 || what.find("more than the limit of") == std::string::npos) throw;
+        throw Error(what + " left of the scene's budget of " + std::to_string(budget) +
+                    " triangles (" + std::to_string(used) + " used by the models before it)");
+      }
+      used += model.mesh.TriangleCount();
+      if (used > budget) {  // cannot happen (the loader checks), but never wrap around
+        Fail("the models have more than the budget of " + std::to_string(budget) + " triangles");
+      }
       model.transform = spec.transform;
       model.material = spec.material;
       model.source = spec.path;
@@ -367,7 +388,8 @@ class SceneReader {
   }
 
   ShadingOptions ReadShading(const Json& value, const std::string& path) const {
-    CheckKeys(Object(value, path), path, {"model", "method", "perspective_correct"});
+    CheckKeys(Object(value, path), path,
+              {"model", "method", "perspective_correct", "specular", "specular_tolerance"});
     ShadingOptions shading;
     if (const Json* v = Find(value, "model")) {
       const std::string where = Child(path, "model");
@@ -380,6 +402,13 @@ class SceneReader {
     if (const Json* v = Find(value, "method")) shading.method = String(*v, Child(path, "method"));
     if (const Json* v = Find(value, "perspective_correct")) {
       shading.perspective_correct = Bool(*v, Child(path, "perspective_correct"));
+    }
+    // The evaluator's name is checked by the renderer (as the method is); the tolerance here.
+    if (const Json* v = Find(value, "specular")) shading.specular = String(*v, Child(path, "specular"));
+    if (const Json* v = Find(value, "specular_tolerance")) {
+      const std::string where = Child(path, "specular_tolerance");
+      shading.specular_tolerance = Number(*v, where);
+      if (!(shading.specular_tolerance > 0 && shading.specular_tolerance <= 1)) Fail(where + " must be in (0, 1]");
     }
     return shading;
   }

@@ -1,5 +1,5 @@
 // What one frame hands from setup to the tile workers: the binned triangles, the
-// per-frame shading constants and the framebuffer the tiles own.
+// per-frame shading constants, each worker's tile buffer and the output image.
 #pragma once
 
 #include <cstdint>
@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "fastshade/scene.h"
-#include "hwy/aligned_allocator.h"
 #include "raster/setup.h"
+#include "shade/gouraud_method.h"
 #include "shade/lighting.h"
 
 namespace fastshade::render {
@@ -22,22 +22,37 @@ struct FrameShading {
   // The method of the model (SupportedMethods), resolved: never empty. Tile workers pick
   // the span shader from (model, method).
   std::string method;
+  // `method` resolved for Gouraud (once per frame; kReference for the other models).
+  shade::GouraudMethod gouraudMethod = shade::GouraudMethod::kReference;
   bool perspectiveCorrect = false;
   bool coverageCount = false;  // tests: count writes per pixel, no depth test, no shading
   std::vector<shade::FrameMaterial> materials;
+  // The specular evaluator every material uses (each with its own constants, spec).
+  shade::SpecularKind specular = shade::SpecularKind::kExact;
   std::vector<shade::FrameLight> lights;
   uint32_t background = 0xFF000000u;
 };
 
-// Colour (packed RGBA8) and depth, rows padded to whole tiles.
-struct Framebuffer {
-  int width = 0, height = 0, stride = 0;  // stride in pixels, a multiple of kTileSize
-  hwy::AlignedFreeUniquePtr<uint32_t[]> color;
-  hwy::AlignedFreeUniquePtr<float[]> depth;
+// A worker's tile: colour (packed RGBA8) and depth of one kTileSize x kTileSize tile,
+// 32 KiB, which stays in L1/L2 while the tile is shaded; only the finished tile goes to
+// memory, as the image's RGB bytes. There is no full-frame colour or depth buffer.
+struct TileBuffer {
+  int x0 = 0, y0 = 0;  // image position of the tile's top-left pixel
+  alignas(64) uint32_t color[kTileSize * kTileSize];
+  alignas(64) float depth[kTileSize * kTileSize];
 
-  Framebuffer(int w, int h);
-  uint32_t* ColorRow(int y) { return color.get() + size_t(y) * stride; }
-  float* DepthRow(int y) { return depth.get() + size_t(y) * stride; }
+  // Row y of the tile indexed by image x: ColorRow(y)[x] for x in [x0, x0 + kTileSize).
+  // Span shaders use image coordinates throughout; only these two functions know the
+  // tile's offset.
+  uint32_t* ColorRow(int y) { return color + (y - y0) * kTileSize - x0; }
+  float* DepthRow(int y) { return depth + (y - y0) * kTileSize - x0; }
+};
+
+// Where finished tiles go: the RGB image, or a per-pixel count in coverage mode.
+struct FrameOutput {
+  int width = 0, height = 0;
+  uint8_t* rgb = nullptr;       // width*height*3 bytes, rows top to bottom
+  uint32_t* counts = nullptr;   // width*height (FrameShading::coverageCount)
 };
 
 // Triangles of one fixed-size chunk of the input, in input order, with their tile bins
@@ -60,14 +75,15 @@ struct TileContext {
   const BinnedChunk* chunks;
   size_t numChunks;
   TileGrid grid;
-  Framebuffer* framebuffer;
+  FrameOutput output;
 };
 
-// Clears tile `tile`, rasterizes and shades its triangles; returns the pixels shaded.
-// SIMD through Highway's dynamic dispatch...
-uint64_t ShadeTile(const TileContext& ctx, int tile);
+// Clears `buffer` for tile `tile`, rasterizes and shades the tile's triangles into it and
+// writes the finished tile to ctx.output; returns the pixels shaded. SIMD through
+// Highway's dynamic dispatch...
+uint64_t ShadeTile(const TileContext& ctx, int tile, TileBuffer* buffer);
 // ...and the portable scalar reference of the same work (src/shade/reference/).
-uint64_t ShadeTileReference(const TileContext& ctx, int tile);
+uint64_t ShadeTileReference(const TileContext& ctx, int tile, TileBuffer* buffer);
 
 // Fills chunk.offsets/ids from chunk.tris' bounding boxes.
 void BinTriangles(const TileGrid& grid, BinnedChunk* chunk);

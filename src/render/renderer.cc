@@ -18,14 +18,6 @@
 namespace fastshade {
 namespace render {
 
-Framebuffer::Framebuffer(int w, int h)
-    : width(w), height(h), stride((w + kTileSize - 1) / kTileSize * kTileSize) {
-  const size_t rows = size_t(h + kTileSize - 1) / kTileSize * kTileSize;
-  color = hwy::AllocateAligned<uint32_t>(size_t(stride) * rows);
-  depth = hwy::AllocateAligned<float>(size_t(stride) * rows);
-  if (!color || !depth) throw Error("out of memory for a " + std::to_string(w) + "x" + std::to_string(h) + " framebuffer");
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -37,51 +29,18 @@ TileGrid MakeGrid(int width, int height) {
   return {(width + kTileSize - 1) / kTileSize, (height + kTileSize - 1) / kTileSize};
 }
 
-// The framebuffer of the last frame rendered on this thread, reused while the size stays
-// the same: a fresh 1080p colour+depth buffer costs thousands of page faults per frame.
-// Buffers over 4096x4096 are released after their frame, so a one-off huge render does
-// not keep its memory.
-std::unique_ptr<Framebuffer>& CachedFramebuffer() {
-  thread_local std::unique_ptr<Framebuffer> cached;
-  return cached;
-}
-
-Framebuffer& AcquireFramebuffer(int width, int height) {
-  std::unique_ptr<Framebuffer>& cached = CachedFramebuffer();
-  if (!cached || cached->width != width || cached->height != height) {
-    cached.reset();
-    cached = std::make_unique<Framebuffer>(width, height);
-  }
-  return *cached;
-}
-
-void ReleaseFramebufferIfLarge() {
-  std::unique_ptr<Framebuffer>& cached = CachedFramebuffer();
-  if (cached && int64_t(cached->width) * cached->height > int64_t(4096) * 4096) cached.reset();
-}
-
 int ThreadCount(int requested) {
   return requested > 0 ? requested : tbb::this_task_arena::max_concurrency();
 }
 
-// Runs the tile workers over every tile; returns the pixels shaded.
-uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference, Image* image) {
+// Runs the tile workers over every tile; returns the pixels shaded. Each worker thread
+// shades into its own tile buffer, which stays in its cache from tile to tile.
+uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference) {
   std::vector<uint64_t> shaded(size_t(ctx.grid.Count()), 0);
   tbb::parallel_for(0, ctx.grid.Count(), [&](int tile) {
-    shaded[tile] = scalarReference ? ShadeTileReference(ctx, tile) : ShadeTile(ctx, tile);
-    if (!image) return;
-    // Resolve the tile while it is in cache: RGBA8 words to the image's RGB bytes.
-    const int tx = tile % ctx.grid.tilesX, ty = tile / ctx.grid.tilesX;
-    const int x0 = tx * kTileSize, x1 = std::min(x0 + kTileSize, image->width);
-    const int y0 = ty * kTileSize, y1 = std::min(y0 + kTileSize, image->height);
-    for (int y = y0; y < y1; ++y) {
-      const uint32_t* src = ctx.framebuffer->ColorRow(y);
-      uint8_t* dst = image->Pixel(x0, y);
-      for (int x = x0; x < x1; ++x, dst += 3) {
-        const uint32_t c = src[x];
-        dst[0] = uint8_t(c), dst[1] = uint8_t(c >> 8), dst[2] = uint8_t(c >> 16);
-      }
-    }
+    thread_local std::unique_ptr<TileBuffer> buffer = std::make_unique<TileBuffer>();
+    shaded[tile] = scalarReference ? ShadeTileReference(ctx, tile, buffer.get())
+                                   : ShadeTile(ctx, tile, buffer.get());
   });
   uint64_t total = 0;
   for (uint64_t n : shaded) total += n;
@@ -99,15 +58,23 @@ std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& ve
     std::vector<BinnedChunk> chunks = SetupAndBinScreenTriangles(verts, width, height, cullBack, grid);
     FrameShading shading;
     shading.coverageCount = true;
-    Framebuffer fb(width, height);
-    const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, &fb};
-    ShadeTiles(ctx, false, nullptr);
-    for (int y = 0; y < height; ++y) std::copy_n(fb.ColorRow(y), width, &counts[size_t(y) * width]);
+    FrameOutput output{width, height, nullptr, counts.data()};
+    const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, output};
+    ShadeTiles(ctx, false);
   });
   return counts;
 }
 
 }  // namespace render
+
+namespace {
+// The unit vector of a finite, non-zero direction, scaled by its largest component first
+// so that squaring neither underflows ((1e-30, 0, 0)) nor overflows ((1e30, 1e30, 0)).
+Vec3 LightDirection(Vec3 d) {
+  const float m = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+  return Normalize(Vec3{d.x / m, d.y / m, d.z / m});
+}
+}  // namespace
 
 void ValidateScene(const Scene& scene) {
   auto fail = [](const std::string& what) { throw Error("scene: " + what); };
@@ -126,8 +93,13 @@ void ValidateScene(const Scene& scene) {
   if (!finite3(scene.background) || !finite3(scene.ambient)) fail("background and ambient must be finite");
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const DirectionalLight& l = scene.lights[i];
-    if (!finite3(l.direction) || !finite3(l.color) || Dot(l.direction, l.direction) == 0.0f)
-      fail("light " + std::to_string(i) + " needs a finite, non-zero direction and a finite colour");
+    // A zero direction is an error, not a light to skip: it is a mistake in the scene, and
+    // skipping it would render a plausible but wrong image. Tiny and huge directions are
+    // fine (LightDirection normalizes them without under- or overflow).
+    if (!finite3(l.direction) || !finite3(l.color))
+      fail("light " + std::to_string(i) + " needs a finite direction and a finite colour");
+    if (l.direction.x == 0.0f && l.direction.y == 0.0f && l.direction.z == 0.0f)
+      fail("light " + std::to_string(i) + " has a zero direction (it must point from the surface toward the light)");
   }
   if (scene.camera) {
     const Camera& c = *scene.camera;
@@ -146,6 +118,12 @@ void ValidateScene(const Scene& scene) {
 }
 
 Image Render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  Image image;
+  RenderInto(scene, &image, options, stats);
+  return image;
+}
+
+void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, RenderStats* stats) {
   using namespace render;
   const auto t0 = Clock::now();
   ValidateScene(scene);
@@ -155,18 +133,25 @@ Image Render(const Scene& scene, const RenderOptions& options, RenderStats* stat
   FrameShading shading;
   shading.model = scene.shading.model;
   shading.method = scene.shading.method.empty() ? SupportedMethods(shading.model).front() : scene.shading.method;
+  if (shading.model == ShadingModel::kGouraud)
+    shading.gouraudMethod = shade::ParseGouraudMethod(shading.method).value_or(shade::GouraudMethod::kReference);
   shading.perspectiveCorrect = scene.shading.perspective_correct;
   shading.background = shade::PackColor(scene.background);
   for (const DirectionalLight& l : scene.lights) {
-    const Vec3 L = Normalize(l.direction);
+    const Vec3 L = LightDirection(l.direction);
     shading.lights.push_back({L, Normalize(L + frame.toViewer), l.color});
   }
   for (const Model& model : scene.models) {
     const Material& m = model.material;
     shading.materials.push_back({Mul(m.ambient, scene.ambient), m.diffuse, m.specular, m.shininess});
   }
+  shading.specular = shade::ResolveSpecular(scene.shading.specular, scene.shading.specular_tolerance,
+                                            shading.method, &shading.materials);
 
-  Image image(scene.width, scene.height);
+  // Every pixel is written by its tile: reuse the caller's storage without clearing it.
+  out->width = scene.width;
+  out->height = scene.height;
+  out->rgb.resize(size_t(scene.width) * scene.height * 3);
   RenderStats local;
   tbb::task_arena arena(ThreadCount(options.threads));
   arena.execute([&] {
@@ -187,10 +172,9 @@ Image Render(const Scene& scene, const RenderOptions& options, RenderStats* stat
                                                            scene.cull == CullMode::kBack, scene.two_sided,
                                                            grid, &setupStats);
     const auto t2 = Clock::now();
-    Framebuffer& fb = AcquireFramebuffer(scene.width, scene.height);
-    const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, &fb};
-    local.pixels_shaded = ShadeTiles(ctx, options.scalar_reference, &image);
-    ReleaseFramebufferIfLarge();
+    const FrameOutput output{scene.width, scene.height, out->rgb.data(), nullptr};
+    const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, output};
+    local.pixels_shaded = ShadeTiles(ctx, options.scalar_reference);
     const auto t3 = Clock::now();
     local.triangles_in = setupStats.trianglesIn;
     local.triangles_setup = setupStats.trianglesSetup;
@@ -200,7 +184,6 @@ Image Render(const Scene& scene, const RenderOptions& options, RenderStats* stat
     local.ms_total = Ms(t0, t3);
   });
   if (stats) *stats = local;
-  return image;
 }
 
 }  // namespace fastshade

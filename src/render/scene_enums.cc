@@ -21,7 +21,8 @@ std::optional<ShadingModel> ParseShadingModel(const std::string& name) {
 std::vector<std::string> SupportedMethods(ShadingModel model) {
   switch (model) {
     case ShadingModel::kFlat: return {"face"};
-    case ShadingModel::kGouraud: return {"reference"};
+    // METHODS.md §1-§3; src/shade/gouraud_method.h. The first is the default.
+    case ShadingModel::kGouraud: return {"reference", "increments", "evenodd", "lanes", "sierpinski"};
     case ShadingModel::kPhong: return {"exact"};
   }
   return {};

@@ -8,6 +8,7 @@
 #include "render/tile_loop.h"
 #include "shade/flat-inl.h"
 #include "shade/gouraud-inl.h"
+#include "shade/gouraud_tile-inl.h"
 #include "shade/phong-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -48,39 +49,75 @@ HWY_INLINE uint64_t ShadeSpan(const raster::TriangleSetup& tri, const Shader& sh
 }
 
 template <class Shader>
-uint64_t ShadeTileWith(const TileContext& ctx, const TileRect& r, int tile, Shader shader) {
-  Framebuffer& fb = *ctx.framebuffer;
+uint64_t ShadeTileWith(const TileContext& ctx, const TileRect& r, int tile, TileBuffer* fb, Shader shader) {
   uint64_t shaded = 0;
   ForEachTileTriangle(ctx, r, tile, [&](const raster::TriangleSetup& tri, auto&& walk) {
     shader.BeginTriangle(tri);
     walk([&](int y, int x0, int x1) {
-      shaded += ShadeSpan(tri, shader, y, x0, x1, fb.ColorRow(y), fb.DepthRow(y));
+      shaded += ShadeSpan(tri, shader, y, x0, x1, fb->ColorRow(y), fb->DepthRow(y));
     });
   });
   return shaded;
 }
 
-uint64_t ShadeTileKernel(const TileContext& ctx, int tile) {
-  const TileRect r = TileBounds(ctx, tile);
-  ClearTile(ctx, r);
-  const FrameShading& s = *ctx.shading;
-  if (s.coverageCount) {
-    CountCoverageTile(ctx, r, tile);
-    return 0;
+// The finished tile to the image: RGBA8 words to RGB bytes, whole vectors of pixels and
+// the scalar form (ResolveRgbScalar) for the rest of a row at the image's right edge.
+void ResolveRgb(const TileContext& ctx, const TileRect& r, TileBuffer* fb) {
+  const hn::ScalableTag<uint8_t> d8;
+  const int N = int(hn::Lanes(d8));  // pixels per step
+  const int whole = r.x0 + (r.x1 - r.x0) / N * N;
+  for (int y = r.y0; y < r.y1; ++y) {
+    const uint8_t* src = reinterpret_cast<const uint8_t*>(fb->ColorRow(y) + r.x0);
+    uint8_t* dst = ctx.output.rgb + (size_t(y) * ctx.output.width + r.x0) * 3;
+    for (int x = r.x0; x < whole; x += N, src += 4 * N, dst += 3 * N) {
+      hn::Vec<decltype(d8)> cr, cg, cb, ca;
+      hn::LoadInterleaved4(d8, src, cr, cg, cb, ca);
+      hn::StoreInterleaved3(cr, cg, cb, d8, dst);
+    }
   }
+  if (whole < r.x1) ResolveRgbScalar(ctx, r, fb, whole);
+}
+
+uint64_t ShadeTileWithModel(const TileContext& ctx, const TileRect& r, int tile, TileBuffer* fb) {
+  const FrameShading& s = *ctx.shading;
   const int numLights = int(s.lights.size());
   switch (s.model) {
     case ShadingModel::kFlat:
-      return ShadeTileWith(ctx, r, tile, sh::FlatShader());
+      return ShadeTileWith(ctx, r, tile, fb, sh::FlatShader());
     case ShadingModel::kGouraud:
-      return s.perspectiveCorrect ? ShadeTileWith(ctx, r, tile, sh::GouraudShader<true>())
-                                  : ShadeTileWith(ctx, r, tile, sh::GouraudShader<false>());
+      if (s.perspectiveCorrect) return ShadeTileWith(ctx, r, tile, fb, sh::GouraudShader<true>());
+      // The fixed-point methods step screen-linear intensity; with perspective the
+      // intensity is a quotient of planes, so they apply to the affine case only.
+      switch (s.gouraudMethod) {
+        case shade::GouraudMethod::kReference: break;
+        case shade::GouraudMethod::kIncrements: return sh::ShadeTileStepped<1>(ctx, r, tile, fb);
+        case shade::GouraudMethod::kEvenOdd: return sh::ShadeTileStepped<2>(ctx, r, tile, fb);
+        case shade::GouraudMethod::kLanes: return sh::ShadeTileStepped<0>(ctx, r, tile, fb);
+        case shade::GouraudMethod::kSierpinski: return sh::ShadeTileSierpinski(ctx, r, tile, fb);
+      }
+      return ShadeTileWith(ctx, r, tile, fb, sh::GouraudShader<false>());
     case ShadingModel::kPhong:
-      return s.perspectiveCorrect
-                 ? ShadeTileWith(ctx, r, tile, sh::PhongShader<true>(s.materials.data(), s.lights.data(), numLights))
-                 : ShadeTileWith(ctx, r, tile, sh::PhongShader<false>(s.materials.data(), s.lights.data(), numLights));
+      // The specular evaluator is a template parameter: one switch per tile, none per pixel.
+      return sh::WithSpecularKind(s.specular, [&](auto spec) {
+        constexpr shade::SpecularKind kSpec = decltype(spec)::value;
+        return s.perspectiveCorrect
+                   ? ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<true, kSpec>(s.materials.data(), s.lights.data(), numLights))
+                   : ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<false, kSpec>(s.materials.data(), s.lights.data(), numLights));
+      });
   }
   return 0;
+}
+
+uint64_t ShadeTileKernel(const TileContext& ctx, int tile, TileBuffer* fb) {
+  const TileRect r = TileBounds(ctx, tile);
+  ClearTile(ctx, r, fb);
+  if (ctx.shading->coverageCount) {
+    CountCoverageTile(ctx, r, tile, fb);
+    return 0;
+  }
+  const uint64_t shaded = ShadeTileWithModel(ctx, r, tile, fb);
+  ResolveRgb(ctx, r, fb);
+  return shaded;
 }
 
 const char* TargetNameKernel() { return hwy::TargetName(HWY_TARGET); }
@@ -94,8 +131,8 @@ namespace fastshade::render {
 HWY_EXPORT(ShadeTileKernel);
 HWY_EXPORT(TargetNameKernel);
 
-uint64_t ShadeTile(const TileContext& ctx, int tile) {
-  return HWY_DYNAMIC_DISPATCH(ShadeTileKernel)(ctx, tile);
+uint64_t ShadeTile(const TileContext& ctx, int tile, TileBuffer* buffer) {
+  return HWY_DYNAMIC_DISPATCH(ShadeTileKernel)(ctx, tile, buffer);
 }
 
 }  // namespace fastshade::render

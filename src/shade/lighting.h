@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "fastshade/math.h"
+#include "shade/specular.h"
 
 namespace fastshade::shade {
 
@@ -20,18 +23,33 @@ struct FrameLight {
 struct FrameMaterial {
   Vec3 ambientTerm, kd, ks;
   float shininess;
+  // The evaluator of max(0, N.H)^shininess (specular.h), resolved per frame; exact pow
+  // unless the scene chooses another.
+  SpecularEval spec{};
 };
+
+// max(0, N.H)^n by the material's evaluator; exact is std::pow(t, shininess).
+inline float SpecularTerm(const FrameMaterial& m, float t) {
+  return m.spec.kind == SpecularKind::kExact ? std::pow(t, m.shininess) : EvalSpecular(m.spec, t);
+}
 
 inline float ClampUnit(float v) { return std::min(std::max(v, 0.0f), 1.0f); }
 
+// Resolves a frame's specular setting (ShadingOptions::specular and specular_tolerance)
+// for the shading method: sets every material's spec and returns the kind all of them
+// use (ResolveFrameSpecular). Throws Error for a bad name or tolerance.
+SpecularKind ResolveSpecular(const std::string& name, float tolerance, const std::string& method,
+                             std::vector<FrameMaterial>* materials);
+
 // Blinn-Phong for a unit (or zero) normal; each channel clamped to [0, 1]:
 //   I = ka*ambient + sum color * (kd * max(0, N.L) + ks * max(0, N.H)^n)
+// with the power by the material's specular evaluator (SpecularTerm).
 inline Vec3 ShadeBlinnPhong(Vec3 n, const FrameMaterial& m, const FrameLight* lights, int count) {
   Vec3 c = m.ambientTerm;
   for (int i = 0; i < count; ++i) {
     const float ndl = std::max(0.0f, Dot(n, lights[i].L));
     const float ndh = std::max(0.0f, Dot(n, lights[i].H));
-    const float spec = std::pow(ndh, m.shininess);
+    const float spec = SpecularTerm(m, ndh);
     c.x = c.x + lights[i].color.x * (m.kd.x * ndl + m.ks.x * spec);
     c.y = c.y + lights[i].color.y * (m.kd.y * ndl + m.ks.y * spec);
     c.z = c.z + lights[i].color.z * (m.kd.z * ndl + m.ks.z * spec);

@@ -1,6 +1,7 @@
 // Phong shading, method "exact": the world normal interpolated linearly in screen space,
 // normalized per pixel with an exact square root and division, the full Blinn-Phong
-// model per pixel with pow evaluated as exp(n·log(x)).
+// model per pixel. The specular power is the evaluator kSpecular of specular-inl.h
+// (exact: pow evaluated as exp(n·log(x))), with each material's constants.
 #if defined(FASTSHADE_SHADE_PHONG_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef FASTSHADE_SHADE_PHONG_INL_H_
 #undef FASTSHADE_SHADE_PHONG_INL_H_
@@ -8,26 +9,14 @@
 #define FASTSHADE_SHADE_PHONG_INL_H_
 #endif
 
-#include "hwy/contrib/math/math-inl.h"
 #include "shade/lighting.h"
 #include "shade/span_common-inl.h"
+#include "shade/specular-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::shade::HWY_NAMESPACE {
 
-// x^n for x in [0, 1] as exp(n * log(x)), 0 where x is 0, 1 for n = 0 (as std::pow).
-// Highway's Log and Exp are within a few ulp, so for results >= 2^-9 the relative error
-// stays below 1e-5 for n up to 10000: far under half an 8-bit step.
-HWY_INLINE VF PowUnit(VF x, float n) {
-  const DF df;
-  if (n == 0.0f) return hn::Set(df, 1.0f);
-  const auto positive = hn::Gt(x, hn::Zero(df));
-  const VF safeX = hn::IfThenElse(positive, x, hn::Set(df, 1.0f));
-  const VF p = hn::Exp(df, hn::Mul(hn::Set(df, n), hn::Log(df, safeX)));
-  return hn::IfThenElseZero(positive, p);
-}
-
-template <bool kPerspective>
+template <bool kPerspective, SpecularKind kSpecular = SpecularKind::kExact>
 class PhongShader {
  public:
   struct Row {
@@ -73,7 +62,8 @@ class PhongShader {
       const FrameLight& light = lights_[i];
       const VF ndl = hn::Max(hn::Zero(df), Dot(nx, ny, nz, light.L));
       const VF ndh = hn::Max(hn::Zero(df), Dot(nx, ny, nz, light.H));
-      const VF spec = PowUnit(ndh, m.shininess);
+      const VF spec = kSpecular == SpecularKind::kExact ? PowUnit(ndh, m.shininess)
+                                                         : EvalSpecularV<kSpecular>(m.spec, ndh);
       r = hn::Add(r, hn::Mul(hn::Set(df, light.color.x), Lobe(m.kd.x, ndl, m.ks.x, spec)));
       g = hn::Add(g, hn::Mul(hn::Set(df, light.color.y), Lobe(m.kd.y, ndl, m.ks.y, spec)));
       b = hn::Add(b, hn::Mul(hn::Set(df, light.color.z), Lobe(m.kd.z, ndl, m.ks.z, spec)));

@@ -17,11 +17,12 @@ int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmu
   options.threads = threads;
   options.scalar_reference = scalarReference;
   RenderStats stats;
-  for (int i = 0; i < warmup; ++i) Render(scene, options, &stats);
+  Image image;
+  for (int i = 0; i < warmup; ++i) RenderInto(scene, &image, options, &stats);
   std::vector<double> ms;
   for (int i = 0; i < frames; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    Render(scene, options, &stats);
+    RenderInto(scene, &image, options, &stats);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::vector<double> sorted = ms;

@@ -14,12 +14,15 @@ struct SceneOverrides {
   std::string size;   // "WxH"
   std::string shading;
   std::string method;
+  std::string specular;                    // --specular NAME[:PARAM]
+  std::optional<float> specularTolerance;  // --specular-tolerance
   std::optional<float> shininess;
   std::string background;  // "R,G,B"
   std::string cull;
   bool twoSided = false;
   bool perspectiveCorrect = false;
   float creaseAngle = 180.0f;
+  size_t maxTriangles = LoadOptions{}.max_triangles;  // budget for the whole scene
 };
 
 // A command-line usage error (exit status 2), as opposed to a failure (status 1).
@@ -28,6 +31,16 @@ struct UsageError : Error {
 };
 
 Scene LoadSceneWithOverrides(const SceneOverrides& o);
+
+// fastshade brdf: the error table and plots of the specular evaluators (brdf.cc).
+struct BrdfOptions {
+  bool csv = false;
+  std::string plot;  // PNG path, empty: no plot
+  float plotN = 64;
+  float tolerance = 1.0f / 255.0f;
+  double benchMs = 20;  // time per evaluator for ns_per_eval; 0: skip timing
+};
+int RunBrdf(const BrdfOptions& options);
 
 int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmup, bool json,
              bool scalarReference);

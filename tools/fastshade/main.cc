@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "shade/specular.h"
 
 namespace fastshade::cli {
 namespace {
@@ -44,6 +45,7 @@ Vec3 ParseColor(const std::string& text) {
 Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   LoadOptions load;
   load.crease_angle_deg = o.creaseAngle;
+  load.max_triangles = o.maxTriangles;
   Scene scene;
   if (o.input.empty()) {
     scene = BuiltinScene();
@@ -60,6 +62,19 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
     scene.shading.model = *model;
   }
   if (!o.method.empty()) scene.shading.method = o.method;
+  if (!o.specular.empty()) {
+    try {
+      shade::ParseSpecular(o.specular);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--specular: ") + e.what());
+    }
+    scene.shading.specular = o.specular;
+  }
+  if (o.specularTolerance) {
+    if (!(*o.specularTolerance > 0.0f && *o.specularTolerance <= 1.0f))
+      throw UsageError("--specular-tolerance: must be in (0, 1]");
+    scene.shading.specular_tolerance = *o.specularTolerance;
+  }
   if (o.shininess) {
     if (!(*o.shininess >= 0.0f)) throw UsageError("--shininess: must be >= 0");
     for (Model& m : scene.models) m.material.shininess = *o.shininess;
@@ -95,11 +110,18 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
   cmd->add_option("--shading", o->shading, "Shading model: flat, gouraud or phong");
   cmd->add_option("--method", o->method, "Method of the shading model (see docs/scene-format.md)");
   cmd->add_option("--shininess", o->shininess, "Specular exponent for every material");
+  cmd->add_option("--specular", o->specular,
+                  "Specular power evaluator: exact, cosk, schlick, schlick-k, poly2, poly3, lyon (NAME:PARAM "
+                  "fixes k or j, e.g. cosk:3, lyon:7) or auto (docs/SPECULAR.md)");
+  cmd->add_option("--specular-tolerance", o->specularTolerance,
+                  "Max abs error of the specular power for auto and a NAME without parameter (default 1/255)");
   cmd->add_option("--background", o->background, "Background colour R,G,B in [0, 1]");
   cmd->add_option("--cull", o->cull, "Face culling: back or none");
   cmd->add_flag("--two-sided", o->twoSided, "Light back faces with flipped normals");
   cmd->add_flag("--perspective-correct", o->perspectiveCorrect, "Interpolate perspective-correctly");
   cmd->add_option("--crease-angle", o->creaseAngle, "Crease angle in degrees for computed normals (default 180: smooth)");
+  cmd->add_option("--max-triangles", o->maxTriangles, "Refuse models with more triangles than this, in all (default 50000000)")
+      ->check(CLI::PositiveNumber);
 }
 
 double MsSince(std::chrono::steady_clock::time_point t) {
@@ -135,6 +157,16 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", json, "Machine-readable output (one JSON object)");
   bench->add_flag("--scalar-reference", benchScalar, "Use the scalar reference kernels instead of SIMD");
 
+  cli::BrdfOptions brdfOpts;
+  CLI::App* brdf = app.add_subcommand("brdf", "Error table and plots of the specular power evaluators");
+  brdf->add_flag("--csv", brdfOpts.csv, "Print the table as CSV");
+  brdf->add_option("--plot", brdfOpts.plot, "Write a plot (PNG): curves and error against the angle, max error against n");
+  brdf->add_option("--n", brdfOpts.plotN, "Exponent of the plot's curves (default 64)")->check(CLI::PositiveNumber);
+  brdf->add_option("--tolerance", brdfOpts.tolerance, "Tolerance for the parameter choices shown (default 1/255)")
+      ->check(CLI::Range(1e-6, 1.0));
+  brdf->add_option("--bench-ms", brdfOpts.benchMs, "Time spent timing each evaluator (ms; 0: no timing)")
+      ->check(CLI::NonNegativeNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -142,6 +174,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*brdf) return cli::RunBrdf(brdfOpts);
     if (*bench) return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar);
     // `fastshade` alone renders the built-in scene, as `fastshade render` does.
     const auto t0 = std::chrono::steady_clock::now();

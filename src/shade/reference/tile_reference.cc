@@ -5,6 +5,7 @@
 
 #include "render/tile_loop.h"
 #include "shade/lighting.h"
+#include "shade/reference/gouraud_reference.h"
 
 namespace fastshade::render {
 namespace {
@@ -39,15 +40,20 @@ uint32_t ShadePixel(const FrameShading& s, const TriangleSetup& tri, const float
 
 }  // namespace
 
-uint64_t ShadeTileReference(const TileContext& ctx, int tile) {
+uint64_t ShadeTileReference(const TileContext& ctx, int tile, TileBuffer* fb) {
   const TileRect r = TileBounds(ctx, tile);
-  ClearTile(ctx, r);
+  ClearTile(ctx, r, fb);
   const FrameShading& s = *ctx.shading;
   if (s.coverageCount) {
-    CountCoverageTile(ctx, r, tile);
+    CountCoverageTile(ctx, r, tile, fb);
     return 0;
   }
-  Framebuffer& fb = *ctx.framebuffer;
+  if (s.model == ShadingModel::kGouraud && !s.perspectiveCorrect &&
+      s.gouraudMethod != shade::GouraudMethod::kReference) {
+    const uint64_t shaded = ShadeTileGouraudReference(ctx, r, tile, fb);
+    ResolveRgbScalar(ctx, r, fb, r.x0);
+    return shaded;
+  }
   uint64_t shaded = 0;
   ForEachTileTriangle(ctx, r, tile, [&](const TriangleSetup& tri, auto&& walk) {
     walk([&](int y, int x0, int x1) {
@@ -55,8 +61,8 @@ uint64_t ShadeTileReference(const TileContext& ctx, int tile) {
       float rowValues[raster::kMaxPlanes];
       for (int k = 0; k < raster::kMaxPlanes; ++k) rowValues[k] = tri.planes[k].Row(dy);
       const float zRow = tri.depth.Row(dy);
-      uint32_t* color = fb.ColorRow(y);
-      float* depth = fb.DepthRow(y);
+      uint32_t* color = fb->ColorRow(y);
+      float* depth = fb->DepthRow(y);
       for (int x = x0; x < x1; ++x) {
         const int dx = x - tri.ox;
         const float z = tri.depth.At(zRow, dx);
@@ -67,6 +73,7 @@ uint64_t ShadeTileReference(const TileContext& ctx, int tile) {
       }
     });
   });
+  ResolveRgbScalar(ctx, r, fb, r.x0);
   return shaded;
 }
 

@@ -259,6 +259,8 @@ def main():
     write(m("scene_external.gltf"), ext_json)
     write(m("scene_external.bin"), ext_bin)
     write(m("mirrored.gltf"), mirrored_gltf())
+    # Lines and points next to the triangles: the loader drops them.
+    write(m("mixed_primitives.obj"), tetra_obj() + "l 1 2 3\np 4\n")
 
     # Malformed files.
     full = binary_stl(cube_position_tris())
@@ -291,10 +293,41 @@ def main():
     doc, _ = gltf_scene()
     doc["buffers"][0]["uri"] = "missing.bin"
     write(b("missing_buffer.gltf"), json.dumps(doc, indent=1) + "\n")
+    write(b("lines_only.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3 1\np 2\n")
     glb = scene_glb()
     write(b("truncated.glb"), glb[:700])
     gltf = scene_gltf()
     write(b("truncated.gltf"), gltf[:700])
+    huge_claims(b)
+
+
+def huge_claims(b):
+    """Files that claim 10^9 elements (or a 12 GB buffer) and hold a triangle's worth:
+    refused from the header without allocating for the claim (tests/test_robustness.cc)."""
+    write(b("huge_claim_binary.ply"),
+          b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+          b"property float x\nproperty float y\nproperty float z\n"
+          b"element face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+          struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<B3i", 3, 0, 1, 2))
+    pos = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+    def doc(count, length):
+        return {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+                "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+                "buffers": [{"byteLength": length}],
+                "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": length}],
+                "accessors": [{"bufferView": 0, "componentType": 5126, "count": count,
+                               "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}]}
+    uri = "data:application/octet-stream;base64," + base64.b64encode(pos).decode()
+    claim = doc(10 ** 9, len(pos))
+    claim["buffers"][0]["uri"] = uri
+    write(b("huge_claim.gltf"), json.dumps(claim) + "\n")
+    claim = doc(3, 12 * 10 ** 9)
+    claim["buffers"][0]["uri"] = uri
+    write(b("huge_claim_buffer.gltf"), json.dumps(claim) + "\n")
+    js = json.dumps(doc(10 ** 9, 12 * 10 ** 9), separators=(",", ":")).encode()
+    js += b" " * (-len(js) % 4)
+    body = struct.pack("<I4s", len(js), b"JSON") + js + struct.pack("<I4s", len(pos), b"BIN\0") + pos
+    write(b("huge_claim.glb"), struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
 
 
 if __name__ == "__main__":

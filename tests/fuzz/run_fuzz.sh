@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (the "fuzz" preset: clang, ASan+UBSan) and runs each one
+# for a bounded time on a copy of its seed corpus. CI runs the short smoke run:
+#   bash tests/fuzz/run_fuzz.sh                  # 25 s per target (about 3 minutes)
+# A longer run (docs/ROBUSTNESS.md), e.g. 10 minutes per target on all cores:
+#   FUZZ_SECONDS=600 FUZZ_JOBS=$(nproc) bash tests/fuzz/run_fuzz.sh
+#   FUZZ_TARGETS="render scene" FUZZ_SECONDS=3600 bash tests/fuzz/run_fuzz.sh
+# Environment: FUZZ_BUILD_DIR (default build/fuzz), FUZZ_SECONDS, FUZZ_JOBS (parallel
+# fuzzing processes per target), FUZZ_TARGETS (default: all), FUZZ_NO_BUILD=1.
+# The grown corpora and any crash reproducers stay in $FUZZ_BUILD_DIR/fuzz-work/; the
+# script exits non-zero when a target finds a crash, and names the reproducer. Replay
+# one with: $FUZZ_BUILD_DIR/tests/fuzz/fuzz_<target> <file>.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+BUILD="${FUZZ_BUILD_DIR:-build/fuzz}"
+SECONDS_PER_TARGET="${FUZZ_SECONDS:-25}"
+JOBS="${FUZZ_JOBS:-1}"
+TARGETS="${FUZZ_TARGETS:-obj ply stl gltf scene render}"
+
+if [ "${FUZZ_NO_BUILD:-0}" != 1 ]; then
+  cmake --preset fuzz -B "$BUILD" >/dev/null
+  cmake --build "$BUILD" -j"$(nproc)" --target $(for t in $TARGETS; do echo "fuzz_$t"; done)
+fi
+
+WORK="$BUILD/fuzz-work"
+mkdir -p "$WORK"
+# detect_leaks=0: assimp keeps some allocations for the life of the process (its
+# importer registry); a leak is not what this run looks for, and LeakSanitizer's exit
+# at the end would turn every run into a failure.
+export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:allocator_may_return_null=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+failed=()
+for t in $TARGETS; do
+  bin="$BUILD/tests/fuzz/fuzz_$t"
+  corpus="$WORK/corpus_$t"
+  rm -rf "$WORK/crashes_$t"; mkdir -p "$corpus" "$WORK/crashes_$t"
+  cp -n tests/fuzz/corpus/"$t"/* "$corpus"/ 2>/dev/null || true
+  log="$WORK/fuzz_$t.log"
+  echo "== fuzz_$t: ${SECONDS_PER_TARGET}s, $JOBS job(s), seeds $(ls tests/fuzz/corpus/"$t" | wc -l)"
+  args=(-max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024
+        -max_len=65536 -print_final_stats=1 -artifact_prefix="$WORK/crashes_$t/")
+  status=0
+  if [ "$JOBS" -gt 1 ]; then
+    (cd "$WORK" && "$OLDPWD/$bin" "${args[@]}" -fork="$JOBS" -ignore_crashes=1 "$OLDPWD/$corpus") >"$log" 2>&1 || status=$?
+  else
+    "$bin" "${args[@]}" "$corpus" >"$log" 2>&1 || status=$?
+  fi
+  grep -E "^(#[0-9]+ +DONE|Done [0-9]+ runs|stat::number_of_executed_units|stat::peak_rss_mb)" "$log" | sed 's/^/   /' || true
+  crashes=$(find "$WORK/crashes_$t" -type f | wc -l)
+  if [ "$status" -ne 0 ] || [ "$crashes" -gt 0 ]; then
+    echo "   FAILED (status $status); reproducers:"; find "$WORK/crashes_$t" -type f | sed 's/^/     /'
+    grep -m1 -A12 -E "ERROR: |runtime error|SUMMARY|deadly signal" "$log" | sed 's/^/     /' || true
+    failed+=("$t")
+  fi
+done
+if [ "${#failed[@]}" -gt 0 ]; then
+  echo "fuzzing found problems in: ${failed[*]} (logs in $WORK)"
+  exit 1
+fi
+echo "fuzzing: no crashes"

@@ -1,0 +1,483 @@
+// Hard cases (docs/ROBUSTNESS.md): triangles crossing the near plane, behind the camera,
+// beyond the guard band, sub-pixel and zero-area; zero and NaN normals; shininess 0 and
+// 10000; degenerate lights; resource limits (huge header claims refused without
+// allocating for them, the triangle budget); and output safety of WriteImage.
+//
+// Every render here runs through both the SIMD kernels and the scalar reference and is
+// compared: a NaN reaching a pixel makes them disagree (SIMD Max/Min map NaN to a bound,
+// the scalar conversion does not), and in the asan preset UBSan's float-cast-overflow
+// check reports it outright.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fastshade/fastshade.h"
+#include "test_scenes.h"
+
+namespace fastshade {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::MakeModel;
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::string Bad(const std::string& name) { return std::string(FASTSHADE_TEST_DATA) + "/bad/" + name; }
+
+int MaxDiff(const Image& a, const Image& b) {
+  int worst = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) worst = std::max(worst, std::abs(a.rgb[i] - b.rgb[i]));
+  return worst;
+}
+
+// Renders with the SIMD kernels (2 threads) and the scalar reference and checks they
+// agree as docs/ARCHITECTURE.md promises; returns the SIMD image and its stats.
+Image RenderChecked(const Scene& scene, RenderStats* stats = nullptr) {
+  RenderStats simdStats;
+  const Image simd = Render(scene, {.threads = 2}, &simdStats);
+  const Image scalar = Render(scene, {.threads = 1, .scalar_reference = true});
+  EXPECT_EQ(simd.width, scene.width);
+  EXPECT_EQ(simd.height, scene.height);
+  EXPECT_EQ(simd.rgb.size(), size_t(scene.width) * scene.height * 3);
+  EXPECT_LE(MaxDiff(simd, scalar), scene.shading.model == ShadingModel::kPhong ? 1 : 0);
+  if (stats) *stats = simdStats;
+  return simd;
+}
+
+int CountNot(const Image& img, uint8_t r, uint8_t g, uint8_t b) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const uint8_t* p = img.Pixel(x, y);
+      n += p[0] != r || p[1] != g || p[2] != b;
+    }
+  return n;
+}
+
+Mesh Triangle(Vec3 a, Vec3 b, Vec3 c, Vec3 normal = {0, 0, 1}) {
+  Mesh m;
+  m.positions = {a, b, c};
+  m.normals.assign(3, normal);
+  m.indices = {0, 1, 2};
+  return m;
+}
+
+// The camera at z = 3 looking down -z; background black; one light toward the camera.
+Scene BaseScene(ShadingModel model, Mesh mesh) {
+  Scene s;
+  s.width = 67;  // not a multiple of the tile size
+  s.height = 45;
+  s.camera = Camera{{0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 60, 0.1f, 100};
+  s.background = {0, 0, 0};
+  s.ambient = {0.2f, 0.2f, 0.2f};
+  s.lights = {{{0.2f, 0.3f, 1}, {1, 1, 1}}};
+  s.shading.model = model;
+  s.cull = CullMode::kNone;
+  s.models = {MakeModel(std::move(mesh), "mesh")};
+  return s;
+}
+
+const ShadingModel kModels[] = {ShadingModel::kFlat, ShadingModel::kGouraud, ShadingModel::kPhong};
+
+// Every shading model, plain, perspective-correct and two-sided.
+template <typename F>
+void ForEveryMode(const Mesh& mesh, F&& check) {
+  for (ShadingModel model : kModels)
+    for (int variant = 0; variant < 3; ++variant) {
+      Scene s = BaseScene(model, mesh);
+      s.shading.perspective_correct = variant == 1;
+      s.two_sided = variant == 2;
+      SCOPED_TRACE(std::string(ToString(model)) + " variant " + std::to_string(variant));
+      check(s);
+    }
+}
+
+// --- geometry ------------------------------------------------------------------------
+
+TEST(Robustness, TriangleCrossingTheNearPlaneIsClippedAndDrawn) {
+  // One corner behind the camera (z = 10 > eye z = 3), two in front.
+  const Mesh mesh = Triangle({-1, -1, 0}, {1, -1, 0}, {0, 0.2f, 10});
+  ForEveryMode(mesh, [](const Scene& s) {
+    RenderStats stats;
+    const Image img = RenderChecked(s, &stats);
+    EXPECT_GT(CountNot(img, 0, 0, 0), 50);
+    EXPECT_GE(stats.triangles_setup, 1u);
+  });
+}
+
+TEST(Robustness, CornerExactlyAtTheEyeAndOnTheNearPlane) {
+  // w = 0 at the eye; the near plane z_view = -0.1 exactly.
+  for (const Mesh& mesh : {Triangle({0, 0, 3}, {1, -1, 0}, {-1, -1, 0}),
+                           Triangle({-1, -1, 2.9f}, {1, -1, 2.9f}, {0, 1, 0})}) {
+    ForEveryMode(mesh, [](const Scene& s) { RenderChecked(s); });
+  }
+}
+
+TEST(Robustness, TriangleBehindTheCameraIsSkipped) {
+  const Mesh mesh = Triangle({-1, -1, 5}, {1, -1, 5}, {0, 1, 5});
+  ForEveryMode(mesh, [](const Scene& s) {
+    RenderStats stats;
+    const Image img = RenderChecked(s, &stats);
+    EXPECT_EQ(CountNot(img, 0, 0, 0), 0);
+    EXPECT_EQ(stats.triangles_setup, 0u);
+  });
+}
+
+TEST(Robustness, EnormousTriangleBeyondTheGuardBandFillsTheView) {
+  // Far beyond the guard band (2^16 pixels) on every side, in the plane z = 0.
+  const float big = 1e7f;
+  const Mesh mesh = Triangle({-big, -big, 0}, {big, -big, 0}, {0, big, 0});
+  ForEveryMode(mesh, [](const Scene& s) {
+    const Image img = RenderChecked(s);
+    EXPECT_EQ(CountNot(img, 0, 0, 0), s.width * s.height) << "every pixel is covered";
+  });
+}
+
+TEST(Robustness, HugeAndTinyCoordinatesWithTheAutomaticCamera) {
+  // The automatic camera frames whatever is there; extreme scales must not produce NaN
+  // pixels or crash (a model too large for float math may render empty).
+  for (float scale : {1e-30f, 1e-20f, 1e-6f, 1e6f, 1e18f, 1e30f, 1e38f}) {
+    SCOPED_TRACE(scale);
+    Mesh mesh = Triangle(Vec3{-1, -1, 0} * scale, Vec3{1, -1, 0} * scale, Vec3{0, 1, 0} * scale);
+    for (ShadingModel model : kModels) {
+      Scene s = BaseScene(model, mesh);
+      s.camera.reset();
+      RenderChecked(s);
+    }
+  }
+}
+
+TEST(Robustness, SubPixelTrianglesAreDrawnOrSkippedConsistently) {
+  // Triangles far smaller than a pixel, some around a pixel centre, some between centres.
+  Mesh mesh;
+  for (int i = 0; i < 200; ++i) {
+    const float x = -1 + 0.01f * i, y = -0.5f + 0.005f * i, e = 1e-4f * float(1 + i % 7);
+    const auto base = uint32_t(mesh.positions.size());
+    mesh.positions.insert(mesh.positions.end(), {{x, y, 0}, {x + e, y, 0}, {x, y + e, 0}});
+    mesh.normals.insert(mesh.normals.end(), 3, Vec3{0, 0, 1});
+    mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2});
+  }
+  ForEveryMode(mesh, [](const Scene& s) {
+    const Image img = RenderChecked(s);
+    EXPECT_LT(CountNot(img, 0, 0, 0), 200);
+  });
+}
+
+TEST(Robustness, ZeroAreaTrianglesAreSkipped) {
+  Mesh mesh;
+  mesh.positions = {{-1, -1, 0}, {0, 0, 0}, {1, 1, 0}, {0.5f, -0.5f, 0}};
+  mesh.normals.assign(4, {0, 0, 1});
+  mesh.indices = {0, 1, 2,   // collinear
+                  3, 3, 3,   // one point
+                  0, 3, 0};  // two equal corners
+  ForEveryMode(mesh, [](const Scene& s) {
+    RenderStats stats;
+    const Image img = RenderChecked(s, &stats);
+    EXPECT_EQ(CountNot(img, 0, 0, 0), 0);
+    EXPECT_EQ(stats.pixels_shaded, 0u);
+  });
+}
+
+TEST(Robustness, NonFinitePositionsAreRefusedWithAClearError) {
+  for (float bad : {kNaN, kInf, -kInf}) {
+    Scene s = BaseScene(ShadingModel::kPhong, Triangle({bad, 0, 0}, {1, 0, 0}, {0, 1, 0}));
+    try {
+      Render(s);
+      ADD_FAILURE() << "accepted a non-finite position";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("non-finite position"));
+    }
+  }
+}
+
+TEST(Robustness, TransformsThatOverflowSkipTheTriangles) {
+  // Finite positions, but a scale that takes them to infinity in clip space.
+  for (ShadingModel model : kModels) {
+    Scene s = BaseScene(model, Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));
+    s.models[0].transform.scale = 1e38f;
+    s.models[0].transform.translate = {3e38f, 0, 0};
+    RenderChecked(s);
+  }
+}
+
+// --- normals and lighting ------------------------------------------------------------
+
+TEST(Robustness, ZeroLengthNormalsGiveAmbientOnly) {
+  const Mesh mesh = Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0}, {0, 0, 0});
+  for (ShadingModel model : {ShadingModel::kGouraud, ShadingModel::kPhong}) {
+    Scene s = BaseScene(model, mesh);
+    s.models[0].material.ambient = {1, 1, 1};
+    const Image img = RenderChecked(s);
+    const uint8_t* p = img.Pixel(s.width / 2, s.height / 2);
+    EXPECT_EQ(p[0], 51) << "ambient 0.2 only";  // round(0.2 * 255)
+  }
+}
+
+TEST(Robustness, OppositeNormalsCancellingInsideATriangleStayFinite) {
+  // Phong interpolates n = 0 somewhere inside; that pixel is ambient only.
+  Mesh mesh = Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0});
+  mesh.normals = {{0, 0, 1}, {0, 0, -1}, {1e-30f, 0, 0}};
+  ForEveryMode(mesh, [](const Scene& s) { RenderChecked(s); });
+}
+
+TEST(Robustness, NaNNormalsAreRefusedByRenderAndReplacedByTheLoader) {
+  Scene s = BaseScene(ShadingModel::kPhong, Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0}, {kNaN, 0, 1}));
+  EXPECT_THROW(Render(s), Error);
+  // From a file: normals that are NaN or zero are not used; smooth normals are computed.
+  const std::string path = std::string(FASTSHADE_TEST_OUT) + "/nan_normals.obj";
+  std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn nan nan nan\nvn 0 0 0\nvn 0 0 1\n"
+                         "f 1//1 2//2 3//3\n";
+  const Mesh loaded = LoadModel(path);
+  ASSERT_EQ(loaded.normals.size(), 3u);
+  for (const Vec3& n : loaded.normals) EXPECT_NEAR(n.z, 1.0f, 1e-6f);
+}
+
+TEST(Robustness, ShininessZeroAndTenThousand) {
+  const Mesh sphere = testing::UvSphere(16, 32, 1.0f);
+  for (float shininess : {0.0f, 1e-6f, 1.0f, 10000.0f}) {
+    for (ShadingModel model : kModels) {
+      Scene s = BaseScene(model, sphere);
+      s.models[0].material.shininess = shininess;
+      SCOPED_TRACE(std::to_string(shininess) + " " + ToString(model));
+      const Image img = RenderChecked(s);
+      EXPECT_GT(CountNot(img, 0, 0, 0), 500);
+    }
+  }
+}
+
+TEST(Robustness, ZeroLightDirectionIsAnErrorNamingTheLight) {
+  Scene s = BaseScene(ShadingModel::kPhong, Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));
+  s.lights.push_back({{0, 0, 0}, {1, 1, 1}});
+  try {
+    Render(s);
+    FAIL() << "accepted a zero light direction";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("light 1"));
+    EXPECT_THAT(e.what(), HasSubstr("zero direction"));
+  }
+}
+
+TEST(Robustness, TinyAndHugeLightDirectionsAreNormalized) {
+  // Their squared length under- or overflows a float; they still mean a direction.
+  const Mesh mesh = Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0});
+  for (ShadingModel model : kModels) {
+    Scene ref = BaseScene(model, mesh);
+    ref.lights = {{{0, 0, 1}, {1, 1, 1}}};
+    const Image expected = RenderChecked(ref);
+    for (float scale : {1e-40f, 1e-30f, 1e30f, FLT_MAX}) {
+      Scene s = ref;
+      s.lights[0].direction = {0, 0, scale};
+      SCOPED_TRACE(scale);
+      EXPECT_EQ(MaxDiff(RenderChecked(s), expected), 0);
+    }
+  }
+}
+
+TEST(Robustness, DegenerateCamerasRenderOrFailClearly) {
+  const Mesh mesh = Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0});
+  for (ShadingModel model : kModels) {
+    Scene s = BaseScene(model, mesh);
+    s.camera->up = {0, 0, 1};  // parallel to the view direction
+    EXPECT_GT(CountNot(RenderChecked(s), 0, 0, 0), 100);
+    s.camera->up = {0, 0, 0};
+    EXPECT_GT(CountNot(RenderChecked(s), 0, 0, 0), 100);
+    s.camera->up = {0, 1, 0};
+    s.camera->near = 1e-30f;
+    s.camera->far = 1e30f;
+    RenderChecked(s);
+    s.camera->near = 0.1f;
+    s.camera->far = 100;
+    s.camera->fov_y = 1e-4f;
+    RenderChecked(s);
+    s.camera->fov_y = 179.99f;
+    RenderChecked(s);
+    s.camera->eye = {0, 0, 1e30f};
+    RenderChecked(s);
+    s.camera->eye = s.camera->target;
+    EXPECT_THROW(Render(s), Error);
+  }
+}
+
+// --- resource limits -----------------------------------------------------------------
+
+long PeakRssKb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+TEST(Limits, HugeHeaderClaimsAreRefusedWithoutAllocatingForThem) {
+  // Each file claims 10^9 vertices or triangles (or a 12 GB buffer) and holds a few.
+  // ctest runs every test in its own process, so the peak RSS before is this test's.
+  const long before = PeakRssKb();
+  const auto start = std::chrono::steady_clock::now();
+  for (const char* name : {"huge_claim.ply", "huge_claim_binary.ply", "huge_claim.stl",
+                           "huge_claim.gltf", "huge_claim_buffer.gltf", "huge_claim.glb"}) {
+    SCOPED_TRACE(name);
+    try {
+      LoadModel(Bad(name));
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr(name));
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 2.0);
+  EXPECT_LT(PeakRssKb() - before, 64 * 1024) << "peak RSS grew by more than 64 MB";
+}
+
+TEST(Limits, TriangleBudgetIsAClearError) {
+  LoadOptions options;
+  options.max_triangles = 5;
+  try {
+    LoadModel(std::string(FASTSHADE_TEST_DATA) + "/models/cube.obj", options);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("12 triangles, more than the limit of 5"));
+  }
+}
+
+TEST(Limits, TriangleBudgetCoversTheWholeScene) {
+  const std::string dir = std::string(FASTSHADE_TEST_DATA) + "/models";
+  const std::string twoCubes = R"({"models": [{"file": "cube.obj"}, {"file": "cube.obj"}]})";
+  LoadOptions options;
+  options.max_triangles = 24;
+  EXPECT_EQ(ParseScene(twoCubes, dir, "s.json", options).models.size(), 2u);
+  options.max_triangles = 23;
+  try {
+    ParseScene(twoCubes, dir, "s.json", options);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cube.obj"));
+    EXPECT_THAT(e.what(), HasSubstr("limit"));
+  }
+  // The scene can lower the budget, never raise it.
+  const std::string lowered = R"({"max_triangles": 12, "models": [{"file": "cube.obj"}, {"file": "cube.obj"}]})";
+  options.max_triangles = 1000;
+  EXPECT_THROW(ParseScene(lowered, dir, "s.json", options), Error);
+  const std::string raised = R"({"max_triangles": 1000, "models": [{"file": "cube.obj"}, {"file": "cube.obj"}]})";
+  options.max_triangles = 23;
+  EXPECT_THROW(ParseScene(raised, dir, "s.json", options), Error);
+  for (const char* bad : {R"({"max_triangles": 0, "models": [{"file": "cube.obj"}]})",
+                          R"({"max_triangles": -1, "models": [{"file": "cube.obj"}]})",
+                          R"({"max_triangles": "many", "models": [{"file": "cube.obj"}]})"}) {
+    try {
+      ParseScene(bad, dir, "s.json");
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("max_triangles"));
+    }
+  }
+}
+
+TEST(Limits, ImageSizeIsBounded) {
+  Scene s = BaseScene(ShadingModel::kFlat, Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));
+  for (auto [w, h] : {std::pair{0, 10}, {10, 0}, {-1, 10}, {kMaxImageSide + 1, 1}, {1, kMaxImageSide + 1}}) {
+    s.width = w;
+    s.height = h;
+    try {
+      Render(s);
+      ADD_FAILURE() << w << "x" << h;
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("out of range"));
+    }
+  }
+  s.width = kMaxImageSide;  // the largest side works (one row keeps this test small)
+  s.height = 1;
+  EXPECT_EQ(Render(s).rgb.size(), size_t(kMaxImageSide) * 3);
+}
+
+// --- output safety -------------------------------------------------------------------
+
+std::string OutDir(const std::string& name) {
+  const std::string dir = std::string(FASTSHADE_TEST_OUT) + "/robustness_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> Entries(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(OutputSafety, FailedWriteLeavesTheOldFileAndNoTemporary) {
+  const std::string dir = OutDir("failed");
+  const std::string path = dir + "/out.png";
+  std::ofstream(path) << "old contents";
+  Image bad(4, 4);
+  bad.rgb.resize(5);  // inconsistent: refused before any file is created
+  EXPECT_THROW(WriteImage(bad, path), Error);
+  EXPECT_THROW(WriteImage(Image(4, 4), dir + "/out.bmp"), Error);
+  EXPECT_THROW(WriteImage(Image(4, 4), dir + "/no/such/dir/out.png"), Error);
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "old contents");
+  EXPECT_EQ(Entries(dir), std::vector<std::string>{"out.png"});
+}
+
+TEST(OutputSafety, ReadOnlyDirectoryFailsCleanly) {
+  if (geteuid() == 0) GTEST_SKIP() << "root ignores directory permissions";
+  const std::string dir = OutDir("readonly");
+  const std::string path = dir + "/out.ppm";
+  WriteImage(Image(2, 2), path);
+  chmod(dir.c_str(), 0555);
+  EXPECT_THROW(WriteImage(Image(3, 3), path), Error);
+  chmod(dir.c_str(), 0755);
+  EXPECT_EQ(ReadImage(path).width, 2);
+  EXPECT_EQ(Entries(dir), std::vector<std::string>{"out.ppm"});
+}
+
+TEST(OutputSafety, SuccessReplacesTheFileAtomicallyAndKeepsItsMode) {
+  const std::string dir = OutDir("replace");
+  const std::string path = dir + "/out.png";
+  WriteImage(Image(2, 2), path);
+  chmod(path.c_str(), 0640);
+  Image next(5, 3);
+  next.rgb.assign(next.rgb.size(), 200);
+  WriteImage(next, path);
+  const Image back = ReadImage(path);
+  EXPECT_EQ(back.width, 5);
+  EXPECT_EQ(back.rgb, next.rgb);
+  struct stat st {};
+  ASSERT_EQ(stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0640u);
+  EXPECT_EQ(Entries(dir), std::vector<std::string>{"out.png"});
+}
+
+TEST(OutputSafety, CliFailureLeavesNoOutputFile) {
+  const std::string dir = OutDir("cli");
+  const std::string out = dir + "/out.png";
+  const std::string cmd = std::string(FASTSHADE_CLI) + " render " + Bad("huge_claim.ply") + " -o " + out +
+                          " 2>/dev/null";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(Entries(dir).empty());
+  const std::string budget = std::string(FASTSHADE_CLI) + " render " + std::string(FASTSHADE_TEST_DATA) +
+                             "/models/cube.obj --max-triangles 3 --size 32x32 -o " + out + " 2>" + dir +
+                             "/err.txt";
+  EXPECT_NE(std::system(budget.c_str()), 0);
+  std::ifstream in(dir + "/err.txt");
+  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(err, HasSubstr("more than the limit of 3"));
+  EXPECT_EQ(Entries(dir), std::vector<std::string>{"err.txt"});
+}
+
+}  // namespace
+}  // namespace fastshade

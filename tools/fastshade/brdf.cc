@@ -1,0 +1,242 @@
+// fastshade brdf: how well the cheaper specular powers (METHODS.md §5, shade/specular.h)
+// approximate cos^n(γ), and what one SIMD evaluation costs.
+//   fastshade brdf [--csv] [--plot FILE.png] [--n N] [--tolerance T] [--bench-ms MS]
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "plot.h"
+#include "shade/specular.h"
+
+namespace fastshade::cli {
+namespace {
+
+using shade::SpecularEval;
+using shade::SpecularKind;
+
+const std::vector<double> kTableN = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1000};
+const std::vector<SpecularKind> kKinds = {SpecularKind::kExact,    SpecularKind::kCosK,  SpecularKind::kSchlick,
+                                          SpecularKind::kSchlickK, SpecularKind::kPoly2, SpecularKind::kPoly3,
+                                          SpecularKind::kLyon};
+
+struct Row {
+  SpecularKind kind;
+  int param;
+  double n;
+  shade::SpecularErrors err;
+  double ns = 0;
+};
+
+std::string ParamText(SpecularKind kind, int param) {
+  const bool has = kind == SpecularKind::kCosK || kind == SpecularKind::kSchlickK || kind == SpecularKind::kLyon;
+  return has ? std::to_string(param) : "";
+}
+
+std::string Label(SpecularKind kind, int param) {
+  const std::string p = ParamText(kind, param);
+  if (p.empty()) return shade::ToString(kind);
+  return std::string(shade::ToString(kind)) + (kind == SpecularKind::kLyon ? " j=" : " k=") + p;
+}
+
+// ns per SIMD evaluation: the best of three runs of about `ms` each over 2048 values of
+// t (uniform in γ), single-threaded, on the dispatched target.
+double TimeNs(const std::function<void(const float*, float*, size_t)>& fn, double ms) {
+  constexpr size_t kCount = 2048;
+  std::vector<float> t(kCount), out(kCount);
+  for (size_t i = 0; i < kCount; ++i) t[i] = float(std::cos(std::numbers::pi / 2 * double(i) / kCount));
+  double best = 1e300;
+  for (int rep = 0; rep < 3; ++rep) {
+    size_t calls = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    double elapsed = 0;
+    do {
+      for (int i = 0; i < 16; ++i) fn(t.data(), out.data(), kCount);
+      calls += 16;
+      elapsed = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    } while (elapsed < ms * 1e6 / 3);
+    best = std::min(best, elapsed / double(calls * kCount));
+  }
+  return best;
+}
+
+void WritePlot(const BrdfOptions& o, const std::vector<Row>& rows) {
+  using plot::Rgb;
+  using plot::Series;
+  const double n = o.plotN;
+  const std::vector<Rgb> colors = {{0.85f, 0.10f, 0.10f}, {0.95f, 0.55f, 0.05f}, {0.10f, 0.45f, 0.85f},
+                                   {0.05f, 0.65f, 0.65f}, {0.55f, 0.25f, 0.75f}, {0.10f, 0.60f, 0.15f},
+                                   {0.75f, 0.20f, 0.55f}, {0.45f, 0.35f, 0.10f}, {0.40f, 0.40f, 0.40f}};
+  // The curves at n: cosk with the paper's k = 1 and 3, and the other evaluators with the
+  // parameter they choose for this tolerance.
+  std::vector<std::pair<SpecularKind, int>> curves = {
+      {SpecularKind::kCosK, 1}, {SpecularKind::kCosK, 3}, {SpecularKind::kSchlick, 0},
+      {SpecularKind::kSchlickK, shade::ChooseSpecularParam(SpecularKind::kSchlickK, float(n), o.tolerance)},
+      {SpecularKind::kPoly2, 0}, {SpecularKind::kPoly3, 0},
+      {SpecularKind::kLyon, shade::ChooseSpecularParam(SpecularKind::kLyon, float(n), o.tolerance)}};
+  // γ range: until the exact lobe is below 1e-3, with room for the tails.
+  const double gEnd = std::min(90.0, 1.6 * std::acos(std::pow(1e-3, 1 / n)) * 180 / std::numbers::pi);
+  const int samples = 1200;
+  auto gammaAt = [&](int i) { return gEnd * i / samples; };
+
+  const int W = 1100, panelH = 420;
+  plot::Canvas canvas(W, 3 * (panelH + 120) + 40);
+  char title[160];
+
+  plot::Panel a{130, 60, W - 40, 60 + panelH, 0, gEnd, -0.02, 1.02};
+  std::snprintf(title, sizeof title, "cos^n(\x01) and the approximations, n = %g", n);
+  a.title = title;
+  a.xlabel = "\x01 (degrees)";
+  a.ylabel = "specular power";
+  plot::Panel b{130, a.y1 + 120, W - 40, a.y1 + 120 + panelH, 0, gEnd, 0, 0};
+  std::snprintf(title, sizeof title, "error (approximation - exact) against \x01, n = %g, tolerance %.4g", n,
+                double(o.tolerance));
+  b.title = title;
+  b.xlabel = "\x01 (degrees)";
+  b.ylabel = "error";
+
+  Series exact{"exact", {0, 0, 0}, {}, {}, 2.6};
+  for (int i = 0; i <= samples; ++i) {
+    exact.x.push_back(gammaAt(i));
+    exact.y.push_back(std::pow(std::cos(gammaAt(i) * std::numbers::pi / 180), n));
+  }
+  a.series.push_back(exact);
+  double emin = 0, emax = 0;
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const SpecularEval e = shade::MakeSpecular(curves[c].first, curves[c].second, float(n));
+    Series s{Label(curves[c].first, curves[c].second), colors[c], {}, {}};
+    Series d = s;
+    for (int i = 0; i <= samples; ++i) {
+      const double t = std::cos(gammaAt(i) * std::numbers::pi / 180);
+      const double v = shade::EvalSpecularDouble(e, n, t);
+      s.x.push_back(gammaAt(i));
+      s.y.push_back(v);
+      d.x.push_back(gammaAt(i));
+      d.y.push_back(v - std::pow(t, n));
+      emin = std::min(emin, d.y.back());
+      emax = std::max(emax, d.y.back());
+    }
+    a.series.push_back(s);
+    b.series.push_back(d);
+  }
+  const double pad = 0.05 * (emax - emin);
+  b.ymin = emin - pad, b.ymax = emax + pad;
+  b.series.push_back({"+-tolerance", {0, 0, 0}, {0, gEnd}, {o.tolerance, o.tolerance}, 1.2, 6});
+  b.series.push_back({"", {0, 0, 0}, {0, gEnd}, {-o.tolerance, -o.tolerance}, 1.2, 6});
+  plot::DrawPanel(canvas, a);
+  plot::DrawPanel(canvas, b);
+
+  // Max error against n (log-log), fixed parameters.
+  plot::Panel c{130, b.y1 + 120, W - 40, b.y1 + 120 + panelH, 1, 1000, 1e-6, 1, true, true};
+  c.title = "max abs error over \x01 in [0, 90] against n";
+  c.xlabel = "n";
+  c.ylabel = "max abs error";
+  c.legendRight = false;
+  const std::vector<std::pair<SpecularKind, int>> fixed = {
+      {SpecularKind::kCosK, 1},     {SpecularKind::kCosK, 3}, {SpecularKind::kSchlick, 0},
+      {SpecularKind::kSchlickK, 2}, {SpecularKind::kSchlickK, 8}, {SpecularKind::kPoly2, 0},
+      {SpecularKind::kPoly3, 0},    {SpecularKind::kLyon, 4}, {SpecularKind::kLyon, 8}};
+  std::vector<double> ns;
+  for (int i = 0; i <= 40; ++i) ns.push_back(std::min(1000.0, std::pow(2.0, i / 4.0)));
+  std::vector<Series> errSeries(fixed.size());
+  tbb::parallel_for(size_t(0), fixed.size(), [&](size_t f) {
+    Series s{Label(fixed[f].first, fixed[f].second), colors[f], {}, {}};
+    if (fixed[f].first == SpecularKind::kLyon && fixed[f].second == 8) s.dash = 8;
+    if (fixed[f].first == SpecularKind::kSchlickK && fixed[f].second == 8) s.dash = 8;
+    for (double nv : ns) {
+      const double err = shade::SpecularMaxError(shade::MakeSpecular(fixed[f].first, fixed[f].second, float(nv)),
+                                                 nv, 2048, 1e300);
+      s.x.push_back(nv);
+      s.y.push_back(std::max(err, 1e-7));
+    }
+    errSeries[f] = s;
+  });
+  c.series = errSeries;
+  c.series.push_back({"tolerance", {0, 0, 0}, {1, 1000}, {o.tolerance, o.tolerance}, 1.2, 6});
+  plot::DrawPanel(canvas, c);
+  (void)rows;
+  WriteImage(canvas.image(), o.plot);
+}
+
+}  // namespace
+
+int RunBrdf(const BrdfOptions& o) {
+  if (!o.plot.empty()) ImageFormatFromPath(o.plot);  // a bad extension fails before any work
+  std::vector<Row> rows;
+  for (SpecularKind kind : kKinds)
+    for (int p : shade::TableParams(kind))
+      for (double n : kTableN) rows.push_back({kind, p, n, {}, 0});
+  tbb::parallel_for(size_t(0), rows.size(), [&](size_t i) {
+    rows[i].err = shade::MeasureSpecularErrors(shade::MakeSpecular(rows[i].kind, rows[i].param, float(rows[i].n)),
+                                               rows[i].n);
+  });
+  // Cost does not depend on n (no evaluator branches on its data): timed once per
+  // evaluator and parameter with n = 64.
+  std::map<std::pair<int, int>, double> ns;
+  if (o.benchMs > 0) {
+    for (Row& r : rows) {
+      const auto key = std::make_pair(int(r.kind), r.param);
+      if (!ns.count(key)) {
+        const SpecularEval e = shade::MakeSpecular(r.kind, r.param, 64.0f);
+        ns[key] = TimeNs([&](const float* t, float* out, size_t c) { shade::EvalSpecularSimd(e, t, out, c); }, o.benchMs);
+      }
+      r.ns = ns[key];
+    }
+  }
+  const std::string target = ActiveSimdTarget();
+
+  if (o.csv) {
+    std::printf("evaluator,param,n,max_abs_error,rms_error,integral_error,ns_per_eval\n");
+    for (const Row& r : rows)
+      std::printf("%s,%s,%g,%.9g,%.9g,%.9g,%.4f\n", shade::ToString(r.kind), ParamText(r.kind, r.param).c_str(), r.n,
+                  r.err.maxAbs, r.err.rms, r.err.integralRel, r.ns);
+  } else {
+    std::printf("Specular power evaluators against cos^n(gamma), gamma in [0, pi/2] (docs/SPECULAR.md)\n");
+    std::printf("max_abs: max |approx - exact|; rms: over gamma uniform; integral: relative error of the lobe\n");
+    std::printf("integral of f(gamma) sin(gamma); ns/eval: one SIMD evaluation (%s, one thread)\n\n", target.c_str());
+    for (double n : kTableN) {
+      std::printf("n = %g\n  %-14s %12s %12s %12s %9s\n", n, "evaluator", "max_abs", "rms", "integral", "ns/eval");
+      for (const Row& r : rows)
+        if (r.n == n)
+          std::printf("  %-14s %12.3e %12.3e %+12.3e %9.3f\n", Label(r.kind, r.param).c_str(), r.err.maxAbs, r.err.rms,
+                      r.err.integralRel, r.ns);
+      std::printf("\n");
+    }
+    if (o.benchMs > 0) {
+      const double acosNs = TimeNs([](const float* t, float* out, size_t c) { shade::AcosSimd(t, out, c); }, o.benchMs);
+      std::printf("gamma = acos(t) alone (what cosk pays for the angle): %.3f ns per evaluation\n\n", acosNs);
+    }
+    std::printf("auto at tolerance %.6g (max abs error), and the smallest k of schlick-k that meets it:\n",
+                double(o.tolerance));
+    std::printf("  %6s  %-14s %12s  %-10s %s\n", "n", "auto picks", "max_abs", "schlick-k k", "log2(n)-2");
+    for (double n : kTableN) {
+      const SpecularEval e = shade::ChooseAutoSpecular(float(n), o.tolerance);
+      bool meets = false;
+      const int k = shade::ChooseSpecularParam(SpecularKind::kSchlickK, float(n), o.tolerance, &meets);
+      std::printf("  %6g  %-14s %12.3e  %-10s %.2f\n", n, Label(e.kind, e.param).c_str(),
+                  shade::MeasureSpecularErrors(e, n).maxAbs, meets ? std::to_string(k).c_str() : "none",
+                  std::log2(n) - 2);
+    }
+    std::printf("\nThe paper's claim (METHODS.md 5a): \"relative error 3%% with k = 1 and 3\", under each measure:\n");
+    std::printf("  %6s %-8s %10s %14s %12s %12s\n", "n", "cosk", "max_abs", "max_rel_half", "integral", "fwhm");
+    for (double n : kTableN)
+      for (int k : {1, 3}) {
+        const shade::SpecularErrors e = shade::MeasureSpecularErrors(shade::MakeSpecular(SpecularKind::kCosK, k, float(n)), n);
+        std::printf("  %6g k=%-6d %10.4f %14.4f %+12.4f %+12.4f\n", n, k, e.maxAbs, e.maxRelHalf, e.integralRel,
+                    e.fwhmRel);
+      }
+    std::printf("  max_rel_half: max relative error where exact >= 1/2; fwhm: relative error of the half-maximum angle\n");
+  }
+  if (!o.plot.empty()) WritePlot(o, rows);
+  return 0;
+}
+
+}  // namespace fastshade::cli
