@@ -55,9 +55,20 @@ struct Mat4 {
   float operator()(int row, int col) const { return m[col][row]; }
   float& operator()(int row, int col) { return m[col][row]; }
 
-  Vec4 operator*(Vec4 v) const;
-  Vec3 TransformPoint(Vec3 p) const;   // w = 1, no divide
-  Vec3 TransformVector(Vec3 v) const;  // w = 0
+  Vec4 operator*(Vec4 v) const {
+    return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z + m[3][0] * v.w,
+            m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z + m[3][1] * v.w,
+            m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z + m[3][2] * v.w,
+            m[0][3] * v.x + m[1][3] * v.y + m[2][3] * v.z + m[3][3] * v.w};
+  }
+  Vec3 TransformPoint(Vec3 p) const {  // w = 1, no divide
+    const Vec4 r = (*this) * Vec4{p.x, p.y, p.z, 1.0f};
+    return {r.x, r.y, r.z};
+  }
+  Vec3 TransformVector(Vec3 v) const {  // w = 0
+    const Vec4 r = (*this) * Vec4{v.x, v.y, v.z, 0.0f};
+    return {r.x, r.y, r.z};
+  }
   Mat4 Inverse() const;                // general 4x4 inverse (cofactors)
   Mat4 Transpose() const;
 };

@@ -80,24 +80,6 @@ Mat4 Mat4::Perspective(float fovYDegrees, float aspect, float near, float far) {
   return r;
 }
 
-Vec4 Mat4::operator*(Vec4 v) const {
-  const Mat4& a = *this;
-  return {a(0, 0) * v.x + a(0, 1) * v.y + a(0, 2) * v.z + a(0, 3) * v.w,
-          a(1, 0) * v.x + a(1, 1) * v.y + a(1, 2) * v.z + a(1, 3) * v.w,
-          a(2, 0) * v.x + a(2, 1) * v.y + a(2, 2) * v.z + a(2, 3) * v.w,
-          a(3, 0) * v.x + a(3, 1) * v.y + a(3, 2) * v.z + a(3, 3) * v.w};
-}
-
-Vec3 Mat4::TransformPoint(Vec3 p) const {
-  const Vec4 r = (*this) * Vec4{p.x, p.y, p.z, 1.0f};
-  return {r.x, r.y, r.z};
-}
-
-Vec3 Mat4::TransformVector(Vec3 v) const {
-  const Vec4 r = (*this) * Vec4{v.x, v.y, v.z, 0.0f};
-  return {r.x, r.y, r.z};
-}
-
 Mat4 Mat4::Transpose() const {
   Mat4 r;
   for (int i = 0; i < 4; ++i)

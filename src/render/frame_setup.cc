@@ -70,16 +70,16 @@ bool EmitTriangle(const ScreenVertex v[3], int width, int height, const raster::
 
 }  // namespace
 
-std::vector<BinnedChunk> SetupAndBinTriangles(const std::vector<ModelInput>& models,
-                                              const FrameShading& shading, int width, int height,
-                                              bool cullBack, bool twoSided, const TileGrid& grid,
-                                              SetupStats* stats) {
+void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShading& shading,
+                          int width, int height, bool cullBack, bool twoSided, const TileGrid& grid,
+                          std::vector<BinnedChunk>* chunksOut, SetupStats* stats) {
   std::vector<size_t> firstTriangle(models.size() + 1, 0);
   for (size_t m = 0; m < models.size(); ++m)
     firstTriangle[m + 1] = firstTriangle[m] + models[m].mesh->TriangleCount();
   const size_t total = firstTriangle.back();
   const size_t numChunks = (total + kChunkTriangles - 1) / kChunkTriangles;
-  std::vector<BinnedChunk> chunks(numChunks);
+  std::vector<BinnedChunk>& chunks = *chunksOut;
+  chunks.resize(numChunks);
   std::vector<uint64_t> setupCounts(numChunks, 0);
   const AttributeLayout layout = MakeLayout(shading, cullBack, twoSided);
   const geometry::ClipVolume volume = geometry::MakeClipVolume(width, height);
@@ -89,6 +89,7 @@ std::vector<BinnedChunk> SetupAndBinTriangles(const std::vector<ModelInput>& mod
   tbb::parallel_for(size_t(0), numChunks, [&](size_t c) {
     BinnedChunk& chunk = chunks[c];
     const size_t begin = c * kChunkTriangles, end = std::min(total, begin + kChunkTriangles);
+    chunk.tris.clear();
     chunk.tris.reserve(end - begin);
     size_t m = std::upper_bound(firstTriangle.begin(), firstTriangle.end(), begin) - firstTriangle.begin() - 1;
     for (size_t g = begin; g < end; ++g) {
@@ -152,7 +153,6 @@ std::vector<BinnedChunk> SetupAndBinTriangles(const std::vector<ModelInput>& mod
     stats->trianglesIn = total;
     for (uint64_t n : setupCounts) stats->trianglesSetup += n;
   }
-  return chunks;
 }
 
 std::vector<BinnedChunk> SetupAndBinScreenTriangles(const std::vector<ScreenVertex>& verts, int width,

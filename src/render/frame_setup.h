@@ -22,10 +22,11 @@ struct SetupStats {
 // Triangles per chunk: fixed, so binning order (and the image) never depends on threads.
 inline constexpr size_t kChunkTriangles = 4096;
 
-std::vector<BinnedChunk> SetupAndBinTriangles(const std::vector<ModelInput>& models,
-                                              const FrameShading& shading, int width, int height,
-                                              bool cullBack, bool twoSided, const TileGrid& grid,
-                                              SetupStats* stats);
+// Fills `chunks` (resized to the chunk count; the chunks' storage is reused from the
+// previous frame, so a steady stream of frames allocates nothing here).
+void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShading& shading,
+                          int width, int height, bool cullBack, bool twoSided, const TileGrid& grid,
+                          std::vector<BinnedChunk>* chunks, SetupStats* stats);
 
 // Sets up and bins triangles given directly in screen space (pixels, y down), 3
 // vertices each: the same setup, binning and tile path as a frame, for the coverage tests.

@@ -33,6 +33,24 @@ int ThreadCount(int requested) {
   return requested > 0 ? requested : tbb::this_task_arena::max_concurrency();
 }
 
+// What a frame allocates, kept per calling thread between frames.
+struct FrameScratch {
+  std::vector<geometry::VertexStream> streams;
+  std::vector<BinnedChunk> chunks;
+
+  // A frame of more than 4M triangles gives its memory back rather than keep it.
+  void ReleaseIfLarge() {
+    size_t tris = 0;
+    for (const BinnedChunk& c : chunks) tris += c.tris.capacity();
+    if (tris > (size_t(4) << 20)) *this = FrameScratch();
+  }
+};
+
+FrameScratch& CallerScratch() {
+  thread_local FrameScratch scratch;
+  return scratch;
+}
+
 // Runs the tile workers over every tile; returns the pixels shaded. Each worker thread
 // shades into its own tile buffer, which stays in its cache from tile to tile.
 uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference) {
@@ -155,7 +173,11 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
   RenderStats local;
   tbb::task_arena arena(ThreadCount(options.threads));
   arena.execute([&] {
-    std::vector<geometry::VertexStream> streams(scene.models.size());
+    // Per-frame arrays live on in the calling thread's scratch and keep their capacity,
+    // so rendering frame after frame (bench, animation) allocates nothing once warm.
+    FrameScratch& scratch = CallerScratch();
+    std::vector<geometry::VertexStream>& streams = scratch.streams;
+    streams.resize(scene.models.size());
     std::vector<ModelInput> inputs;
     for (size_t m = 0; m < scene.models.size(); ++m) {
       const Model& model = scene.models[m];
@@ -168,13 +190,14 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     const auto t1 = Clock::now();
     const TileGrid grid = MakeGrid(scene.width, scene.height);
     SetupStats setupStats;
-    std::vector<BinnedChunk> chunks = SetupAndBinTriangles(inputs, shading, scene.width, scene.height,
-                                                           scene.cull == CullMode::kBack, scene.two_sided,
-                                                           grid, &setupStats);
+    std::vector<BinnedChunk>& chunks = scratch.chunks;
+    SetupAndBinTriangles(inputs, shading, scene.width, scene.height, scene.cull == CullMode::kBack,
+                         scene.two_sided, grid, &chunks, &setupStats);
     const auto t2 = Clock::now();
     const FrameOutput output{scene.width, scene.height, out->rgb.data(), nullptr};
     const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, output};
     local.pixels_shaded = ShadeTiles(ctx, options.scalar_reference);
+    scratch.ReleaseIfLarge();
     const auto t3 = Clock::now();
     local.triangles_in = setupStats.trianglesIn;
     local.triangles_setup = setupStats.trianglesSetup;
