@@ -110,15 +110,20 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
   ExpectFailure("render " + model + " --shading toon", 2, {"toon"});
   ExpectFailure("render " + model + " --method nonsense", 2, {"nonsense"});
   ExpectFailure("render " + model + " --background 1,2", 2, {"--background"});
-  EXPECT_EQ(Run("render " + model + " --no-such-flag").status, 2);
-  EXPECT_EQ(Run("frobnicate").status, 2);
+  ExpectFailure("render " + model + " --threads -1", 2, {"--threads"});
+  ExpectFailure("bench " + Data("models/cube.obj") + " --frames 0", 2, {"--frames"});
+  ExpectFailure("render " + model + " --crease-angle -3", 2, {"--crease-angle"});
+  ExpectFailure("render " + model + " --no-such-flag", 2, {"--no-such-flag"});
+  ExpectFailure("frobnicate", 2, {"frobnicate"});
+  EXPECT_EQ(Run("").status, 2) << "no subcommand: help and a usage status";
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
 }
 
 TEST_F(CliTest, UnwritableOutputLeavesNothing) {
   ExpectFailure("render " + Data("models/cube.obj") + " -o " + (dir_ / "missing_dir" / "out.png").string(), 1,
                 {"out.png"});
-  ExpectFailure("render " + Data("models/cube.obj") + " -o " + (dir_ / "out.gif").string(), 1, {"out.gif"});
+  ExpectFailure("render " + Data("models/cube.obj") + " -o " + (dir_ / "out.gif").string(), 2, {"out.gif"});
+  ExpectFailure("render " + Data("models/cube.obj") + " -o " + dir_.string(), 1, {"is a directory"});
   EXPECT_FALSE(fs::exists(dir_ / "out.gif"));
   EXPECT_FALSE(fs::exists(dir_ / "missing_dir"));
 }

@@ -29,8 +29,10 @@ TileGrid MakeGrid(int width, int height) {
   return {(width + kTileSize - 1) / kTileSize, (height + kTileSize - 1) / kTileSize};
 }
 
+// More threads than cores are clamped to the cores (the image is the same either way).
 int ThreadCount(int requested) {
-  return requested > 0 ? requested : tbb::this_task_arena::max_concurrency();
+  const int cores = tbb::this_task_arena::max_concurrency();
+  return requested > 0 ? std::min(requested, cores) : cores;
 }
 
 // What a frame allocates, kept per calling thread between frames.
@@ -164,7 +166,7 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     shading.materials.push_back({Mul(m.ambient, scene.ambient), m.diffuse, m.specular, m.shininess});
   }
   shading.specular = shade::ResolveSpecular(scene.shading.specular, scene.shading.specular_tolerance,
-                                            shading.method, &shading.materials);
+                                            shading.model, shading.method, &shading.materials);
 
   // Every pixel is written by its tile: reuse the caller's storage without clearing it.
   out->width = scene.width;
@@ -173,6 +175,7 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
   RenderStats local;
   tbb::task_arena arena(ThreadCount(options.threads));
   arena.execute([&] {
+    const auto tStart = Clock::now();
     // Per-frame arrays live on in the calling thread's scratch and keep their capacity,
     // so rendering frame after frame (bench, animation) allocates nothing once warm.
     FrameScratch& scratch = CallerScratch();
@@ -201,7 +204,7 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     const auto t3 = Clock::now();
     local.triangles_in = setupStats.trianglesIn;
     local.triangles_setup = setupStats.trianglesSetup;
-    local.ms_transform = Ms(t0, t1);
+    local.ms_transform = Ms(tStart, t1);
     local.ms_setup = Ms(t1, t2);
     local.ms_raster = Ms(t2, t3);
     local.ms_total = Ms(t0, t3);

@@ -32,6 +32,10 @@ struct UsageError : Error {
 
 Scene LoadSceneWithOverrides(const SceneOverrides& o);
 
+// Fails early on an output path that cannot work: an unknown extension (a usage error), a
+// directory, or a directory that does not exist.
+void CheckOutputPath(const std::string& output);
+
 // fastshade brdf: the error table and plots of the specular evaluators (brdf.cc).
 struct BrdfOptions {
   bool csv = false;

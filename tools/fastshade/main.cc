@@ -42,7 +42,23 @@ Vec3 ParseColor(const std::string& text) {
 
 }  // namespace
 
+void CheckOutputPath(const std::string& output) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path path(output);
+  if (fs::is_directory(path, ec)) throw Error(output + ": is a directory");
+  try {
+    ImageFormatFromPath(output);
+  } catch (const Error& e) {
+    throw UsageError(std::string("-o: ") + e.what());
+  }
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  if (!fs::is_directory(dir, ec)) throw Error(output + ": cannot write: directory '" + dir.string() + "' does not exist");
+}
+
 Scene LoadSceneWithOverrides(const SceneOverrides& o) {
+  if (!(o.creaseAngle >= 0.0f && o.creaseAngle <= 180.0f))
+    throw UsageError("--crease-angle: must be in [0, 180] degrees, got " + std::to_string(o.creaseAngle));
   LoadOptions load;
   load.crease_angle_deg = o.creaseAngle;
   load.max_triangles = o.maxTriangles;
@@ -108,7 +124,7 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
   cmd->add_option("input", o->input, "Scene file (.json) or model (.obj .ply .stl .gltf .glb); none: the built-in teapot scene");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT");
   cmd->add_option("--shading", o->shading, "Shading model: flat, gouraud or phong");
-  cmd->add_option("--method", o->method, "Method of the shading model (see docs/scene-format.md)");
+  cmd->add_option("--method", o->method, "Method of the shading model (see docs/scene-format.md); bench: all for every method");
   cmd->add_option("--shininess", o->shininess, "Specular exponent for every material");
   cmd->add_option("--specular", o->specular,
                   "Specular power evaluator: exact, cosk, schlick, schlick-k, poly2, poly3, lyon (NAME:PARAM "
@@ -142,7 +158,7 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "Render a scene or model to an image (PNG or PPM)");
   AddSceneOptions(render, &renderOpts);
   render->add_option("-o,--output", output, "Output image (.png or .ppm)");
-  render->add_option("--threads", renderThreads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  render->add_option("--threads", renderThreads, "Worker threads (default 0: all cores)");
   render->add_flag("--timings", timings, "Print load, render and encode times to stderr");
   render->add_flag("--scalar-reference", renderScalar, "Use the scalar reference kernels instead of SIMD");
 
@@ -151,9 +167,9 @@ int main(int argc, char** argv) {
   bool json = false, benchScalar = false;
   CLI::App* bench = app.add_subcommand("bench", "Render repeatedly and report frame time and throughput");
   AddSceneOptions(bench, &benchOpts);
-  bench->add_option("--threads", benchThreads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
-  bench->add_option("--frames", frames, "Timed frames")->check(CLI::PositiveNumber);
-  bench->add_option("--warmup", warmup, "Untimed frames first")->check(CLI::NonNegativeNumber);
+  bench->add_option("--threads", benchThreads, "Worker threads (default 0: all cores)");
+  bench->add_option("--frames", frames, "Timed frames (default 20)");
+  bench->add_option("--warmup", warmup, "Untimed frames first (default 2)");
   bench->add_flag("--json", json, "Machine-readable output (one JSON object)");
   bench->add_flag("--scalar-reference", benchScalar, "Use the scalar reference kernels instead of SIMD");
 
@@ -169,16 +185,34 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    // One line, in the same form as every other error.
+    std::fprintf(stderr, "fastshade: %s (see fastshade --help)\n", e.what());
+    return 2;
+  }
+  if (!*render && !*bench && !*brdf) {
+    std::fprintf(stderr, "%s", app.help().c_str());
+    return 2;
   }
 
   try {
+    auto threadsInRange = [](int threads) {
+      if (threads < 0) throw cli::UsageError("--threads: must be 0 (all cores) or more, got " + std::to_string(threads));
+    };
+    threadsInRange(renderThreads);
+    threadsInRange(benchThreads);
+    if (frames < 1) throw cli::UsageError("--frames: must be at least 1, got " + std::to_string(frames));
+    if (warmup < 0) throw cli::UsageError("--warmup: must be 0 or more, got " + std::to_string(warmup));
     if (*brdf) return cli::RunBrdf(brdfOpts);
     if (*bench) return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar);
-    // `fastshade` alone renders the built-in scene, as `fastshade render` does.
     const auto t0 = std::chrono::steady_clock::now();
-    ImageFormatFromPath(output);  // fail on a bad extension before any work
+    cli::CheckOutputPath(output);  // before any work: a big model is not rendered in vain
     const Scene scene = cli::LoadSceneWithOverrides(renderOpts);
     const double msLoad = MsSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
@@ -191,6 +225,10 @@ int main(int argc, char** argv) {
     const auto t2 = std::chrono::steady_clock::now();
     WriteImage(image, output);
     const double msEncode = MsSince(t2);
+    if (stats.triangles_in > 0 && stats.triangles_setup == 0) {
+      std::fprintf(stderr, "fastshade: warning: %s: nothing visible: all %llu triangles were culled or outside the view\n",
+                   output.c_str(), static_cast<unsigned long long>(stats.triangles_in));
+    }
     if (timings) {
       std::fprintf(stderr,
                    "load %.2f ms, render %.2f ms (transform %.2f, setup %.2f, raster+shade %.2f), "
