@@ -22,6 +22,8 @@ fastshade_add_test(test_render test_render.cc)
 fastshade_add_test(test_cli test_cli.cc)
 add_dependencies(test_cli fastshade_cli)
 fastshade_add_test(test_golden test_golden.cc)
+fastshade_add_test(test_specular test_specular.cc)
+add_dependencies(test_specular fastshade_cli)
 fastshade_add_test(test_gouraud_methods test_gouraud_methods.cc)
 # --- io (loaders, scene file, images, CLI errors) ---
 fastshade_add_test(test_loaders test_loaders.cc)

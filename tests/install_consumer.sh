@@ -7,7 +7,15 @@ source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build_dir" --prefix "$work/prefix" > "$work/install.log"
-cmake -S "$source_dir/examples/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
+# A sanitizer build's static library needs its runtime in the consumer's link as well.
+flags=()
+cache="$build_dir/CMakeCache.txt"
+if grep -q "^FASTSHADE_SANITIZE:BOOL=ON" "$cache"; then
+  flags=(-DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow")
+elif grep -q "^FASTSHADE_TSAN:BOOL=ON" "$cache"; then
+  flags=(-DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread")
+fi
+cmake -S "$source_dir/examples/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" "${flags[@]}" > "$work/configure.log"
 cmake --build "$work/build" -j2 > "$work/build.log"
 "$work/build/render_model" "$source_dir/tests/data/models/cube.obj" "$work/cube.png"
 test -s "$work/cube.png"

@@ -5,14 +5,22 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <tbb/global_control.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "fastshade/error.h"
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "io/stl_binary.h"
 
 namespace fastshade {
 namespace {
@@ -248,6 +256,169 @@ TEST(LoadModel, TriangleBudget) {
   }
   options.max_triangles = 23;  // 12 per instance, two instances
   EXPECT_THROW(LoadModel(Model("scene.gltf"), options), Error);
+}
+
+// --- the direct binary STL reader -------------------------------------------------
+
+std::string LoadError(const std::string& path);
+
+void ExpectSameMesh(const Mesh& a, const Mesh& b) {
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  ASSERT_EQ(a.normals.size(), b.normals.size());
+  ASSERT_EQ(a.indices, b.indices);
+  // Bit for bit: the renderer's output must not depend on which reader ran.
+  EXPECT_EQ(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)), 0);
+}
+
+// A binary STL written by the test: facets of (normal, three corners).
+std::string WriteBinaryStl(const std::string& name, const std::vector<std::array<Vec3, 4>>& facets) {
+  const std::string path = std::string(FASTSHADE_TEST_OUT) + "/" + name;
+  std::ofstream out(path, std::ios::binary);
+  const std::string header(80, ' ');
+  out.write(header.data(), 80);
+  const auto count = static_cast<uint32_t>(facets.size());
+  out.write(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& f : facets) {
+    for (const Vec3& v : f) {
+      const float xyz[3] = {v.x, v.y, v.z};
+      out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
+    }
+    const uint16_t attribute = 0;
+    out.write(reinterpret_cast<const char*>(&attribute), 2);
+  }
+  return path;
+}
+
+// A wavy grid with shared corners, -0 coordinates, a degenerate facet, and normals from
+// the winding (or zero).
+std::vector<std::array<Vec3, 4>> GridFacets(bool withNormals) {
+  std::vector<std::array<Vec3, 4>> facets;
+  auto at = [](int i, int j) {
+    return Vec3(i == 0 ? -0.0f : 0.1f * i, 0.05f * std::sin(0.7f * i + 0.3f * j), j == 0 ? -0.0f : 0.1f * j);
+  };
+  for (int i = 0; i < 40; ++i) {
+    for (int j = 0; j < 30; ++j) {
+      const Vec3 a = at(i, j), b = at(i + 1, j), c = at(i, j + 1), d = at(i + 1, j + 1);
+      for (const auto& t : {std::array<Vec3, 3>{a, c, b}, std::array<Vec3, 3>{b, c, d}}) {
+        const Vec3 n = withNormals ? Normalize(Cross(t[1] - t[0], t[2] - t[0])) * 3.0f : Vec3();
+        facets.push_back({n, t[0], t[1], t[2]});
+      }
+    }
+  }
+  facets.push_back({withNormals ? Vec3(0, 1, 0) : Vec3(), at(0, 0), at(0, 0), at(1, 1)});
+  return facets;
+}
+
+TEST(BinaryStl, DirectReaderMatchesAssimp) {
+  for (const char* name : {"cube_binary.stl"}) {
+    ExpectSameMesh(LoadModel(Model(name)), detail::LoadModelWithAssimp(Model(name)));
+  }
+  for (bool normals : {false, true}) {
+    const std::string path =
+        WriteBinaryStl(normals ? "grid_normals.stl" : "grid_zero.stl", GridFacets(normals));
+    for (float crease : {180.0f, 30.0f}) {
+      LoadOptions options;
+      options.crease_angle_deg = crease;
+      const Mesh direct = LoadModel(path, options);
+      EXPECT_EQ(direct.TriangleCount(), 2401u);
+      ExpectSameMesh(direct, detail::LoadModelWithAssimp(path, options));
+    }
+  }
+}
+
+TEST(BinaryStl, FileNormalsAreKept) {
+  const Mesh m = LoadModel(WriteBinaryStl("grid_normals2.stl", GridFacets(true)));
+  ExpectUnitNormals(m);
+  // Faceted: every corner carries its facet's (unit) normal.
+  for (size_t t = 0; t + 1 < m.TriangleCount(); ++t) {
+    const Vec3 face = Normalize(FaceNormal(m, t));
+    for (int k = 0; k < 3; ++k) ExpectVec(m.normals[m.indices[3 * t + k]], face, 1e-4f);
+  }
+}
+
+TEST(BinaryStl, NonFiniteVertexIsRefused) {
+  auto facets = GridFacets(false);
+  facets[7][2] = Vec3(1, NAN, 0);
+  facets[9][1] = Vec3(INFINITY, 0, 0);
+  const std::string path = WriteBinaryStl("nan.stl", facets);
+  EXPECT_EQ(LoadError(path), path + ": vertex with non-finite coordinates (1, nan, 0)");
+  EXPECT_EQ(LoadError(path), [&] {
+    try {
+      detail::LoadModelWithAssimp(path);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded without error)");
+  }());
+}
+
+TEST(BinaryStl, ResultDoesNotDependOnThreadCount) {
+  // Big enough to be cut into several weld chunks and smoothing parts.
+  std::vector<std::array<Vec3, 4>> facets;
+  for (int i = 0; i < 120; ++i) {
+    for (int j = 0; j < 150; ++j) {
+      auto p = [](int a, int b) { return Vec3(0.01f * a, 0.02f * std::cos(0.1f * a * b), 0.01f * b); };
+      facets.push_back({Vec3(), p(i, j), p(i, j + 1), p(i + 1, j)});
+      facets.push_back({Vec3(), p(i + 1, j), p(i, j + 1), p(i + 1, j + 1)});
+    }
+  }
+  const std::string path = WriteBinaryStl("threads.stl", facets);
+  for (float crease : {180.0f, 40.0f}) {
+    LoadOptions options;
+    options.crease_angle_deg = crease;
+    Mesh reference;
+    {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      reference = LoadModel(path, options);
+    }
+    for (size_t threads : {2, 3, 8}) {
+      tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+      ExpectSameMesh(LoadModel(path, options), reference);
+      ExpectSameMesh(detail::LoadModelWithAssimp(path, options), reference);
+    }
+  }
+}
+
+// --- the weld ---------------------------------------------------------------------------
+
+TEST(WeldCorners, FirstOccurrenceOrderForAnyChunkCount) {
+  std::mt19937 rng(7);
+  std::vector<std::array<uint32_t, 3>> keys(50000);
+  for (auto& k : keys) k = {static_cast<uint32_t>(rng() % 97), static_cast<uint32_t>(rng() % 89), 5};
+  // Reference: a map, in order.
+  std::map<std::array<uint32_t, 3>, uint32_t> seen;
+  std::vector<uint32_t> expectIndex, expectFirst;
+  for (size_t c = 0; c < keys.size(); ++c) {
+    auto [it, fresh] = seen.emplace(keys[c], static_cast<uint32_t>(seen.size()));
+    if (fresh) expectFirst.push_back(static_cast<uint32_t>(c));
+    expectIndex.push_back(it->second);
+  }
+  for (size_t chunks : {1, 2, 3, 7, 64}) {
+    for (size_t expected : {0, 1, 100000}) {
+      std::vector<uint32_t> index(keys.size());
+      const auto first = detail::WeldCorners<3>(
+          keys.size(), [&](size_t c) { return keys[c]; }, index.data(), chunks, expected);
+      EXPECT_EQ(first, expectFirst) << chunks << " chunks";
+      EXPECT_EQ(index, expectIndex) << chunks << " chunks";
+    }
+  }
+}
+
+TEST(WeldCorners, AllDistinctGrowsTheTable) {
+  std::vector<uint32_t> index(100000);
+  const auto first = detail::WeldCorners<6>(
+      index.size(),
+      [](size_t c) {
+        const auto v = static_cast<uint32_t>(c);
+        return detail::WeldKey<6>{v, 0, 0, 0, 0, v * 3};
+      },
+      index.data(), 3, 10);
+  ASSERT_EQ(first.size(), index.size());
+  for (size_t c = 0; c < index.size(); ++c) {
+    ASSERT_EQ(index[c], c);
+    ASSERT_EQ(first[c], c);
+  }
 }
 
 // --- ComputeSmoothNormals -----------------------------------------------------------

@@ -313,6 +313,54 @@ TEST(Robustness, DegenerateCamerasRenderOrFailClearly) {
   }
 }
 
+// --- inputs found by fuzzing (tests/fuzz, docs/ROBUSTNESS.md) ---------------------------
+
+struct Regression {
+  const char* file;
+  const char* message;
+};
+
+TEST(FuzzRegressions, RefusedWithAClearError) {
+  for (const Regression& r : {
+           // fuzz_ply: a PLY face list of length 0 made assimp's post-processing abort().
+           Regression{"zero_index_face.ply", "face 1 has no vertex indices"},
+       }) {
+    SCOPED_TRACE(r.file);
+    try {
+      LoadModel(Bad(r.file));
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr(r.message));
+    }
+  }
+}
+
+TEST(FuzzRegressions, ClippingHugeCoordinatesNeverOverflowsSetup) {
+  // fuzz_render: vertices near 1e20 seen from a camera 1e6 away. Clipping them against
+  // the guard band cancels catastrophically in float, so a clipped vertex landed far
+  // outside the band (or at inf/NaN) and the fixed-point edge setup overflowed int64 (UB,
+  // reported by UBSan). Such pieces are now dropped at setup.
+  Mesh mesh;
+  mesh.positions = {{-0x1.5af1d8p+66f, 0x1p-1f, -0x1.e848p+19f}, {0x1.98c7e2p-5f, 0x1p+0f, -0x1.99999ap-5f},
+                    {0x1.e848p+19f, 0x0p+0f, 0x1.98c7e2p-5f},    {0x1.e848p+19f, -0x1.5af1d8p+66f, -0x1p+1f},
+                    {0x0p+0f, -0x1p+0f, 0x1.0624dep-10f},        {0x1.16af9ap+29f, 0x1p+0f, 0x0p+0f}};
+  mesh.normals = {{0, 0, -1}, {0, 0, -1}, {0, 0, -1}, {0, 0, 1}, {-0x1.3338a2p+12f, 0x1.d2ff8p+53f, -0x1.e848p+19f},
+                  {0, 0, 1}};
+  mesh.indices = {1, 2, 4, 5, 0, 1, 1, 2, 2, 5, 1, 5, 0, 3, 2, 3, 0, 0, 4, 5, 0, 3, 5, 2, 1, 5, 3, 0, 3, 5,
+                  0, 3, 1, 0, 4, 4, 0, 5, 5, 3, 3, 0, 0, 3, 3, 5, 0, 0, 2, 3, 2, 4, 0, 1, 1, 2, 0, 5, 3, 0};
+  for (ShadingModel model : kModels) {
+    Scene s = BaseScene(model, mesh);
+    s.width = 7;
+    s.height = 5;
+    s.camera = Camera{{0x1.e848p+19f, 0x1.79ca1p-67f, 0x1.7p+2f}, {0, 0, 0}, {0, 1, 0}, 40, 0.05f, 100};
+    s.lights = {{{0x1.99999ap-5f, 0, -0x1.af9acap+25f}, {1, 1, 1}}};
+    s.models[0].material.shininess = 1000;
+    s.cull = CullMode::kBack;
+    s.two_sided = true;
+    RenderChecked(s);
+  }
+}
+
 // --- resource limits -----------------------------------------------------------------
 
 long PeakRssKb() {
@@ -387,7 +435,8 @@ TEST(Limits, TriangleBudgetCoversTheWholeScene) {
 
 TEST(Limits, ImageSizeIsBounded) {
   Scene s = BaseScene(ShadingModel::kFlat, Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));
-  for (auto [w, h] : {std::pair{0, 10}, {10, 0}, {-1, 10}, {kMaxImageSide + 1, 1}, {1, kMaxImageSide + 1}}) {
+  const std::pair<int, int> sizes[] = {{0, 10}, {10, 0}, {-1, 10}, {kMaxImageSide + 1, 1}, {1, kMaxImageSide + 1}};
+  for (auto [w, h] : sizes) {
     s.width = w;
     s.height = h;
     try {

@@ -57,8 +57,8 @@ struct ShadingOptions {
   bool perspective_correct = false;
   // Evaluator of the specular power max(0, N.H)^n (docs/SPECULAR.md): "exact", "cosk",
   // "schlick", "schlick-k", "poly2", "poly3", "lyon", optionally with its parameter
-  // ("cosk:3", "lyon:7"), or "auto". Empty: exact pow for the exact/reference methods,
-  // auto for the accelerated ones.
+  // ("cosk:3", "lyon:7"), or "auto". Empty: exact pow for Phong's "exact" method and for
+  // flat and Gouraud, auto for Phong's accelerated methods.
   std::string specular;
   // Max absolute error of the specular power that auto (and a name without a parameter)
   // may choose, in (0, 1].

@@ -1,6 +1,7 @@
 #include "fastshade/mesh.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -9,7 +10,12 @@
 #include <string>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "fastshade/error.h"
+#include "io/stl_binary.h"
 
 namespace fastshade {
 
@@ -27,6 +33,7 @@ uint32_t FloatKey(float f) {
 struct Key3 {
   uint32_t x, y, z;
   auto operator<=>(const Key3&) const = default;
+  std::array<uint32_t, 3> Array() const { return {x, y, z}; }
 };
 
 Key3 KeyOf(Vec3 v) { return {FloatKey(v.x), FloatKey(v.y), FloatKey(v.z)}; }
@@ -39,46 +46,224 @@ std::string Format3(Vec3 v) {
   return buf;
 }
 
-uint64_t Mix(uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdull;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ull;
-  h ^= h >> 33;
-  return h;
+// Unit normal and corner angles of triangle (a, b, c), in double. A zero (or non-finite)
+// cross product marks a degenerate face: normal and weights stay zero, so it adds nothing.
+struct FaceGeometry {
+  Vec3 normal;
+  float weight[3] = {0.0f, 0.0f, 0.0f};
+};
+
+FaceGeometry FaceOf(Vec3 a, Vec3 b, Vec3 c) {
+  FaceGeometry face;
+  double p[3][3];
+  const Vec3 v[3] = {a, b, c};
+  for (int k = 0; k < 3; ++k) p[k][0] = v[k].x, p[k][1] = v[k].y, p[k][2] = v[k].z;
+  double e1[3], e2[3];
+  for (int i = 0; i < 3; ++i) e1[i] = p[1][i] - p[0][i], e2[i] = p[2][i] - p[0][i];
+  const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(len > 0.0) || !std::isfinite(len)) return face;
+  face.normal = Vec3(static_cast<float>(n[0] / len), static_cast<float>(n[1] / len),
+                     static_cast<float>(n[2] / len));
+  // |a x b| is twice the area at every corner, so angle_k = atan2(len, dot of the two
+  // edges leaving corner k): robust for thin triangles, unlike acos.
+  for (int k = 0; k < 3; ++k) {
+    const double* pa = p[k];
+    const double* pb = p[(k + 1) % 3];
+    const double* pc = p[(k + 2) % 3];
+    const double dot = (pb[0] - pa[0]) * (pc[0] - pa[0]) + (pb[1] - pa[1]) * (pc[1] - pa[1]) +
+                       (pb[2] - pa[2]) * (pc[2] - pa[2]);
+    face.weight[k] = static_cast<float>(std::atan2(len, dot));
+  }
+  return face;
 }
 
-uint64_t Hash(const Key3& k) { return Mix((uint64_t{k.x} << 32 | k.y) ^ Mix(k.z)); }
+FaceGeometry FaceOf(const Mesh& mesh, size_t t) {
+  return FaceOf(mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
+                mesh.positions[mesh.indices[3 * t + 2]]);
+}
 
-// Weld: group id per vertex, equal for vertices at bit-identical positions, numbered in
-// vertex order. Loaders and users often split a vertex for reasons that do not matter for
-// shading (texture seams, per-material meshes, STL's unshared corners); smoothing across
-// those splits is what "smooth normals" means to a viewer. An open-addressing hash table
-// (not a sort) because this runs on every loaded model: ~3M vertices for a 1M-triangle STL.
-std::vector<uint32_t> WeldByPosition(const std::vector<Vec3>& positions, uint32_t* groupCount) {
-  const size_t n = positions.size();
-  const size_t capacity = std::bit_ceil(std::max<size_t>(16, 2 * n));
-  const size_t mask = capacity - 1;
-  constexpr uint32_t kEmpty = UINT32_MAX;
-  std::vector<uint32_t> table(capacity, kEmpty);  // a vertex index per used slot
-  std::vector<uint32_t> group(n);
-  uint32_t groups = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const Key3 key = KeyOf(positions[i]);
-    for (size_t slot = Hash(key) & mask;; slot = (slot + 1) & mask) {
-      if (table[slot] == kEmpty) {
-        table[slot] = static_cast<uint32_t>(i);
-        group[i] = groups++;
-        break;
-      }
-      if (KeyOf(positions[table[slot]]) == key) {
-        group[i] = group[table[slot]];
-        break;
+size_t Workers() { return static_cast<size_t>(std::max(1, tbb::this_task_arena::max_concurrency())); }
+
+// Fully smooth normals of a welded mesh: each vertex sums, in corner order, its corners'
+// face normals weighted by corner angle. Parallel without changing that order: worker p
+// owns the vertices [V*p/P, V*(p+1)/P) and walks all triangles, doing the face math only
+// for triangles with a corner it owns. Vertices are numbered in order of first use, so
+// a triangle's corners are almost always owned by one worker and little is done twice.
+void SmoothFully(Mesh& mesh) {
+  const size_t vertexCount = mesh.positions.size();
+  const size_t triangleCount = mesh.TriangleCount();
+  mesh.normals.assign(vertexCount, Vec3());
+  const size_t parts = std::clamp<size_t>(triangleCount / 8192, 1, Workers());
+  std::vector<std::vector<uint32_t>> unresolved(parts);  // sums that cancelled
+  tbb::parallel_for(size_t{0}, parts, [&](size_t p) {
+    const auto lo = static_cast<uint32_t>(vertexCount * p / parts);
+    const auto hi = static_cast<uint32_t>(vertexCount * (p + 1) / parts);
+    Vec3* sum = mesh.normals.data();
+    const uint32_t* idx = mesh.indices.data();
+    for (size_t t = 0; t < triangleCount; ++t) {
+      const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
+      const bool ownA = a - lo < hi - lo, ownB = b - lo < hi - lo, ownC = c - lo < hi - lo;
+      if (!(ownA || ownB || ownC)) continue;
+      const FaceGeometry face = FaceOf(mesh.positions[a], mesh.positions[b], mesh.positions[c]);
+      if (ownA) sum[a] = sum[a] + face.normal * face.weight[0];
+      if (ownB) sum[b] = sum[b] + face.normal * face.weight[1];
+      if (ownC) sum[c] = sum[c] + face.normal * face.weight[2];
+    }
+    for (uint32_t v = lo; v < hi; ++v) {
+      const Vec3 n = Normalize(sum[v]);
+      sum[v] = n;
+      if (Dot(n, n) == 0.0f) unresolved[p].push_back(v);
+    }
+  });
+  // A vertex whose sum cancels, or whose faces are all degenerate, takes the normal of its
+  // first non-degenerate face in corner order, else +y. Never zero or NaN. Rare: one
+  // sequential pass for all of them.
+  std::vector<uint8_t> pending;
+  size_t left = 0;
+  for (const auto& list : unresolved) {
+    for (uint32_t v : list) {
+      if (pending.empty()) pending.assign(vertexCount, 0);
+      pending[v] = 1;
+      ++left;
+    }
+  }
+  for (size_t t = 0; t < triangleCount && left > 0; ++t) {
+    bool any = false;
+    for (int k = 0; k < 3; ++k) any = any || pending[mesh.indices[3 * t + k]];
+    if (!any) continue;
+    const FaceGeometry face = FaceOf(mesh, t);
+    if (Dot(face.normal, face.normal) == 0.0f) continue;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.indices[3 * t + k];
+      if (pending[v]) {
+        pending[v] = 0;
+        --left;
+        mesh.normals[v] = face.normal;
       }
     }
   }
-  *groupCount = groups;
-  return group;
+  if (left > 0) {
+    for (size_t v = 0; v < vertexCount; ++v) {
+      if (pending[v]) mesh.normals[v] = Vec3(0, 1, 0);
+    }
+  }
+}
+
+// With a crease: each corner sums the faces around its vertex whose normal is within the
+// crease angle of its own face's normal, and corners of a vertex with equal results share
+// an output vertex. Cost is the sum of squared valences, fine for meshes (valence ~6).
+void SmoothWithCrease(Mesh& mesh, float creaseAngleDegrees) {
+  const size_t groupCount = mesh.positions.size();
+  const size_t triangleCount = mesh.TriangleCount();
+  const size_t cornerCount = mesh.indices.size();
+  std::vector<Vec3> faceNormal(triangleCount);
+  std::vector<float> cornerWeight(cornerCount, 0.0f);
+  tbb::parallel_for(size_t{0}, triangleCount, [&](size_t t) {
+    const FaceGeometry face = FaceOf(mesh, t);
+    faceNormal[t] = face.normal;
+    for (int k = 0; k < 3; ++k) cornerWeight[3 * t + k] = face.weight[k];
+  });
+
+  // Corners of each vertex, as a CSR list, in corner order.
+  std::vector<uint32_t> groupStart(groupCount + 1, 0);
+  for (size_t c = 0; c < cornerCount; ++c) ++groupStart[mesh.indices[c] + 1];
+  for (size_t g = 0; g < groupCount; ++g) groupStart[g + 1] += groupStart[g];
+  std::vector<uint32_t> groupCorners(cornerCount);
+  {
+    std::vector<uint32_t> fill(groupStart.begin(), groupStart.end() - 1);
+    for (size_t c = 0; c < cornerCount; ++c) {
+      groupCorners[fill[mesh.indices[c]]++] = static_cast<uint32_t>(c);
+    }
+  }
+
+  // The normal a corner gets when its sum cancels or all its faces are degenerate: its own
+  // face's normal, else any non-degenerate neighbour's, else +y. Never zero or NaN.
+  auto fallback = [&](uint32_t corner, size_t g) {
+    const Vec3 own = faceNormal[corner / 3];
+    if (Dot(own, own) > 0.0f) return own;
+    for (uint32_t i = groupStart[g]; i < groupStart[g + 1]; ++i) {
+      const Vec3 n = faceNormal[groupCorners[i] / 3];
+      if (Dot(n, n) > 0.0f) return n;
+    }
+    return Vec3(0, 1, 0);
+  };
+
+  const float cosCrease =
+      static_cast<float>(std::cos(std::max(0.0f, creaseAngleDegrees) * M_PI / 180.0)) - 1e-6f;
+  std::vector<Vec3> cornerNormal(cornerCount);
+  std::vector<uint32_t> slotOfCorner(cornerCount);
+  std::vector<uint32_t> slotsOfGroup(groupCount);
+  // Vertices are independent: parallel over them, each with its own scratch list. Corners
+  // whose faces share one normal (flat fans) reuse one sum.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, groupCount, 4096),
+                    [&](const tbb::blocked_range<size_t>& range) {
+    std::vector<uint32_t> sorted;
+    for (size_t g = range.begin(); g < range.end(); ++g) {
+      const uint32_t begin = groupStart[g], end = groupStart[g + 1];
+      sorted.assign(groupCorners.begin() + begin, groupCorners.begin() + end);
+      std::sort(sorted.begin(), sorted.end(), [&](uint32_t a, uint32_t b) {
+        const Key3 ka = KeyOf(faceNormal[a / 3]), kb = KeyOf(faceNormal[b / 3]);
+        return ka != kb ? ka < kb : a < b;
+      });
+      for (size_t i = 0; i < sorted.size(); ++i) {
+        const uint32_t c = sorted[i];
+        const Vec3 own = faceNormal[c / 3];
+        if (i > 0 && KeyOf(faceNormal[sorted[i - 1] / 3]) == KeyOf(own)) {
+          cornerNormal[c] = cornerNormal[sorted[i - 1]];
+          continue;
+        }
+        const bool degenerate = Dot(own, own) == 0.0f;
+        Vec3 sum;
+        for (uint32_t j = begin; j < end; ++j) {
+          const uint32_t other = groupCorners[j];
+          const Vec3 n = faceNormal[other / 3];
+          // A degenerate corner has no direction of its own; it takes the smooth normal.
+          if (degenerate || Dot(n, own) >= cosCrease) sum = sum + n * cornerWeight[other];
+        }
+        Vec3 n = Normalize(sum);
+        if (Dot(n, n) == 0.0f) n = fallback(c, g);
+        cornerNormal[c] = n;
+      }
+      // Dedupe equal normals among the vertex's corners: sorted by normal, each run is
+      // one slot (numbered within the vertex here, globally below).
+      std::sort(sorted.begin(), sorted.end(), [&](uint32_t a, uint32_t b) {
+        const Key3 ka = KeyOf(cornerNormal[a]), kb = KeyOf(cornerNormal[b]);
+        return ka != kb ? ka < kb : a < b;
+      });
+      uint32_t slots = 0;
+      for (size_t i = 0; i < sorted.size(); ++i) {
+        if (i == 0 || KeyOf(cornerNormal[sorted[i]]) != KeyOf(cornerNormal[sorted[i - 1]])) {
+          ++slots;
+        }
+        slotOfCorner[sorted[i]] = slots - 1;
+      }
+      slotsOfGroup[g] = slots;
+    }
+  });
+  std::vector<uint32_t> slotBase(groupCount + 1, 0);
+  for (size_t g = 0; g < groupCount; ++g) slotBase[g + 1] = slotBase[g] + slotsOfGroup[g];
+
+  // Output vertices are numbered in order of first use by the triangles.
+  std::vector<Vec3> outPositions, outNormals;
+  outPositions.reserve(slotBase[groupCount]);
+  outNormals.reserve(slotBase[groupCount]);
+  constexpr uint32_t kUnset = UINT32_MAX;
+  std::vector<uint32_t> outOfSlot(slotBase[groupCount], kUnset);
+  std::vector<uint32_t> outIndices(cornerCount);
+  for (size_t c = 0; c < cornerCount; ++c) {
+    const uint32_t s = slotBase[mesh.indices[c]] + slotOfCorner[c];
+    if (outOfSlot[s] == kUnset) {
+      outOfSlot[s] = static_cast<uint32_t>(outPositions.size());
+      outPositions.push_back(mesh.positions[mesh.indices[c]]);
+      outNormals.push_back(cornerNormal[c]);
+    }
+    outIndices[c] = outOfSlot[s];
+  }
+  mesh.positions = std::move(outPositions);
+  mesh.normals = std::move(outNormals);
+  mesh.indices = std::move(outIndices);
 }
 
 }  // namespace
@@ -106,163 +291,35 @@ void ComputeSmoothNormals(Mesh& mesh, float creaseAngleDegrees) {
                   " out of range (" + std::to_string(vertexCount) + " vertices)");
     }
   }
-  const size_t triangleCount = mesh.TriangleCount();
-  const size_t cornerCount = mesh.indices.size();
-
-  uint32_t groupCount = 0;
-  const std::vector<uint32_t> group = WeldByPosition(mesh.positions, &groupCount);
-
-  // Unit face normals and corner angles. A zero (or non-finite) cross product marks a
-  // degenerate face: its normal stays zero and its weights 0, so it adds nothing anywhere.
-  std::vector<Vec3> faceNormal(triangleCount);
-  std::vector<float> cornerWeight(cornerCount, 0.0f);
-  for (size_t t = 0; t < triangleCount; ++t) {
-    double p[3][3];
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 v = mesh.positions[mesh.indices[3 * t + k]];
-      p[k][0] = v.x, p[k][1] = v.y, p[k][2] = v.z;
-    }
-    double e1[3], e2[3];
-    for (int i = 0; i < 3; ++i) e1[i] = p[1][i] - p[0][i], e2[i] = p[2][i] - p[0][i];
-    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                         e1[0] * e2[1] - e1[1] * e2[0]};
-    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (!(len > 0.0) || !std::isfinite(len)) continue;
-    faceNormal[t] = Vec3(static_cast<float>(n[0] / len), static_cast<float>(n[1] / len),
-                         static_cast<float>(n[2] / len));
-    // |a x b| is twice the area at every corner, so angle_k = atan2(len, dot of the two
-    // edges leaving corner k): robust for thin triangles, unlike acos.
-    for (int k = 0; k < 3; ++k) {
-      const double* a = p[k];
-      const double* b = p[(k + 1) % 3];
-      const double* c = p[(k + 2) % 3];
-      const double dot = (b[0] - a[0]) * (c[0] - a[0]) + (b[1] - a[1]) * (c[1] - a[1]) +
-                         (b[2] - a[2]) * (c[2] - a[2]);
-      cornerWeight[3 * t + k] = static_cast<float>(std::atan2(len, dot));
-    }
-  }
-
-  // Corners of each welded vertex, as a CSR list.
-  std::vector<uint32_t> groupStart(size_t{groupCount} + 1, 0);
-  for (size_t c = 0; c < cornerCount; ++c) ++groupStart[group[mesh.indices[c]] + 1];
-  for (uint32_t g = 0; g < groupCount; ++g) groupStart[g + 1] += groupStart[g];
-  std::vector<uint32_t> groupCorners(cornerCount);
-  {
-    std::vector<uint32_t> fill(groupStart.begin(), groupStart.end() - 1);
-    for (size_t c = 0; c < cornerCount; ++c) {
-      groupCorners[fill[group[mesh.indices[c]]]++] = static_cast<uint32_t>(c);
-    }
-  }
-
-  // The normal a corner gets when its sum cancels or all its faces are degenerate: its own
-  // face's normal, else any non-degenerate neighbour's, else +y. Never zero or NaN.
-  auto fallback = [&](uint32_t corner, uint32_t g) {
-    const Vec3 own = faceNormal[corner / 3];
-    if (Dot(own, own) > 0.0f) return own;
-    for (uint32_t i = groupStart[g]; i < groupStart[g + 1]; ++i) {
-      const Vec3 n = faceNormal[groupCorners[i] / 3];
-      if (Dot(n, n) > 0.0f) return n;
-    }
-    return Vec3(0, 1, 0);
-  };
-
-  // Output vertices are numbered in order of first use by the triangles, which keeps the
-  // index stream's locality; unreferenced input vertices are dropped.
-  std::vector<Vec3> outPositions, outNormals;
-  std::vector<uint32_t> outIndices(cornerCount);
-  outPositions.reserve(groupCount);
-  outNormals.reserve(groupCount);
-
-  if (!(creaseAngleDegrees < 180.0f)) {
-    // Fully smooth: one normal per welded vertex.
-    std::vector<Vec3> sum(groupCount);
-    for (size_t c = 0; c < cornerCount; ++c) {
-      sum[group[mesh.indices[c]]] =
-          sum[group[mesh.indices[c]]] + faceNormal[c / 3] * cornerWeight[c];
-    }
-    constexpr uint32_t kUnset = UINT32_MAX;
-    std::vector<uint32_t> outOfGroup(groupCount, kUnset);
-    for (size_t c = 0; c < cornerCount; ++c) {
-      const uint32_t g = group[mesh.indices[c]];
-      if (outOfGroup[g] == kUnset) {
-        Vec3 n = Normalize(sum[g]);
-        if (Dot(n, n) == 0.0f) n = fallback(static_cast<uint32_t>(c), g);
-        outOfGroup[g] = static_cast<uint32_t>(outPositions.size());
-        outPositions.push_back(mesh.positions[mesh.indices[c]]);
-        outNormals.push_back(n);
-      }
-      outIndices[c] = outOfGroup[g];
-    }
-  } else {
-    // With a crease: each corner sums the faces around its vertex whose normal is within
-    // the crease angle of its own face's normal. Cost is the sum of squared valences,
-    // fine for meshes (valence ~6); corners whose faces share one normal (flat fans)
-    // reuse one sum.
-    const float cosCrease =
-        static_cast<float>(std::cos(std::max(0.0f, creaseAngleDegrees) * M_PI / 180.0)) - 1e-6f;
-    std::vector<Vec3> cornerNormal(cornerCount);
-    std::vector<uint32_t> sorted;
-    for (uint32_t g = 0; g < groupCount; ++g) {
-      const uint32_t begin = groupStart[g], end = groupStart[g + 1];
-      sorted.assign(groupCorners.begin() + begin, groupCorners.begin() + end);
-      std::sort(sorted.begin(), sorted.end(), [&](uint32_t a, uint32_t b) {
-        const Key3 ka = KeyOf(faceNormal[a / 3]), kb = KeyOf(faceNormal[b / 3]);
-        return ka != kb ? ka < kb : a < b;
-      });
-      for (size_t i = 0; i < sorted.size(); ++i) {
-        const uint32_t c = sorted[i];
-        const Vec3 own = faceNormal[c / 3];
-        if (i > 0 && KeyOf(faceNormal[sorted[i - 1] / 3]) == KeyOf(own)) {
-          cornerNormal[c] = cornerNormal[sorted[i - 1]];
-          continue;
-        }
-        const bool degenerate = Dot(own, own) == 0.0f;
-        Vec3 sum;
-        for (uint32_t j = begin; j < end; ++j) {
-          const uint32_t other = groupCorners[j];
-          const Vec3 n = faceNormal[other / 3];
-          // A degenerate corner has no direction of its own; it takes the smooth normal.
-          if (degenerate || Dot(n, own) >= cosCrease) sum = sum + n * cornerWeight[other];
-        }
-        Vec3 n = Normalize(sum);
-        if (Dot(n, n) == 0.0f) n = fallback(c, g);
-        cornerNormal[c] = n;
-      }
-    }
-    // Dedupe equal (position, normal) corners. Sorting each vertex's corners by normal
-    // makes equal normals adjacent; each run becomes one output slot.
-    std::vector<uint32_t> slotOfCorner(cornerCount);
-    uint32_t slots = 0;
-    for (uint32_t g = 0; g < groupCount; ++g) {
-      sorted.assign(groupCorners.begin() + groupStart[g], groupCorners.begin() + groupStart[g + 1]);
-      std::sort(sorted.begin(), sorted.end(), [&](uint32_t a, uint32_t b) {
-        const Key3 ka = KeyOf(cornerNormal[a]), kb = KeyOf(cornerNormal[b]);
-        return ka != kb ? ka < kb : a < b;
-      });
-      for (size_t i = 0; i < sorted.size(); ++i) {
-        if (i == 0 || KeyOf(cornerNormal[sorted[i]]) != KeyOf(cornerNormal[sorted[i - 1]])) {
-          ++slots;
-        }
-        slotOfCorner[sorted[i]] = slots - 1;
-      }
-    }
-    constexpr uint32_t kUnset = UINT32_MAX;
-    std::vector<uint32_t> outOfSlot(slots, kUnset);
-    for (size_t c = 0; c < cornerCount; ++c) {
-      const uint32_t s = slotOfCorner[c];
-      if (outOfSlot[s] == kUnset) {
-        outOfSlot[s] = static_cast<uint32_t>(outPositions.size());
-        outPositions.push_back(mesh.positions[mesh.indices[c]]);
-        outNormals.push_back(cornerNormal[c]);
-      }
-      outIndices[c] = outOfSlot[s];
-    }
-  }
-
-  mesh.positions = std::move(outPositions);
-  mesh.normals = std::move(outNormals);
-  mesh.indices = std::move(outIndices);
+  // Weld: corners at bit-identical positions become one vertex, numbered in order of first
+  // use (unreferenced vertices drop out). Loaders and users often split a vertex for
+  // reasons that do not matter for shading (texture seams, per-material meshes, STL's
+  // unshared corners); smoothing across those splits is what "smooth normals" means to a
+  // viewer.
+  const Vec3* positions = mesh.positions.data();
+  const uint32_t* indices = mesh.indices.data();
+  std::vector<uint32_t> welded(mesh.indices.size());
+  const std::vector<uint32_t> first = detail::WeldCorners<3>(
+      mesh.indices.size(), [&](size_t c) { return KeyOf(positions[indices[c]]).Array(); },
+      welded.data());
+  std::vector<Vec3> weldedPositions(first.size());
+  for (size_t v = 0; v < first.size(); ++v) weldedPositions[v] = positions[indices[first[v]]];
+  mesh.positions = std::move(weldedPositions);
+  mesh.indices = std::move(welded);
+  detail::SmoothNormalsOfWelded(mesh, creaseAngleDegrees);
 }
+
+namespace detail {
+
+void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees) {
+  if (!(creaseAngleDegrees < 180.0f)) {
+    SmoothFully(mesh);
+  } else {
+    SmoothWithCrease(mesh, creaseAngleDegrees);
+  }
+}
+
+}  // namespace detail
 
 void ValidateMesh(const Mesh& mesh, const std::string& source) {
   const std::string prefix = source + ": ";

@@ -1,4 +1,5 @@
-// LoadModel: assimp does the parsing; this file guards it. assimp trusts counts in file
+// LoadModel: assimp does the parsing (binary STL excepted: io/stl_binary.cc reads it
+// directly, see there for why); this file guards it. assimp trusts counts in file
 // headers (a PLY claiming 10^9 vertices makes it allocate for all of them), accepts some
 // truncated or garbage files as valid-but-smaller models, and reports some problems only
 // as structural validation failures. So before assimp sees a file we check the cheap,
@@ -30,6 +31,7 @@
 #include "fastshade/error.h"
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "io/stl_binary.h"
 
 namespace fastshade {
 
@@ -120,7 +122,9 @@ bool LooksLikeAsciiStl(std::string_view head, uint64_t fileSize) {
   return true;
 }
 
-void PrecheckStl(const std::string& path, const LoadOptions& options) {
+// Returns true for a binary STL (its size matches its count), which is then read by
+// detail::LoadBinaryStl instead of assimp; *triangles gets the count.
+bool PrecheckStl(const std::string& path, const LoadOptions& options, uint32_t* triangles) {
   const uint64_t size = std::filesystem::file_size(path);
   const std::string head = ReadBytes(path, 1024);
   if (size >= 84) {
@@ -130,7 +134,8 @@ void PrecheckStl(const std::string& path, const LoadOptions& options) {
     if (expected == size) {
       if (count == 0) Fail(path, "contains no triangles");
       CheckTriangleBudget(path, count, options);
-      return;
+      *triangles = count;
+      return true;
     }
     if (!LooksLikeAsciiStl(head, size)) {
       Fail(path, std::string(expected > size ? "truncated" : "malformed") +
@@ -156,6 +161,7 @@ void PrecheckStl(const std::string& path, const LoadOptions& options) {
       tail.find_first_not_of(" \t\r\n\f\v", lineEnd) != std::string::npos) {
     Fail(path, "truncated ASCII STL: no 'endsolid' at the end");
   }
+  return false;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -582,6 +588,9 @@ void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOpti
     uint64_t meshTriangles = 0;
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
+      // assimp's post-processing aborts the process on a face without indices (a PLY list
+      // of length 0; found by fuzzing, tests/data/bad/zero_index_face.ply).
+      if (face.mNumIndices == 0) Fail(path, "face " + Str(f) + " has no vertex indices");
       if (face.mNumIndices >= 3) meshTriangles += face.mNumIndices - 2;
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices) {
@@ -614,63 +623,33 @@ bool UsableNormals(const aiMesh* mesh) {
   return true;
 }
 
-uint64_t Mix(uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdull;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ull;
-  h ^= h >> 33;
-  return h;
-}
-
-// Bits of a float with -0 folded into +0.
-uint32_t Bits(float f) {
-  if (f == 0.0f) f = 0.0f;
-  uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
-
-// Merges vertices with bit-identical position and normal, numbering the survivors in
-// order of first use. This replaces aiProcess_JoinIdenticalVertices: that step compares
-// every attribute with a spatial sort and took 5 s of a 6 s load of a 1M-triangle STL;
-// this open-addressing table does the same job for our two attributes in a fraction.
+// Merges vertices with bit-identical position and normal (-0 counted as +0), numbering the
+// survivors in order of first use. This replaces aiProcess_JoinIdenticalVertices: that step
+// compares every attribute with a spatial sort and took 5 s of a 6 s load of a 1M-triangle
+// STL; the weld (detail::WeldCorners, parallel, deterministic) does the same job for our
+// two attributes in a fraction.
 void JoinIdenticalVertices(Mesh& mesh) {
-  const size_t n = mesh.positions.size();
-  auto key = [&](uint32_t v) {
-    const Vec3 p = mesh.positions[v], q = mesh.normals[v];
-    return std::array<uint32_t, 6>{Bits(p.x), Bits(p.y), Bits(p.z),
-                                   Bits(q.x), Bits(q.y), Bits(q.z)};
-  };
-  const size_t capacity = std::bit_ceil(std::max<size_t>(16, 2 * n));
-  const size_t mask = capacity - 1;
-  constexpr uint32_t kEmpty = UINT32_MAX;
-  std::vector<uint32_t> table(capacity, kEmpty);  // an input vertex per used slot
-  std::vector<uint32_t> remap(n, kEmpty);         // input vertex -> output vertex
-  std::vector<Vec3> positions, normals;
-  for (uint32_t& index : mesh.indices) {
-    if (remap[index] == kEmpty) {
-      const auto k = key(index);
-      uint64_t h = 0;
-      for (uint32_t word : k) h = Mix(h ^ word);
-      for (size_t slot = h & mask;; slot = (slot + 1) & mask) {
-        if (table[slot] == kEmpty) {
-          table[slot] = index;
-          remap[index] = static_cast<uint32_t>(positions.size());
-          positions.push_back(mesh.positions[index]);
-          normals.push_back(mesh.normals[index]);
-          break;
-        }
-        if (key(table[slot]) == k) {
-          remap[index] = remap[table[slot]];
-          break;
-        }
-      }
-    }
-    index = remap[index];
+  using detail::FoldedBits;
+  const Vec3* positions = mesh.positions.data();
+  const Vec3* normals = mesh.normals.data();
+  const uint32_t* indices = mesh.indices.data();
+  std::vector<uint32_t> welded(mesh.indices.size());
+  const std::vector<uint32_t> first = detail::WeldCorners<6>(
+      mesh.indices.size(),
+      [&](size_t c) {
+        const Vec3 p = positions[indices[c]], q = normals[indices[c]];
+        return detail::WeldKey<6>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
+                                  FoldedBits(q.x), FoldedBits(q.y), FoldedBits(q.z)};
+      },
+      welded.data());
+  std::vector<Vec3> outPositions(first.size()), outNormals(first.size());
+  for (size_t v = 0; v < first.size(); ++v) {
+    outPositions[v] = positions[indices[first[v]]];
+    outNormals[v] = normals[indices[first[v]]];
   }
-  mesh.positions = std::move(positions);
-  mesh.normals = std::move(normals);
+  mesh.positions = std::move(outPositions);
+  mesh.normals = std::move(outNormals);
+  mesh.indices = std::move(welded);
 }
 
 void Append(Mesh& to, const Mesh& from) {
@@ -747,9 +726,7 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
   return withNormals;
 }
 
-}  // namespace
-
-Mesh LoadModel(const std::string& path, const LoadOptions& options) {
+Mesh Load(const std::string& path, const LoadOptions& options, bool directBinaryStl) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) Fail(path, "no such file");
@@ -762,6 +739,8 @@ Mesh LoadModel(const std::string& path, const LoadOptions& options) {
          (ext.empty() ? std::string("no file extension") : "unknown model format '" + ext + "'") +
              " (expected .obj, .ply, .stl, .gltf or .glb)");
   }
+  uint32_t stlTriangles = 0;
+  bool binaryStl = false;
   try {
     switch (*format) {
       case Format::kObj:
@@ -771,7 +750,7 @@ Mesh LoadModel(const std::string& path, const LoadOptions& options) {
         PrecheckPly(path, options);
         break;
       case Format::kStl:
-        PrecheckStl(path, options);
+        binaryStl = PrecheckStl(path, options, &stlTriangles);
         break;
       case Format::kGltf:
         PrecheckGltf(path);
@@ -784,6 +763,17 @@ Mesh LoadModel(const std::string& path, const LoadOptions& options) {
     Fail(path, e.code().message());
   } catch (const std::bad_alloc&) {
     Fail(path, "out of memory while reading");
+  }
+
+  if (binaryStl && directBinaryStl) {
+    Mesh mesh;
+    try {
+      mesh = detail::LoadBinaryStl(path, stlTriangles, options);
+    } catch (const std::bad_alloc&) {
+      Fail(path, "out of memory while loading");
+    }
+    ValidateMesh(mesh, path);
+    return mesh;
   }
 
   // No DefaultLogger is created: assimp then logs to its NullLogger, so nothing but our
@@ -824,5 +814,19 @@ Mesh LoadModel(const std::string& path, const LoadOptions& options) {
   ValidateMesh(mesh, path);
   return mesh;
 }
+
+}  // namespace
+
+Mesh LoadModel(const std::string& path, const LoadOptions& options) {
+  return Load(path, options, /*directBinaryStl=*/true);
+}
+
+namespace detail {
+
+Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options) {
+  return Load(path, options, /*directBinaryStl=*/false);
+}
+
+}  // namespace detail
 
 }  // namespace fastshade

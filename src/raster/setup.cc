@@ -36,6 +36,15 @@ Plane ComputePlane(const double px[3], const double py[3], double invD, const do
 
 SetupResult SetupTriangle(const ScreenVertex vIn[3], int width, int height,
                           const SetupOptions& options, TriangleSetup* out) {
+  // Clipping keeps vertices in the guard band, but float overflow while clipping a
+  // pathological triangle (coordinates near FLT_MAX, w underflowing) can produce inf or
+  // NaN (found by fuzzing: tests/test_robustness.cc, FuzzRegressions). Such a triangle is
+  // dropped: its fixed-point edges would overflow.
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(vIn[i].x) <= 2 * kGuardBandPixels && std::abs(vIn[i].y) <= 2 * kGuardBandPixels &&
+          std::isfinite(vIn[i].z) && std::isfinite(vIn[i].invW)))
+      return SetupResult::kDegenerate;
+  }
   int64_t X[3], Y[3];
   for (int i = 0; i < 3; ++i) {
     X[i] = std::lrint(double(vIn[i].x) * kSubpixel);

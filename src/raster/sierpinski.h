@@ -123,6 +123,25 @@ inline void MakeEdges(const int64_t x[3], const int64_t y[3], bool turned, EdgeS
 
 }  // namespace sierpinski_detail
 
+// Vertex j of edges with coefficients A, B, C: the solution of the two edge lines through it
+// (Cramer's rule, exact: the vertex is a lattice point). In 64 bits where the products fit
+// (|A|, |B| < 2^20 and |C| < 2^41: vertices within 2048 pixels of the origin), else 128.
+inline void VertexFromEdges(const int64_t A[3], const int64_t B[3], const int64_t C[3], int j, int64_t* x,
+                            int64_t* y) {
+  const int a = (j + 1) % 3, b = (j + 2) % 3;
+  auto small = [](int64_t v, int bits) { return v > -(int64_t(1) << bits) && v < (int64_t(1) << bits); };
+  if (small(A[a], 20) && small(A[b], 20) && small(B[a], 20) && small(B[b], 20) && small(C[a], 41) &&
+      small(C[b], 41)) {
+    const int64_t det = A[a] * B[b] - A[b] * B[a];
+    *x = (-C[a] * B[b] + C[b] * B[a]) / det;
+    *y = (-A[a] * C[b] + A[b] * C[a]) / det;
+    return;
+  }
+  const __int128 det = __int128(A[a]) * B[b] - __int128(A[b]) * B[a];
+  *x = int64_t((-__int128(C[a]) * B[b] + __int128(C[b]) * B[a]) / det);
+  *y = int64_t((-__int128(A[a]) * C[b] + __int128(A[b]) * C[a]) / det);
+}
+
 // The snapped vertices (1/256 pixel) of a set-up triangle, in setup's order, recovered
 // exactly from its edge functions: vertex j is where edges j+1 and j+2 meet.
 inline void TriangleVertices(const TriangleSetup& tri, int64_t x[3], int64_t y[3]) {
@@ -133,24 +152,32 @@ inline void TriangleVertices(const TriangleSetup& tri, int64_t x[3], int64_t y[3
     const bool topLeft = A[i] > 0 || (A[i] == 0 && B[i] > 0);
     C[i] = tri.edges.e00[i] + (topLeft ? 0 : 1) - (A[i] + B[i]) * (kSubpixel / 2);
   }
-  for (int j = 0; j < 3; ++j) {
-    const int a = (j + 1) % 3, b = (j + 2) % 3;
-    const __int128 det = __int128(A[a]) * B[b] - __int128(A[b]) * B[a];
-    x[j] = int64_t((-__int128(C[a]) * B[b] + __int128(C[b]) * B[a]) / det);
-    y[j] = int64_t((-__int128(A[a]) * C[b] + __int128(A[b]) * C[a]) / det);
-  }
+  for (int j = 0; j < 3; ++j) VertexFromEdges(A, B, C, j, &x[j], &y[j]);
 }
 
 // Chooses the split (see the top of this file); false where the triangle must fall back.
 inline bool MakeSierpinskiSplit(const TriangleSetup& tri, SierpinskiSplit* s) {
   using sierpinski_detail::FloorDiv;
-  int64_t x[3], y[3];
-  TriangleVertices(tri, x, y);
   const int64_t S = kSubpixel;
-  // Half edges rounded to whole pixels, A rounded to half pixels.
-  const int64_t t1x = FloorDiv(x[1] - x[0] + S, 2 * S), t1y = FloorDiv(y[1] - y[0] + S, 2 * S);
-  const int64_t t2x = FloorDiv(x[2] - x[0] + S, 2 * S), t2y = FloorDiv(y[2] - y[0] + S, 2 * S);
+  // The edges are the vertex differences: edge 2 runs from vertex 0 to 1, edge 1 from 2 to
+  // 0, so v1 − v0 = (B2, −A2) and v2 − v0 = (−B1, A1) (A = stepX/256, B = stepY/256).
+  const int64_t d1x = tri.edges.stepY[2] / S, d1y = -tri.edges.stepX[2] / S;
+  const int64_t d2x = -tri.edges.stepY[1] / S, d2y = tri.edges.stepX[1] / S;
+  // Half edges rounded to whole pixels; the fallback test needs nothing more.
+  const int64_t t1x = FloorDiv(d1x + S, 2 * S), t1y = FloorDiv(d1y + S, 2 * S);
+  const int64_t t2x = FloorDiv(d2x + S, 2 * S), t2y = FloorDiv(d2y + S, 2 * S);
   if (t1x * t2y - t2x * t1y <= 0) return false;  // degenerate or turned over
+  // Vertex 0 (A), rounded to half pixels.
+  int64_t A[3], B[3], C[3], x0, y0;
+  for (int i = 1; i < 3; ++i) {
+    A[i] = tri.edges.stepX[i] / S;
+    B[i] = tri.edges.stepY[i] / S;
+    const bool topLeft = A[i] > 0 || (A[i] == 0 && B[i] > 0);
+    C[i] = tri.edges.e00[i] + (topLeft ? 0 : 1) - (A[i] + B[i]) * (S / 2);
+  }
+  A[0] = B[0] = C[0] = 0;
+  VertexFromEdges(A, B, C, 0, &x0, &y0);
+  const int64_t x[1] = {x0}, y[1] = {y0};
   const int64_t px = FloorDiv(x[0] + S / 4, S / 2) * (S / 2), py = FloorDiv(y[0] + S / 4, S / 2) * (S / 2);
   const int64_t t0x[3] = {px, px + t1x * S, px + t2x * S}, t0y[3] = {py, py + t1y * S, py + t2y * S};
   const int64_t wx[3] = {px, px + 2 * t1x * S, px + 2 * t2x * S}, wy[3] = {py, py + 2 * t1y * S, py + 2 * t2y * S};

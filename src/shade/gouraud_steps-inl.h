@@ -53,6 +53,11 @@ class GouraudStepShader {
   void BeginTriangle(const raster::TriangleSetup& tri) {
     tri_ = &tri;
     for (int k = 0; k < 3; ++k) p_[k] = MakeFixedPlane(tri.planes[k]);
+    if constexpr (kStreams == 0) {
+      // Lane i's offset i·ΔI_h, once per triangle (short spans would pay it per span).
+      const DU du;
+      for (int k = 0; k < 3; ++k) hn::Store(hn::Mul(hn::Iota(du, 0), hn::Set(du, p_[k].ax)), du, laneOffset_[k]);
+    }
   }
   const FixedPlane* planes() const { return p_; }
 
@@ -105,11 +110,10 @@ class GouraudStepShader {
     const int N = int(hn::Lanes(du));
     const float zRow = tri_->depth.Row(y - tri_->oy);
     const auto lo = hn::Set(di, x0 - 1), hi = hn::Set(di, x1);
-    // Lane i starts at V(xa) + i·ΔI_h (one multiply per span) and steps by W·ΔI_h.
-    const VU lane = hn::Iota(du, 0);
-    VU r = hn::Add(hn::Set(du, start[0]), hn::Mul(lane, hn::Set(du, p_[0].ax)));
-    VU g = hn::Add(hn::Set(du, start[1]), hn::Mul(lane, hn::Set(du, p_[1].ax)));
-    VU b = hn::Add(hn::Set(du, start[2]), hn::Mul(lane, hn::Set(du, p_[2].ax)));
+    // Lane i starts at V(xa) + i·ΔI_h and steps by W·ΔI_h.
+    VU r = hn::Add(hn::Set(du, start[0]), hn::Load(du, laneOffset_[0]));
+    VU g = hn::Add(hn::Set(du, start[1]), hn::Load(du, laneOffset_[1]));
+    VU b = hn::Add(hn::Set(du, start[2]), hn::Load(du, laneOffset_[2]));
     const VU stepR = hn::Set(du, p_[0].ax * uint32_t(N));
     const VU stepG = hn::Set(du, p_[1].ax * uint32_t(N));
     const VU stepB = hn::Set(du, p_[2].ax * uint32_t(N));
@@ -180,6 +184,7 @@ class GouraudStepShader {
 
   const raster::TriangleSetup* tri_ = nullptr;
   FixedPlane p_[3];
+  HWY_ALIGN uint32_t laneOffset_[3][kStreams == 0 ? HWY_MAX_BYTES / sizeof(uint32_t) : 1];
 };
 
 }  // namespace fastshade::shade::HWY_NAMESPACE

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fastshade/math.h"
+#include "fastshade/scene.h"
 #include "shade/specular.h"
 
 namespace fastshade::shade {
@@ -36,9 +37,9 @@ inline float SpecularTerm(const FrameMaterial& m, float t) {
 inline float ClampUnit(float v) { return std::min(std::max(v, 0.0f), 1.0f); }
 
 // Resolves a frame's specular setting (ShadingOptions::specular and specular_tolerance)
-// for the shading method: sets every material's spec and returns the kind all of them
-// use (ResolveFrameSpecular). Throws Error for a bad name or tolerance.
-SpecularKind ResolveSpecular(const std::string& name, float tolerance, const std::string& method,
+// for the shading model and method: sets every material's spec and returns the kind all
+// of them use (ResolveFrameSpecular). Throws Error for a bad name or tolerance.
+SpecularKind ResolveSpecular(const std::string& name, float tolerance, ShadingModel model, const std::string& method,
                              std::vector<FrameMaterial>* materials);
 
 // Blinn-Phong for a unit (or zero) normal; each channel clamped to [0, 1]:

@@ -322,9 +322,9 @@ double SpecularCost(SpecularKind kind, int param) {
   return 1.0;
 }
 
-double SpecularToleranceWithMargin(float tolerance) {
-  // Float evaluation adds up to ~1e-5 (2^j squarings amplify the rounding of the base).
-  return double(tolerance) * (1 - 1e-3) - 2e-5;
+double SpecularFloatSlack(const SpecularEval& e) {
+  const int degree = (e.cube ? 3 : 1) << e.squarings;
+  return 2e-5 + 1.2e-7 * degree;
 }
 
 int ChooseSpecularParam(SpecularKind kind, float n, float tolerance, bool* meets) {
@@ -342,12 +342,13 @@ int ChooseSpecularParam(SpecularKind kind, float n, float tolerance, bool* meets
   std::vector<int> params = CandidateParams(kind);
   std::stable_sort(params.begin(), params.end(),
                    [&](int a, int b) { return SpecularCost(kind, a) < SpecularCost(kind, b); });
-  const double limit = SpecularToleranceWithMargin(tolerance);
   int chosen = params.front(), best = params.front();
   bool ok = false;
   double bestErr = std::numeric_limits<double>::infinity();
   for (int p : params) {
     const SpecularEval e = MakeSpecular(kind, p, n);
+    // Below the tolerance by the float rounding's bound and a relative 1e-3 for the grid.
+    const double limit = double(tolerance) * (1 - 1e-3) - SpecularFloatSlack(e);
     const double err = kind == SpecularKind::kExact ? 0.0 : SpecularMaxError(e, n, 1024, limit);
     if (err <= limit) {
       chosen = p, ok = true;
@@ -384,8 +385,11 @@ SpecularEval ChooseAutoSpecular(float n, float tolerance) {
   return best;
 }
 
-bool MethodKeepsExactPow(const std::string& method) {
-  return method.empty() || method == "exact" || method == "reference" || method == "face";
+bool MethodKeepsExactPow(ShadingModel model, const std::string& method) {
+  // Flat and Gouraud evaluate the power per triangle or vertex, where it costs nothing
+  // worth saving: they keep exact pow unless a scene names an evaluator.
+  if (model != ShadingModel::kPhong) return true;
+  return method.empty() || method == "exact" || method == "reference";
 }
 
 SpecularKind ResolveFrameSpecular(const std::string& name, float tolerance, bool methodKeepsExactPow,
@@ -434,14 +438,14 @@ SpecularKind ResolveFrameSpecular(const std::string& name, float tolerance, bool
 
 namespace fastshade::shade {
 
-SpecularKind ResolveSpecular(const std::string& name, float tolerance, const std::string& method,
+SpecularKind ResolveSpecular(const std::string& name, float tolerance, ShadingModel model, const std::string& method,
                              std::vector<FrameMaterial>* materials) {
   std::vector<float> exponents;
   for (const FrameMaterial& m : *materials) exponents.push_back(m.shininess);
   std::vector<SpecularEval> specs;
   SpecularKind kind;
   try {
-    kind = ResolveFrameSpecular(name, tolerance, MethodKeepsExactPow(method), exponents, &specs);
+    kind = ResolveFrameSpecular(name, tolerance, MethodKeepsExactPow(model, method), exponents, &specs);
   } catch (const Error& e) {
     throw Error(std::string("scene: ") + e.what());
   }

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "fastshade/scene.h"
+
 namespace fastshade::shade {
 
 enum class SpecularKind : uint8_t { kExact, kCosK, kSchlick, kSchlickK, kPoly2, kPoly3, kLyon };
@@ -122,23 +124,27 @@ std::vector<int> CandidateParams(SpecularKind kind);
 // `tolerance`; where none is, the most accurate parameter. `*meets` tells which.
 // Results are cached (thread-safe).
 int ChooseSpecularParam(SpecularKind kind, float n, float tolerance, bool* meets = nullptr);
-// Safety margin auto and ChooseSpecularParam keep below the tolerance for float rounding.
-double SpecularToleranceWithMargin(float tolerance);
+// The most float evaluation can add to the double error of `e` (specular.h's float forms
+// against t^n of the same float t): 2e-5, plus 1.2e-7 per degree of the power, since each
+// of the k factors of u^k carries u's rounding (lyon j = 10: 1.2e-4).
+double SpecularFloatSlack(const SpecularEval& e);
 
 // The cheapest evaluator and parameter meeting `tolerance` for exponent n.
 SpecularEval ChooseAutoSpecular(float n, float tolerance);
 
 // For a frame: one evaluator kind for all materials (the Phong span shader takes the kind
 // as a template parameter), each material with its own parameter and constants for its n.
-// `name` is the scene's specular setting ("" = default: exact pow for the exact /
-// reference methods, auto for the accelerated ones). Fills specs (one per exponent) and
+// `name` is the scene's specular setting ("" = default: exact pow where
+// MethodKeepsExactPow, else auto). Fills specs (one per exponent) and
 // returns the kind. Throws Error for a bad name or tolerance.
 SpecularKind ResolveFrameSpecular(const std::string& name, float tolerance, bool methodKeepsExactPow,
                                   const std::vector<float>& exponents, std::vector<SpecularEval>* specs);
 
-// Whether a method of a shading model keeps exact pow by default: the models' reference
-// methods ("exact", "reference", "face"); every other (accelerated) method defaults to auto.
-bool MethodKeepsExactPow(const std::string& method);
+// Whether a method of a shading model keeps exact pow by default: Phong's "exact" (and a
+// "reference"), and flat and Gouraud (per triangle / per vertex, the power is cheap
+// there; they use an evaluator only when the scene names one). Every other Phong method,
+// an accelerated one, defaults to auto.
+bool MethodKeepsExactPow(ShadingModel model, const std::string& method);
 
 // ---- SIMD (dynamic dispatch, the best target, or the one a test forces) ----
 // out[i] = the evaluator at t[i], i < count.

@@ -65,6 +65,47 @@ struct Size {
   int w, h;
 };
 
+// FASTSHADE_FUZZ_DUMP=1 prints the scene an input decodes to (to turn a finding into a
+// test), with floats as exact hex literals.
+void Dump(const Scene& s) {
+  auto v = [](Vec3 a) {
+    std::fprintf(stderr, "{%a, %a, %a}", double(a.x), double(a.y), double(a.z));
+  };
+  std::fprintf(stderr, "size %dx%d model %s method %s persp %d cull %d two_sided %d\n", s.width, s.height,
+               ToString(s.shading.model), s.shading.method.c_str(), s.shading.perspective_correct,
+               s.cull == CullMode::kBack, s.two_sided);
+  if (s.camera) {
+    std::fprintf(stderr, "camera eye ");
+    v(s.camera->eye);
+    std::fprintf(stderr, " target ");
+    v(s.camera->target);
+    std::fprintf(stderr, " up ");
+    v(s.camera->up);
+    std::fprintf(stderr, " fov %a near %a far %a\n", double(s.camera->fov_y), double(s.camera->near),
+                 double(s.camera->far));
+  }
+  for (const DirectionalLight& l : s.lights) {
+    std::fprintf(stderr, "light ");
+    v(l.direction);
+    std::fprintf(stderr, "\n");
+  }
+  const Model& m = s.models[0];
+  std::fprintf(stderr, "shininess %a scale %a rotate ", double(m.material.shininess), double(m.transform.scale));
+  v(m.transform.rotate_deg);
+  std::fprintf(stderr, " translate ");
+  v(m.transform.translate);
+  std::fprintf(stderr, "\n");
+  for (size_t i = 0; i < m.mesh.positions.size(); ++i) {
+    std::fprintf(stderr, "v%zu ", i);
+    v(m.mesh.positions[i]);
+    std::fprintf(stderr, " n ");
+    v(m.mesh.normals[i]);
+    std::fprintf(stderr, "\n");
+  }
+  for (size_t i = 0; i < m.mesh.indices.size(); i += 3)
+    std::fprintf(stderr, "f %u %u %u\n", m.mesh.indices[i], m.mesh.indices[i + 1], m.mesh.indices[i + 2]);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -129,6 +170,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   model.source = "fuzz";
   scene.models.push_back(std::move(model));
+
+  static const bool dump = std::getenv("FASTSHADE_FUZZ_DUMP") != nullptr;
+  if (dump) Dump(scene);
 
   RenderOptions simd, scalar;
   simd.threads = scalar.threads = 1;

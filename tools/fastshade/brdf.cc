@@ -72,9 +72,18 @@ void WritePlot(const BrdfOptions& o, const std::vector<Row>& rows) {
   using plot::Rgb;
   using plot::Series;
   const double n = o.plotN;
-  const std::vector<Rgb> colors = {{0.85f, 0.10f, 0.10f}, {0.95f, 0.55f, 0.05f}, {0.10f, 0.45f, 0.85f},
-                                   {0.05f, 0.65f, 0.65f}, {0.55f, 0.25f, 0.75f}, {0.10f, 0.60f, 0.15f},
-                                   {0.75f, 0.20f, 0.55f}, {0.45f, 0.35f, 0.10f}, {0.40f, 0.40f, 0.40f}};
+  // Colours by evaluator, so a panel's curves and the max-error panel match.
+  auto colorOf = [](SpecularKind kind, int param) -> Rgb {
+    switch (kind) {
+      case SpecularKind::kCosK: return param == 1 ? Rgb{0.85f, 0.10f, 0.10f} : Rgb{0.95f, 0.55f, 0.05f};
+      case SpecularKind::kSchlick: return {0.10f, 0.45f, 0.90f};
+      case SpecularKind::kSchlickK: return param <= 2 ? Rgb{0.30f, 0.75f, 0.95f} : Rgb{0.05f, 0.60f, 0.60f};
+      case SpecularKind::kPoly2: return {0.60f, 0.20f, 0.80f};
+      case SpecularKind::kPoly3: return {0.10f, 0.60f, 0.15f};
+      case SpecularKind::kLyon: return param <= 4 ? Rgb{0.55f, 0.40f, 0.10f} : Rgb{0.90f, 0.30f, 0.65f};
+      default: return {0, 0, 0};
+    }
+  };
   // The curves at n: cosk with the paper's k = 1 and 3, and the other evaluators with the
   // parameter they choose for this tolerance.
   std::vector<std::pair<SpecularKind, int>> curves = {
@@ -87,20 +96,20 @@ void WritePlot(const BrdfOptions& o, const std::vector<Row>& rows) {
   const int samples = 1200;
   auto gammaAt = [&](int i) { return gEnd * i / samples; };
 
-  const int W = 1100, panelH = 420;
+  const int W = 1420, panelH = 420, right = 1060;  // legends right of the plot areas
   plot::Canvas canvas(W, 3 * (panelH + 120) + 40);
   char title[160];
 
-  plot::Panel a{130, 60, W - 40, 60 + panelH, 0, gEnd, -0.02, 1.02};
-  std::snprintf(title, sizeof title, "cos^n(\x01) and the approximations, n = %g", n);
+  plot::Panel a{130, 60, right, 60 + panelH, 0, gEnd, -0.02, 1.02};
+  std::snprintf(title, sizeof title, "cos^n(gamma) and the approximations, n = %g", n);
   a.title = title;
-  a.xlabel = "\x01 (degrees)";
+  a.xlabel = "gamma (degrees)";
   a.ylabel = "specular power";
-  plot::Panel b{130, a.y1 + 120, W - 40, a.y1 + 120 + panelH, 0, gEnd, 0, 0};
-  std::snprintf(title, sizeof title, "error (approximation - exact) against \x01, n = %g, tolerance %.4g", n,
+  plot::Panel b{130, a.y1 + 120, right, a.y1 + 120 + panelH, 0, gEnd, 0, 0};
+  std::snprintf(title, sizeof title, "error (approximation - exact) against gamma, n = %g, tolerance %.4g", n,
                 double(o.tolerance));
   b.title = title;
-  b.xlabel = "\x01 (degrees)";
+  b.xlabel = "gamma (degrees)";
   b.ylabel = "error";
 
   Series exact{"exact", {0, 0, 0}, {}, {}, 2.6};
@@ -112,7 +121,7 @@ void WritePlot(const BrdfOptions& o, const std::vector<Row>& rows) {
   double emin = 0, emax = 0;
   for (size_t c = 0; c < curves.size(); ++c) {
     const SpecularEval e = shade::MakeSpecular(curves[c].first, curves[c].second, float(n));
-    Series s{Label(curves[c].first, curves[c].second), colors[c], {}, {}};
+    Series s{Label(curves[c].first, curves[c].second), colorOf(curves[c].first, curves[c].second)};
     Series d = s;
     for (int i = 0; i <= samples; ++i) {
       const double t = std::cos(gammaAt(i) * std::numbers::pi / 180);
@@ -131,15 +140,15 @@ void WritePlot(const BrdfOptions& o, const std::vector<Row>& rows) {
   b.ymin = emin - pad, b.ymax = emax + pad;
   b.series.push_back({"+-tolerance", {0, 0, 0}, {0, gEnd}, {o.tolerance, o.tolerance}, 1.2, 6});
   b.series.push_back({"", {0, 0, 0}, {0, gEnd}, {-o.tolerance, -o.tolerance}, 1.2, 6});
+  a.legendX = b.legendX = right + 20;
   plot::DrawPanel(canvas, a);
   plot::DrawPanel(canvas, b);
 
   // Max error against n (log-log), fixed parameters.
-  plot::Panel c{130, b.y1 + 120, W - 40, b.y1 + 120 + panelH, 1, 1000, 1e-6, 1, true, true};
-  c.title = "max abs error over \x01 in [0, 90] against n";
+  plot::Panel c{130, b.y1 + 120, right, b.y1 + 120 + panelH, 1, 1000, 1e-6, 1, true, true};
+  c.title = "max abs error over gamma in [0, 90] against n";
   c.xlabel = "n";
   c.ylabel = "max abs error";
-  c.legendRight = false;
   const std::vector<std::pair<SpecularKind, int>> fixed = {
       {SpecularKind::kCosK, 1},     {SpecularKind::kCosK, 3}, {SpecularKind::kSchlick, 0},
       {SpecularKind::kSchlickK, 2}, {SpecularKind::kSchlickK, 8}, {SpecularKind::kPoly2, 0},
@@ -148,9 +157,7 @@ void WritePlot(const BrdfOptions& o, const std::vector<Row>& rows) {
   for (int i = 0; i <= 40; ++i) ns.push_back(std::min(1000.0, std::pow(2.0, i / 4.0)));
   std::vector<Series> errSeries(fixed.size());
   tbb::parallel_for(size_t(0), fixed.size(), [&](size_t f) {
-    Series s{Label(fixed[f].first, fixed[f].second), colors[f], {}, {}};
-    if (fixed[f].first == SpecularKind::kLyon && fixed[f].second == 8) s.dash = 8;
-    if (fixed[f].first == SpecularKind::kSchlickK && fixed[f].second == 8) s.dash = 8;
+    Series s{Label(fixed[f].first, fixed[f].second), colorOf(fixed[f].first, fixed[f].second)};
     for (double nv : ns) {
       const double err = shade::SpecularMaxError(shade::MakeSpecular(fixed[f].first, fixed[f].second, float(nv)),
                                                  nv, 2048, 1e300);
@@ -161,6 +168,7 @@ void WritePlot(const BrdfOptions& o, const std::vector<Row>& rows) {
   });
   c.series = errSeries;
   c.series.push_back({"tolerance", {0, 0, 0}, {1, 1000}, {o.tolerance, o.tolerance}, 1.2, 6});
+  c.legendX = right + 20;
   plot::DrawPanel(canvas, c);
   (void)rows;
   WriteImage(canvas.image(), o.plot);
@@ -214,16 +222,21 @@ int RunBrdf(const BrdfOptions& o) {
       const double acosNs = TimeNs([](const float* t, float* out, size_t c) { shade::AcosSimd(t, out, c); }, o.benchMs);
       std::printf("gamma = acos(t) alone (what cosk pays for the angle): %.3f ns per evaluation\n\n", acosNs);
     }
-    std::printf("auto at tolerance %.6g (max abs error), and the smallest k of schlick-k that meets it:\n",
+    std::printf("auto at tolerance %.6g (max abs error), and the cheapest parameter of cosk, schlick-k and lyon\n"
+                "that meets it (of k = 1, 2, 3, 4, 6, 8, 12, ..., 64 and j = 0..12; none: no parameter does):\n",
                 double(o.tolerance));
-    std::printf("  %6s  %-14s %12s  %-10s %s\n", "n", "auto picks", "max_abs", "schlick-k k", "log2(n)-2");
+    std::printf("  %6s  %-14s %12s  %-7s %-11s %-7s %s\n", "n", "auto picks", "max_abs", "cosk k", "schlick-k k",
+                "lyon j", "paper's k = log2(n)-2");
     for (double n : kTableN) {
       const SpecularEval e = shade::ChooseAutoSpecular(float(n), o.tolerance);
-      bool meets = false;
-      const int k = shade::ChooseSpecularParam(SpecularKind::kSchlickK, float(n), o.tolerance, &meets);
-      std::printf("  %6g  %-14s %12.3e  %-10s %.2f\n", n, Label(e.kind, e.param).c_str(),
-                  shade::MeasureSpecularErrors(e, n).maxAbs, meets ? std::to_string(k).c_str() : "none",
-                  std::log2(n) - 2);
+      auto pick = [&](SpecularKind kind) {
+        bool meets = false;
+        const int p = shade::ChooseSpecularParam(kind, float(n), o.tolerance, &meets);
+        return meets ? std::to_string(p) : std::string("none");
+      };
+      std::printf("  %6g  %-14s %12.3e  %-7s %-11s %-7s %.2f\n", n, Label(e.kind, e.param).c_str(),
+                  shade::MeasureSpecularErrors(e, n).maxAbs, pick(SpecularKind::kCosK).c_str(),
+                  pick(SpecularKind::kSchlickK).c_str(), pick(SpecularKind::kLyon).c_str(), std::log2(n) - 2);
     }
     std::printf("\nThe paper's claim (METHODS.md 5a): \"relative error 3%% with k = 1 and 3\", under each measure:\n");
     std::printf("  %6s %-8s %10s %14s %12s %12s\n", "n", "cosk", "max_abs", "max_rel_half", "integral", "fwhm");

@@ -1,5 +1,5 @@
 // Canvas and panels of plot.h. The 5x7 glyphs below were drawn for fastshade (public
-// domain); upper-case letters are drawn as lower case, '\x01' is a gamma.
+// domain); upper-case letters are drawn as lower case.
 #include "plot.h"
 
 #include <algorithm>
@@ -72,7 +72,6 @@ const Glyph kFont[] = {
   {'[', {".###.", ".#...", ".#...", ".#...", ".#...", ".#...", ".###."}},
   {']', {".###.", "...#.", "...#.", "...#.", "...#.", "...#.", ".###."}},
   {'|', {"..#..", "..#..", "..#..", "..#..", "..#..", "..#..", "..#.."}},
-  {'\x01', {".....", ".....", "#...#", ".#.#.", "..#..", ".#.#.", "..#.."}},
 };
 // clang-format on
 
@@ -259,7 +258,7 @@ void DrawPanel(Canvas& cv, const Panel& p) {
     if (!s.label.empty()) entries.push_back(&s), widest = std::max(widest, s.label.size());
   if (entries.empty()) return;
   const int lw = 44 + Canvas::TextWidth(std::string(widest, 'x')), lh = 10 + 20 * int(entries.size());
-  const int lx = p.legendRight ? p.x1 - lw - 10 : p.x0 + 10, ly = p.y0 + 10;
+  const int lx = p.legendX >= 0 ? p.legendX : p.x1 - lw - 10, ly = p.legendX >= 0 ? p.y0 : p.y0 + 10;
   cv.FillRect(lx, ly, lx + lw, ly + lh, {1, 1, 1});
   cv.Line(lx, ly, lx + lw, ly, grey, 1);
   cv.Line(lx, ly + lh, lx + lw, ly + lh, grey, 1);

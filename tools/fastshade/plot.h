@@ -57,7 +57,7 @@ struct Panel {
       : x0(ax0), y0(ay0), x1(ax1), y1(ay1), xmin(xlo), xmax(xhi), ymin(ylo), ymax(yhi), logX(lx), logY(ly) {}
   std::string title, xlabel, ylabel;
   std::vector<Series> series;
-  bool legendRight = true;  // legend in the top-right corner, else top-left
+  int legendX = -1;  // legend's left edge; -1: inside the top-right corner of the area
 };
 
 // Draws axes, grid, ticks with labels, titles, every series clipped to the area, a legend.

@@ -299,6 +299,16 @@ def main():
     gltf = scene_gltf()
     write(b("truncated.gltf"), gltf[:700])
     huge_claims(b)
+    fuzz_regressions(b)
+
+
+def fuzz_regressions(b):
+    """Inputs that crashed a fuzz target (docs/ROBUSTNESS.md), reduced by hand."""
+    # A face with a list length of 0: assimp's post-processing aborted the process.
+    write(b("zero_index_face.ply"),
+          "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+          "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+          "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n")
 
 
 def huge_claims(b):

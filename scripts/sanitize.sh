@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The sanitizer runs of CI (docs/ROBUSTNESS.md):
+#   bash scripts/sanitize.sh asan   # the whole test suite under ASan+UBSan (preset asan)
+#   bash scripts/sanitize.sh tsan   # the multithreaded render tests under TSan (preset tsan)
+#   bash scripts/sanitize.sh        # both
+# Build directories: build/asan and build/tsan (override with ASAN_BUILD_DIR, TSAN_BUILD_DIR).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+what="${1:-all}"
+jobs="$(nproc)"
+
+if [ "$what" = asan ] || [ "$what" = all ]; then
+  dir="${ASAN_BUILD_DIR:-build/asan}"
+  cmake --preset asan -B "$dir" >/dev/null
+  cmake --build "$dir" -j"$jobs"
+  # LeakSanitizer stays on: the test processes must not leak.
+  ASAN_OPTIONS="abort_on_error=1:detect_stack_use_after_return=1" UBSAN_OPTIONS="print_stacktrace=1" \
+    ctest --test-dir "$dir" --output-on-failure -j"$jobs"
+fi
+
+if [ "$what" = tsan ] || [ "$what" = all ]; then
+  dir="${TSAN_BUILD_DIR:-build/tsan}"
+  cmake --preset tsan -B "$dir" >/dev/null
+  # Only what the TSan run needs: the library and the multithreaded render tests.
+  cmake --build "$dir" -j"$jobs" --target test_render test_robustness
+  export TSAN_OPTIONS="suppressions=$PWD/tests/tsan.supp halt_on_error=1 second_deadlock_stack=1 report_signal_unsafe=0"
+  # test_render: every mode at 1, 2, 3 and 8 threads (the same bytes), the SIMD targets
+  # against the scalar reference; test_robustness: the hard cases at 2 threads.
+  "$dir/tests/test_render"
+  "$dir/tests/test_robustness" --gtest_filter='Robustness.*:Limits.*'
+fi

@@ -1,0 +1,239 @@
+#pragma once
+// Internal to the library: the direct binary STL reader, the vertex weld it shares with
+// ComputeSmoothNormals and the loader's JoinIdenticalVertices, and hooks for the tests.
+// (The weld lives here rather than under geometry/ only because of who owned which files
+// when it was written; it depends on nothing but the standard library and oneTBB.)
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "fastshade/io.h"
+#include "fastshade/mesh.h"
+
+namespace fastshade::detail {
+
+// Loads a binary STL whose size the caller has checked against its header count
+// (`triangles`, non-zero and within options.max_triangles). Same mesh, bit for bit, as
+// LoadModelWithAssimp gives for the file; throws Error ("PATH: problem").
+Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOptions& options);
+
+// LoadModel without the direct binary STL reader: every format goes through assimp.
+// For tests and measurements that compare the two.
+Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options = {});
+
+// ComputeSmoothNormals for a mesh that is already welded: no two positions with the same
+// bits (-0 counted as +0), every vertex used, vertices numbered in order of first use by
+// the index stream. Defined in src/geometry/mesh.cc. Indices must be in range.
+void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees);
+
+// Bit pattern of a float with -0 folded into +0.
+inline uint32_t FoldedBits(float f) {
+  if (f == 0.0f) f = 0.0f;
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+inline uint64_t MixBits(uint64_t h) {
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  return h;
+}
+
+template <size_t W>
+using WeldKey = std::array<uint32_t, W>;
+
+template <size_t W>
+uint64_t HashWeldKey(const WeldKey<W>& k) {
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (size_t i = 0; i < W; i += 2) {
+    uint64_t word = k[i];
+    if (i + 1 < W) word |= uint64_t{k[i + 1]} << 32;
+    h = MixBits(h ^ word);
+  }
+  return h;
+}
+
+// Number of pieces WeldCorners cuts n items into by default: one per worker thread, but
+// none smaller than 16K items. The result never depends on it.
+inline size_t DefaultWeldChunks(size_t n) {
+  const size_t threads = static_cast<size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  return std::clamp<size_t>(n / 16384, 1, std::min<size_t>(threads, 64));
+}
+
+template <size_t W>
+bool SameKey(const WeldKey<W>& a, const WeldKey<W>& b) {
+  bool same = true;
+  for (size_t i = 0; i < W; ++i) same &= a[i] == b[i];
+  return same;
+}
+
+// Welds n corners by an exact key: keyOf(c) gives corner c's WeldKey<W> (bit patterns, so
+// equality is exact; it is called several times per corner, so keep it cheap and pure).
+// Writes index[c], the output vertex of corner c, vertices numbered in order of first
+// occurrence, and returns firstCorner[v], the first corner of vertex v (increasing).
+// The result is the sequential one whatever `chunks` is: each chunk of consecutive
+// corners is welded with its own open-addressing table in parallel, then each chunk's
+// keys are looked up in the earlier chunks' tables, and the vertices seen first in a
+// chunk are numbered chunk by chunk. A small direct-mapped cache of recent keys in front
+// of each table catches most repeats (meshes reuse a vertex within a few hundred
+// triangles), so the big table is touched about once per vertex, not once per corner.
+// expectedVertices sizes the tables (they grow when it is exceeded).
+template <size_t W, class KeyOf>
+std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
+                                  size_t chunks = 0, size_t expectedVertices = 0) {
+  using Key = WeldKey<W>;
+  constexpr uint32_t kEmpty = UINT32_MAX;
+  struct Slot {
+    uint32_t tag;  // high half of the hash
+    uint32_t id;   // local vertex, kEmpty when free
+  };
+  struct Recent {
+    Key key;
+    uint32_t id;
+  };
+  struct Link {
+    uint32_t local, chunk, other;
+  };
+  struct Chunk {
+    size_t begin = 0, end = 0;
+    std::vector<Slot> table;
+    std::vector<uint32_t> first;   // local vertex -> first corner
+    std::vector<uint32_t> global;  // local vertex -> output vertex
+    std::vector<Link> links;       // local vertices first seen in an earlier chunk
+    size_t offset = 0;
+  };
+  if (chunks == 0) chunks = DefaultWeldChunks(n);
+  chunks = std::clamp<size_t>(chunks, 1, std::max<size_t>(n, 1));
+  if (expectedVertices == 0) expectedVertices = n / 6;
+  std::vector<Chunk> parts(chunks);
+  for (size_t j = 0; j < chunks; ++j) {
+    parts[j].begin = n * j / chunks;
+    parts[j].end = n * (j + 1) / chunks;
+  }
+
+  auto find = [&](const Chunk& part, const Key& k, uint64_t h) -> uint32_t {
+    const size_t mask = part.table.size() - 1;
+    const auto tag = static_cast<uint32_t>(h >> 32);
+    for (size_t s = h & mask;; s = (s + 1) & mask) {
+      const Slot slot = part.table[s];
+      if (slot.id == kEmpty) return kEmpty;
+      if (slot.tag == tag && SameKey<W>(keyOf(part.first[slot.id]), k)) return slot.id;
+    }
+  };
+  auto place = [](std::vector<Slot>& table, uint32_t id, uint64_t h) {
+    const size_t mask = table.size() - 1;
+    size_t s = h & mask;
+    while (table[s].id != kEmpty) s = (s + 1) & mask;
+    table[s] = {static_cast<uint32_t>(h >> 32), id};
+  };
+
+  // 1. Each chunk on its own.
+  tbb::parallel_for(size_t{0}, chunks, [&](size_t j) {
+    Chunk& part = parts[j];
+    const size_t count = part.end - part.begin;
+    const size_t expected = std::min(count, expectedVertices * count / std::max<size_t>(n, 1) + 16);
+    // At most 0.7 full; doubled when more keys are distinct than expected.
+    part.table.assign(std::bit_ceil(std::max<size_t>(64, expected * 5 / 3)), Slot{0, kEmpty});
+    part.first.reserve(expected);
+    constexpr size_t kRecent = 1 << 14;
+    std::vector<Recent> recent(kRecent, Recent{Key{}, kEmpty});
+    size_t mask = part.table.size() - 1;
+    for (size_t c = part.begin; c < part.end; ++c) {
+      const Key k = keyOf(c);
+      const uint64_t h = HashWeldKey<W>(k);
+      Recent& r = recent[(h >> 20) & (kRecent - 1)];
+      if (r.id != kEmpty && SameKey<W>(r.key, k)) {
+        index[c] = r.id;
+        continue;
+      }
+      const auto tag = static_cast<uint32_t>(h >> 32);
+      for (size_t s = h & mask;; s = (s + 1) & mask) {
+        const Slot slot = part.table[s];
+        if (slot.id == kEmpty) {
+          const auto id = static_cast<uint32_t>(part.first.size());
+          part.table[s] = {tag, id};
+          part.first.push_back(static_cast<uint32_t>(c));
+          index[c] = id;
+          if (10 * part.first.size() > 7 * part.table.size()) {
+            std::vector<Slot> bigger(2 * part.table.size(), Slot{0, kEmpty});
+            for (uint32_t v = 0; v < part.first.size(); ++v) {
+              place(bigger, v, HashWeldKey<W>(keyOf(part.first[v])));
+            }
+            part.table = std::move(bigger);
+            mask = part.table.size() - 1;
+          }
+          break;
+        }
+        if (slot.tag == tag && SameKey<W>(keyOf(part.first[slot.id]), k)) {
+          index[c] = slot.id;
+          break;
+        }
+      }
+      r = {k, index[c]};
+    }
+  });
+
+  // 2. Keys a chunk shares with an earlier one belong to the earliest such chunk.
+  tbb::parallel_for(size_t{1}, chunks, [&](size_t j) {
+    Chunk& part = parts[j];
+    for (uint32_t u = 0; u < part.first.size(); ++u) {
+      const Key k = keyOf(part.first[u]);
+      const uint64_t h = HashWeldKey<W>(k);
+      for (uint32_t i = 0; i < j; ++i) {
+        const uint32_t v = find(parts[i], k, h);
+        if (v != kEmpty) {
+          part.links.push_back({u, i, v});
+          break;
+        }
+      }
+    }
+  });
+  size_t total = 0;
+  for (Chunk& part : parts) {
+    part.offset = total;
+    total += part.first.size() - part.links.size();
+  }
+
+  // 3. Number the vertices seen first in each chunk, then resolve the links.
+  std::vector<uint32_t> firstCorner(total);
+  tbb::parallel_for(size_t{0}, chunks, [&](size_t j) {
+    Chunk& part = parts[j];
+    part.table = {};
+    part.global.assign(part.first.size(), kEmpty);
+    for (const Link& link : part.links) part.global[link.local] = 0;  // marks linked ones
+    auto next = static_cast<uint32_t>(part.offset);
+    for (uint32_t u = 0; u < part.first.size(); ++u) {
+      if (part.global[u] == kEmpty) {
+        firstCorner[next] = part.first[u];
+        part.global[u] = next++;
+      }
+    }
+  });
+  tbb::parallel_for(size_t{0}, chunks, [&](size_t j) {
+    Chunk& part = parts[j];
+    for (const Link& link : part.links) {
+      part.global[link.local] = parts[link.chunk].global[link.other];
+    }
+  });
+
+  // 4. Local vertex numbers to output ones (chunk 0's are already).
+  tbb::parallel_for(size_t{1}, chunks, [&](size_t j) {
+    const Chunk& part = parts[j];
+    for (size_t c = part.begin; c < part.end; ++c) index[c] = part.global[index[c]];
+  });
+  return firstCorner;
+}
+
+}  // namespace fastshade::detail
