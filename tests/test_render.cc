@@ -252,6 +252,35 @@ TEST(Conventions, GroundCrossingNearPlaneAndHugeTrianglesFillTheView) {
     }
 }
 
+TEST(Conventions, LargestImageSideRendersExactly) {
+  // 16384 pixels wide: the fixed-point range and the guard band at the size limit. A
+  // triangle facing the camera must cover a contiguous run of every row it spans, with
+  // the same coverage through the tile workers at 1 and 2 threads.
+  Scene s = FlatTestScene();
+  s.width = kMaxImageSide;
+  s.height = 16;
+  s.camera = Camera{{0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 2, 0.1f, 10};
+  s.models = {FacingTriangle(0, 1.0f, false, {1, 1, 1})};
+  const Image a = Render(s, {.threads = 1});
+  EXPECT_EQ(a.rgb, Render(s, {.threads = 2}).rgb);
+  int rowsCovered = 0;
+  for (int y = 0; y < s.height; ++y) {
+    int first = -1, last = -1, count = 0;
+    for (int x = 0; x < s.width; ++x)
+      if (a.Pixel(x, y)[0] == 255) {
+        if (first < 0) first = x;
+        last = x;
+        ++count;
+      }
+    if (count == 0) continue;
+    ++rowsCovered;
+    EXPECT_EQ(count, last - first + 1) << "row " << y << " has a hole";
+    EXPECT_LT(first, s.width / 2);
+    EXPECT_GE(last, s.width / 2);
+  }
+  EXPECT_EQ(rowsCovered, s.height);
+}
+
 TEST(Conventions, TwoSidedLightsBackFaces) {
   Scene s = FlatTestScene();
   s.ambient = {0, 0, 0};

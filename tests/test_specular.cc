@@ -269,6 +269,25 @@ TEST(Specular, ParsingAndDefaults) {
   EXPECT_THROW(shade::ResolveFrameSpecular("auto", 2, false, {64}, &specs), Error);
 }
 
+TEST(Specular, SceneFileKeys) {
+  const std::string dir = std::string(FASTSHADE_TEST_DATA) + "/models";
+  const Scene s = ParseScene(R"({"models": [{"file": "cube.obj"}],
+                                 "shading": {"specular": "lyon:7", "specular_tolerance": 0.01}})",
+                             dir, "scene.json");
+  EXPECT_EQ(s.shading.specular, "lyon:7");
+  EXPECT_FLOAT_EQ(s.shading.specular_tolerance, 0.01f);
+  EXPECT_FLOAT_EQ(ParseScene(R"({"models": [{"file": "cube.obj"}]})", dir, "scene.json").shading.specular_tolerance,
+                  1.0f / 255);
+  for (const char* bad : {R"({"models": [{"file": "cube.obj"}], "shading": {"specular_tolerance": 0}})",
+                          R"({"models": [{"file": "cube.obj"}], "shading": {"specular_tolerance": 1.5}})",
+                          R"({"models": [{"file": "cube.obj"}], "shading": {"specular": 3}})"})
+    EXPECT_THROW(ParseScene(bad, dir, "scene.json"), Error) << bad;
+  // The name is checked when the scene is rendered.
+  Scene bogus = s;
+  bogus.shading.specular = "bogus";
+  EXPECT_THROW(Render(bogus), Error);
+}
+
 // ---- whole images ----
 
 int MaxDiff(const Image& a, const Image& b) {

@@ -3,6 +3,8 @@
 //   fastshade bench  [SCENE.json | MODEL] [--frames N] [--json] [overrides]
 #include <CLI/CLI.hpp>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -230,12 +232,16 @@ int main(int argc, char** argv) {
                    output.c_str(), static_cast<unsigned long long>(stats.triangles_in));
     }
     if (timings) {
+      // render includes starting the worker threads on the first frame; the three stages
+      // after it are the frame itself.
+      struct rusage usage {};
+      getrusage(RUSAGE_SELF, &usage);
       std::fprintf(stderr,
                    "load %.2f ms, render %.2f ms (transform %.2f, setup %.2f, raster+shade %.2f), "
-                   "encode %.2f ms; %llu triangles, %llu pixels shaded\n",
+                   "encode %.2f ms; %llu triangles, %llu pixels shaded; peak memory %.1f MiB\n",
                    msLoad, msRender, stats.ms_transform, stats.ms_setup, stats.ms_raster, msEncode,
                    static_cast<unsigned long long>(stats.triangles_in),
-                   static_cast<unsigned long long>(stats.pixels_shaded));
+                   static_cast<unsigned long long>(stats.pixels_shaded), double(usage.ru_maxrss) / 1024.0);
     }
     return 0;
   } catch (const cli::UsageError& e) {
