@@ -211,9 +211,9 @@ TEST(Conventions, DepthTestLessNearestWinsFirstWinsTies) {
   EXPECT_EQ(Render(s).Pixel(32, 32)[0], 255);
   // Same plane: the first drawn wins.
   s.models = {FacingTriangle(0, 0.5f, false, {0, 0, 1}), FacingTriangle(0, 0.5f, false, {1, 0, 0})};
-  const uint8_t* p = Render(s).Pixel(32, 32);
-  EXPECT_EQ(p[2], 255);
-  EXPECT_EQ(p[0], 0);
+  const Image img = Render(s);
+  EXPECT_EQ(img.Pixel(32, 32)[2], 255);
+  EXPECT_EQ(img.Pixel(32, 32)[0], 0);
 }
 
 TEST(Conventions, RowZeroIsTheTop) {
