@@ -324,6 +324,9 @@ TEST(FuzzRegressions, RefusedWithAClearError) {
   for (const Regression& r : {
            // fuzz_ply: a PLY face list of length 0 made assimp's post-processing abort().
            Regression{"zero_index_face.ply", "face 1 has no vertex indices"},
+           // fuzz_gltf (CI smoke run, seed 1): a primitive without POSITION made assimp's
+           // glTF 2 importer dereference a null accessor.
+           Regression{"no_position.gltf", "mesh 0 primitive 0 has no POSITION attribute"},
        }) {
     SCOPED_TRACE(r.file);
     try {
@@ -332,6 +335,35 @@ TEST(FuzzRegressions, RefusedWithAClearError) {
     } catch (const Error& e) {
       EXPECT_THAT(e.what(), HasSubstr(r.message));
     }
+  }
+}
+
+TEST(FuzzRegressions, JsonNumberOverflowIsAnError) {
+  // fuzz_scene (CI smoke run): a number like 36666e666666666 made nlohmann throw its own
+  // out_of_range exception instead of a fastshade::Error.
+  for (const char* text : {R"({"models": [{"file": "x.obj"}], "ambient": [1e999, 0, 0]})",
+                           R"(36666e666666666)"}) {
+    try {
+      ParseScene(text, ".", "s.json");
+      ADD_FAILURE() << text << " parsed";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("s.json"));
+    }
+  }
+}
+
+TEST(FuzzRegressions, OverflowingLightingIsBlackOnEveryPath) {
+  // fuzz_render (CI smoke run): finite but huge light colours and materials make
+  // inf + (-inf) = NaN in the lighting sum; the scalar reference converted NaN to a byte
+  // (undefined behaviour). Both paths now give black there, and the same bytes.
+  Scene scene = testing::SphereOnPlane(64, 48, ShadingModel::kPhong);
+  scene.lights = {{{0.3f, 0.8f, 0.6f}, {3e38f, 3e38f, 3e38f}}, {{0.3f, 0.8f, 0.6f}, {-3e38f, -3e38f, -3e38f}}};
+  for (Model& m : scene.models) m.material.diffuse = {1e38f, 1e38f, 1e38f};
+  for (ShadingModel model : {ShadingModel::kFlat, ShadingModel::kGouraud, ShadingModel::kPhong}) {
+    scene.shading.model = model;
+    const Image simd = Render(scene, {.threads = 2});
+    const Image scalar = Render(scene, {.threads = 1, .scalar_reference = true});
+    EXPECT_EQ(simd.rgb, scalar.rgb) << ToString(model);
   }
 }
 

@@ -492,6 +492,41 @@ void CheckBufferUris(const std::string& path, const nlohmann::json& doc) {
   }
 }
 
+// assimp's glTF 2 importer dereferences missing or out-of-range accessors (a primitive
+// without POSITION crashed it: fuzz_gltf, seed 1 of the CI smoke run), so every accessor
+// a primitive names is checked here first.
+void CheckPrimitives(const std::string& path, const nlohmann::json& doc) {
+  if (!doc.is_object() || !doc.contains("meshes")) return;
+  const size_t accessors = doc.contains("accessors") && doc["accessors"].is_array() ? doc["accessors"].size() : 0;
+  auto validAccessor = [&](const nlohmann::json& v) {
+    return v.is_number_unsigned() && v.get<uint64_t>() < accessors;
+  };
+  const nlohmann::json& meshes = doc["meshes"];
+  if (!meshes.is_array()) Fail(path, "glTF 'meshes' is not an array");
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    const nlohmann::json& mesh = meshes[m];
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) {
+      Fail(path, "glTF mesh " + Str(m) + " has no primitives array");
+    }
+    const nlohmann::json& primitives = mesh["primitives"];
+    for (size_t p = 0; p < primitives.size(); ++p) {
+      const nlohmann::json& prim = primitives[p];
+      const std::string where = "glTF mesh " + Str(m) + " primitive " + Str(p);
+      if (!prim.is_object() || !prim.contains("attributes") || !prim["attributes"].is_object()) {
+        Fail(path, where + " has no attributes");
+      }
+      const nlohmann::json& attributes = prim["attributes"];
+      if (!attributes.contains("POSITION")) Fail(path, where + " has no POSITION attribute");
+      for (const auto& [name, index] : attributes.items()) {
+        if (!validAccessor(index)) Fail(path, where + " attribute " + OneLine(name) + " names no valid accessor");
+      }
+      if (prim.contains("indices") && !validAccessor(prim["indices"])) {
+        Fail(path, where + " indices name no valid accessor");
+      }
+    }
+  }
+}
+
 void PrecheckGlb(const std::string& path) {
   const uint64_t size = std::filesystem::file_size(path);
   const std::string head = ReadBytes(path, 12);
@@ -510,7 +545,9 @@ void PrecheckGlb(const std::string& path) {
   if (chunk.size() == 20) std::memcpy(&jsonLength, chunk.data() + 12, 4);
   if (chunk.size() == 20 && chunk.compare(16, 4, "JSON") == 0 && 20 + uint64_t{jsonLength} <= size) {
     const std::string json = ReadBytes(path, 20 + size_t{jsonLength}).substr(20);
-    CheckBufferUris(path, nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false));
+    const nlohmann::json doc = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+    CheckBufferUris(path, doc);
+    CheckPrimitives(path, doc);
   }
 }
 
@@ -518,7 +555,9 @@ void PrecheckGltf(const std::string& path) {
   const std::string text = ReadBytes(path);
   // accept() validates without building a document; parse() only to explain a failure.
   if (nlohmann::json::accept(text)) {
-    CheckBufferUris(path, nlohmann::json::parse(text));
+    const nlohmann::json doc = nlohmann::json::parse(text);
+    CheckBufferUris(path, doc);
+    CheckPrimitives(path, doc);
     return;
   }
   try {

@@ -457,6 +457,11 @@ Scene ParseScene(const std::string& jsonText, const std::string& baseDir, const 
     root = Json::parse(jsonText, DuplicateKeyCheck(source));
   } catch (const Json::parse_error& e) {
     throw Error(source + ": " + LineColumn(jsonText, e.byte) + ": " + ParseErrorDetail(e.what()));
+  } catch (const Json::out_of_range&) {
+    // nlohmann's number overflow (e.g. 1e999), found by fuzz_scene.
+    throw Error(source + ": a number is out of range");
+  } catch (const Json::exception& e) {
+    throw Error(source + ": malformed JSON: " + ParseErrorDetail(e.what()));
   }
   return SceneReader(source, baseDir, options).Read(root);
 }

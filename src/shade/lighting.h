@@ -34,7 +34,10 @@ inline float SpecularTerm(const FrameMaterial& m, float t) {
   return m.spec.kind == SpecularKind::kExact ? std::pow(t, m.shininess) : EvalSpecular(m.spec, t);
 }
 
-inline float ClampUnit(float v) { return std::min(std::max(v, 0.0f), 1.0f); }
+// Clamp to [0, 1] with NaN going to 0, as the SIMD kernels' Max(v, 0) does on x86
+// (maxps returns its second operand when one is NaN): an overflowing material (inf - inf)
+// then gives black on every target instead of an undefined float-to-int conversion.
+inline float ClampUnit(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
 
 // Resolves a frame's specular setting (ShadingOptions::specular and specular_tolerance)
 // for the shading model and method: sets every material's spec and returns the kind all

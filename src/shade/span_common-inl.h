@@ -26,10 +26,11 @@ HWY_INLINE VF EvalPlane(float row, float ax, VF dx) {
   return hn::Add(hn::Set(df, row), hn::Mul(hn::Set(df, ax), dx));
 }
 
-// Scalar meaning: ToByte(v) = nearbyint(clamp(v, 0, 1) * 255) (ties to even).
+// Scalar meaning: ToByte(v) = nearbyint(ClampUnit(v) * 255) (ties to even), where
+// ClampUnit(v) = v > 0 ? min(v, 1) : 0, so NaN gives 0 on every target.
 HWY_INLINE hn::Vec<DI> ToBytes(VF v) {
   const DF df;
-  const VF clamped = hn::Min(hn::Max(v, hn::Zero(df)), hn::Set(df, 1.0f));
+  const VF clamped = hn::Min(hn::IfThenElseZero(hn::Gt(v, hn::Zero(df)), v), hn::Set(df, 1.0f));
   return hn::NearestInt(hn::Mul(clamped, hn::Set(df, 255.0f)));
 }
 
