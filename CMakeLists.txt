@@ -69,6 +69,7 @@ add_library(fastshade STATIC
   src/io/model_loader.cc src/io/stl_binary.cc
   src/io/scene_json.cc
   src/io/image_io.cc
+  src/io/read_file.cc
   src/io/teapot.cc
   src/io/builtin_scene.cc
 )

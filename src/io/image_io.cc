@@ -20,6 +20,7 @@
 
 #include "fastshade/error.h"
 #include "fastshade/image.h"
+#include "io/read_file.h"
 
 namespace fastshade {
 namespace {
@@ -153,32 +154,6 @@ int WriteFileAtomically(const std::vector<uint8_t>& bytes, const std::string& pa
   return err;
 }
 
-// Reads a whole file; throws Error naming it.
-std::vector<uint8_t> ReadFileBytes(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    if (errno == ENOENT) throw Error(path + ": no such file");
-    throw Error(path + ": cannot read: " + ErrnoText(errno));
-  }
-  std::vector<uint8_t> data;
-  struct stat st {};
-  if (::fstat(fd, &st) == 0 && st.st_size > 0) data.reserve(size_t(st.st_size));
-  uint8_t buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      throw Error(path + ": cannot read: " + ErrnoText(err));
-    }
-    if (n == 0) break;
-    data.insert(data.end(), buf, buf + n);
-  }
-  ::close(fd);
-  return data;
-}
-
 Image DecodePng(const std::vector<uint8_t>& data, const std::string& path) {
   SpngCtx ctx(spng_ctx_new(0));
   if (!ctx) throw Error(path + ": cannot decode PNG: out of memory");
@@ -284,7 +259,8 @@ void WriteImage(const Image& image, const std::string& path) {
 }
 
 Image ReadImage(const std::string& path) {
-  const std::vector<uint8_t> data = ReadFileBytes(path);
+  const std::string bytes = io::ReadWholeFile(path);
+  const std::vector<uint8_t> data(bytes.begin(), bytes.end());
   // The content decides, not the extension, so a misnamed file still reads.
   static constexpr uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (data.size() >= 8 && std::memcmp(data.data(), kPngSignature, 8) == 0) {

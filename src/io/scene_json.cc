@@ -23,6 +23,7 @@
 
 #include "fastshade/error.h"
 #include "fastshade/io.h"
+#include "io/read_file.h"
 #include "fastshade/scene.h"
 
 namespace fastshade {
@@ -425,29 +426,6 @@ class SceneReader {
   LoadOptions options_;
 };
 
-std::string ReadTextFile(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    if (errno == ENOENT) throw Error(path + ": no such file");
-    throw Error(path + ": cannot read: " + std::strerror(errno));
-  }
-  std::string text;
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      throw Error(path + ": cannot read: " + std::strerror(err));
-    }
-    if (n == 0) break;
-    text.append(buf, size_t(n));
-  }
-  ::close(fd);
-  return text;
-}
-
 }  // namespace
 
 Scene ParseScene(const std::string& jsonText, const std::string& baseDir, const std::string& source,
@@ -467,7 +445,7 @@ Scene ParseScene(const std::string& jsonText, const std::string& baseDir, const 
 }
 
 Scene LoadScene(const std::string& path, const LoadOptions& options) {
-  const std::string text = ReadTextFile(path);
+  const std::string text = io::ReadWholeFile(path);
   return ParseScene(text, std::filesystem::path(path).parent_path().string(), path, options);
 }
 
