@@ -15,13 +15,18 @@ option(FASTSHADE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(FASTSHADE_SANITIZE "Build with ASan+UBSan" OFF)
 option(FASTSHADE_TSAN "Build with ThreadSanitizer" OFF)
 option(FASTSHADE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan+UBSan)" OFF)
+# The parallel loops on std::thread instead of oneTBB (src/parallel/parallel.h): the tsan
+# preset turns it on, because TSan cannot see inside Debian's uninstrumented libtbb.
+option(FASTSHADE_STD_THREADS "Run the parallel loops on std::thread instead of oneTBB (for TSan)" OFF)
 
 include(GNUInstallDirs)
 
 find_package(PkgConfig REQUIRED)
 find_package(hwy REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
 find_package(assimp REQUIRED)
+find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
@@ -41,7 +46,13 @@ endif()
 if(FASTSHADE_TSAN)
   target_compile_options(fastshade_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(fastshade_flags INTERFACE -fsanitize=thread)
+  if(NOT FASTSHADE_STD_THREADS)
+    message(WARNING "FASTSHADE_TSAN without FASTSHADE_STD_THREADS: TSan cannot see oneTBB's "
+                    "synchronization and reports every parallel loop's results (use the tsan preset)")
+  endif()
 endif()
+# On fastshade_flags, so every translation unit we compile sees the same parallel.h.
+target_compile_definitions(fastshade_flags INTERFACE FASTSHADE_STD_THREADS=$<BOOL:${FASTSHADE_STD_THREADS}>)
 if(FASTSHADE_FUZZ)
   # Coverage instrumentation for everything we compile; the fuzz targets link libFuzzer.
   target_compile_options(fastshade_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
@@ -62,23 +73,29 @@ add_library(fastshade STATIC
   src/shade/reference/gouraud_reference.cc
   src/shade/gouraud_span_kernels.cc
   src/shade/specular.cc
+  src/shade/highlight.cc
+  src/render/highlight_split.cc
+  src/shade/phong_method.cc
+  src/shade/phong_span_kernels.cc
   src/shade/specular_simd.cc
   src/render/frame_setup.cc
   src/render/renderer.cc
   src/render/scene_enums.cc
-  src/io/model_loader.cc src/io/stl_binary.cc
+  src/io/model_loader.cc src/io/stl_binary.cc src/io/obj_reader.cc
   src/io/scene_json.cc
   src/io/image_io.cc
   src/io/read_file.cc
   src/io/teapot.cc
   src/io/builtin_scene.cc
+  src/parallel/parallel.cc
 )
 add_library(fastshade::fastshade ALIAS fastshade)
 target_include_directories(fastshade
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade
-  PRIVATE $<BUILD_INTERFACE:fastshade_flags> hwy::hwy hwy::hwy_contrib assimp::assimp nlohmann_json::nlohmann_json PkgConfig::SPNG
+  PRIVATE $<BUILD_INTERFACE:fastshade_flags> hwy::hwy hwy::hwy_contrib assimp::assimp tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::SPNG
+  PRIVATE Threads::Threads  # the std::thread backend of src/parallel/
   PUBLIC TBB::tbb)
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
 
@@ -86,7 +103,7 @@ add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc to
   tools/fastshade/plot.cc)
 set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags)
+target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags hwy::hwy)
 target_link_libraries(fastshade_cli PRIVATE CLI11::CLI11)
 
 add_executable(fastshade_example examples/render_model.cc)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer runs of CI (docs/ROBUSTNESS.md):
 #   bash scripts/sanitize.sh asan   # the whole test suite under ASan+UBSan (preset asan)
-#   bash scripts/sanitize.sh tsan   # the multithreaded render tests under TSan (preset tsan)
+#   bash scripts/sanitize.sh tsan   # the multithreaded tests under TSan (preset tsan: the
+#                                   # parallel loops on std::thread, which TSan fully sees)
 #   bash scripts/sanitize.sh        # both
 # Build directories: build/asan and build/tsan (override with ASAN_BUILD_DIR, TSAN_BUILD_DIR).
 set -euo pipefail
@@ -21,11 +22,21 @@ fi
 if [ "$what" = tsan ] || [ "$what" = all ]; then
   dir="${TSAN_BUILD_DIR:-build/tsan}"
   cmake --preset tsan -B "$dir" >/dev/null
-  # Only what the TSan run needs: the library and the multithreaded render tests.
-  cmake --build "$dir" -j"$jobs" --target test_render test_robustness
+  # The preset's FASTSHADE_STD_THREADS runs every parallel loop on std::thread: oneTBB
+  # from Debian is not instrumented, and TSan would report every result read after a
+  # tbb::parallel_for (docs/ROBUSTNESS.md). Refuse a build without it.
+  grep -q '^FASTSHADE_STD_THREADS:BOOL=ON$' "$dir/CMakeCache.txt" ||
+    { echo "sanitize.sh tsan: $dir is not configured with FASTSHADE_STD_THREADS=ON" >&2; exit 1; }
+  # Only what the TSan run needs: the library and the multithreaded tests.
+  cmake --build "$dir" -j"$jobs" --target test_parallel test_render test_robustness test_loaders
   export TSAN_OPTIONS="suppressions=$PWD/tests/tsan.supp halt_on_error=1 second_deadlock_stack=1 report_signal_unsafe=0"
+  # test_parallel: the loop layer itself (every index once, limits, exceptions, nesting);
   # test_render: every mode at 1, 2, 3 and 8 threads (the same bytes), the SIMD targets
-  # against the scalar reference; test_robustness: the hard cases at 2 threads.
+  # against the scalar reference; test_robustness: the hard cases at 2 threads;
+  # test_loaders: the parallel weld and smoothing of the binary STL reader and
+  # ComputeSmoothNormals (1 to 64 chunks).
+  "$dir/tests/test_parallel"
   "$dir/tests/test_render"
   "$dir/tests/test_robustness" --gtest_filter='Robustness.*:Limits.*'
+  "$dir/tests/test_loaders" --gtest_filter='BinaryStl.*:WeldCorners.*:ComputeSmoothNormals.*'
 fi

@@ -7,13 +7,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # The one list of what fastshade needs. Build: compiler, CMake, Highway (SIMD), oneTBB
-# (threads), assimp (models), libspng (PNG), nlohmann-json (scene files), CLI11 (command
+# (threads), assimp (models), tinyobjloader (OBJ, faster than assimp's), libspng (PNG), nlohmann-json (scene files), CLI11 (command
 # line). Tests and benchmarks: GoogleTest, Google Benchmark, Mesa's llvmpipe through
 # OSMesa (the independent reference renderer), hyperfine, clang-14 with its runtimes for
 # the libFuzzer targets (tests/fuzz).
 PACKAGES=(
   build-essential cmake pkg-config git
-  libhwy-dev libtbb-dev libassimp-dev libspng-dev nlohmann-json3-dev libcli11-dev
+  libhwy-dev libtbb-dev libassimp-dev libtinyobjloader-dev libspng-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libgl-dev
   hyperfine

@@ -114,6 +114,11 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
   ExpectFailure("bench " + Data("models/cube.obj") + " --frames 0", 2, {"--frames"});
   ExpectFailure("render " + model + " --crease-angle -3", 2, {"--crease-angle"});
   ExpectFailure("render " + model + " --no-such-flag", 2, {"--no-such-flag"});
+  ExpectFailure("render " + model + " --shading phong --method slerp --tolerance 0", 2, {"--tolerance"});
+  ExpectFailure("bench " + Data("models/cube.obj") + " --plot " + (dir_ / "p.png").string(), 2, {"--method all"});
+  ExpectFailure("bench " + Data("models/cube.obj") + " --shading phong --method all --tolerances 1,x", 2,
+                {"--tolerances"});
+  ExpectFailure("bench " + Data("models/cube.obj") + " --simd-target NEON", 2, {"--simd-target"});
   ExpectFailure("frobnicate", 2, {"frobnicate"});
   EXPECT_EQ(Run("").status, 2) << "no subcommand: help and a usage status";
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
@@ -154,6 +159,24 @@ TEST_F(CliTest, BuiltinSceneAndBenchJson) {
   EXPECT_THAT(text, HasSubstr("\"median_ms\":"));
   EXPECT_THAT(text, HasSubstr("\"threads\":2"));
   EXPECT_THAT(text, HasSubstr("\"simd_target\":"));
+}
+
+// Every Phong method in one run at two tolerances, each image compared with exact's, and the
+// quality-speed plot written.
+TEST_F(CliTest, BenchAllPhongMethodsWithPlot) {
+  const fs::path plot = dir_ / "quality_speed.png";
+  const fs::path json = dir_ / "all.json";
+  const std::string cmd = std::string(FASTSHADE_CLI) +
+                          " bench --size 200x150 --shading phong --method all --tolerances 1,4 --frames 2 --warmup 1 "
+                          "--threads 2 --json --plot " + plot.string() + " > " + json.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(json);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* method : {"exact", "fast-rsqrt", "adaptive-normalize", "slerp", "hybrid"})
+    EXPECT_THAT(text, HasSubstr("\"method\":\"" + std::string(method) + "\"")) << method;
+  EXPECT_THAT(text, HasSubstr("\"psnr_db\":"));
+  EXPECT_THAT(text, HasSubstr("\"speedup_vs_fast_rsqrt\":"));
+  EXPECT_EQ(ReadImage(plot.string()).width, 1100);
 }
 
 }  // namespace

@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "fastshade/error.h"
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "io/obj_reader.h"
 #include "io/stl_binary.h"
 
 namespace fastshade {
@@ -376,6 +379,168 @@ TEST(BinaryStl, ResultDoesNotDependOnThreadCount) {
       tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
       ExpectSameMesh(LoadModel(path, options), reference);
       ExpectSameMesh(detail::LoadModelWithAssimp(path, options), reference);
+    }
+  }
+}
+
+// --- the tinyobjloader OBJ reader -------------------------------------------------------
+
+std::string WriteText(const std::string& name, const std::string& text) {
+  const std::string path = std::string(FASTSHADE_TEST_OUT) + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A bumpy grid of quads (non-planar, so the split matters) and triangles in two objects,
+// and one concave quad whose dent is its fourth corner (assimp's split starts there);
+// coordinates are multiples of 1/8, which every parser rounds alike; -0 included. With
+// normals: one per vertex.
+std::string GridObj(bool normals) {
+  std::string text = "o first\n";
+  const int n = 12;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const double y = ((i * 7 + j * 3) % 5) / 8.0;
+      text += "v " + std::string(i == 0 ? "-0" : std::to_string(i * 0.5)) + " " + std::to_string(y) + " " +
+              std::to_string(j * 0.5) + "\n";
+      if (normals) text += "vn " + std::to_string(0.125 * (i % 3)) + " 1 " + std::string(j == 0 ? "-0" : "0.25") + "\n";
+    }
+  }
+  auto id = [&](int i, int j) { return std::to_string(j * (n + 1) + i + 1); };
+  auto corner = [&](int i, int j) { return normals ? id(i, j) + "//" + id(i, j) : id(i, j); };
+  for (int j = 0; j < n; ++j) {
+    if (j == n / 2) text += "o second\ng part\n";
+    for (int i = 0; i < n; ++i) {
+      if ((i + j) % 3 == 0) {
+        text += "f " + corner(i, j) + " " + corner(i, j + 1) + " " + corner(i + 1, j) + "\n";
+        text += "f " + corner(i + 1, j) + " " + corner(i, j + 1) + " " + corner(i + 1, j + 1) + "\n";
+      } else {
+        text += "f " + corner(i, j) + " " + corner(i, j + 1) + " " + corner(i + 1, j + 1) + " " +
+                corner(i + 1, j) + "\n";
+      }
+    }
+  }
+  // A concave quad of its own: the dent at its third corner.
+  const int base = (n + 1) * (n + 1);
+  text += "v 0 3 0\nv 2 3 0\nv 1 3 0.25\nv 1 3 2\n";
+  if (normals) text += "vn 0 1 0\nvn 0 1 0\nvn 0 1 0\nvn 0 1 0\n";
+  auto extra = [&](int k) {
+    const std::string v = std::to_string(base + k);
+    return normals ? v + "//" + std::to_string(base + k) : v;
+  };
+  text += "f " + extra(1) + " " + extra(4) + " " + extra(2) + " " + extra(3) + "\n";
+  return text;
+}
+
+TEST(ObjReader, SameMeshAsAssimp) {
+  std::vector<std::string> paths = {Model("cube.obj"), Model("tetra_nonormals.obj"),
+                                    Model("multi_group.obj"), Model("mixed_primitives.obj")};
+  paths.push_back(WriteText("grid_quads.obj", GridObj(false)));
+  paths.push_back(WriteText("grid_quads_normals.obj", GridObj(true)));
+  for (const std::string& path : paths) {
+    for (float crease : {180.0f, 30.0f}) {
+      LoadOptions options;
+      options.crease_angle_deg = crease;
+      // The tinyobjloader reader takes these files (it is not bypassed)...
+      const std::optional<Mesh> direct = detail::LoadObjWithTinyobj(path, ReadText(path), options);
+      ASSERT_TRUE(direct.has_value()) << path;
+      // ...and gives assimp's mesh, bit for bit.
+      ExpectSameMesh(*direct, detail::LoadModelWithAssimp(path, options));
+      ExpectSameMesh(LoadModel(path, options), *direct);
+    }
+  }
+}
+
+TEST(ObjReader, ConcaveQuadIsSplitAtItsDent) {
+  // Counter-clockwise, the dent (1, 0.25) is the second corner: a fan from the first
+  // corner would make one triangle clockwise (outside the quad).
+  const Mesh m = LoadModel(WriteText("dent.obj", "v 0 0 0\nv 2 0 0\nv 1 0.25 0\nv 1 2 0\nf 2 3 4 1\n"));
+  ASSERT_EQ(m.TriangleCount(), 2u);
+  // Split from the dent: both triangles contain it, and both face +z as the quad does.
+  for (size_t t = 0; t < 2; ++t) {
+    bool hasDent = false;
+    for (int k = 0; k < 3; ++k) hasDent = hasDent || m.positions[m.indices[3 * t + k]].y == 0.25f;
+    EXPECT_TRUE(hasDent) << "triangle " << t;
+    EXPECT_GT(FaceNormal(m, t).z, 0.0f);
+  }
+}
+
+TEST(ObjReader, DecimalsAreReadAsAssimpReadsThem) {
+  // Six-digit decimals (as most writers print), where tinyobjloader's own parse and
+  // assimp's round differently now and then: the reader takes assimp's floats.
+  std::string text;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> coord(-3.0, 3.0);
+  const int n = 30;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      char line[96];
+      std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", i * 0.1 + coord(rng) * 1e-3, coord(rng) * 0.1,
+                    j * 0.1 + coord(rng) * 1e-3);
+      text += line;
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i + 1;
+      text += "f " + std::to_string(a) + " " + std::to_string(a + n + 1) + " " + std::to_string(a + 1) + "\n";
+      text += "f " + std::to_string(a + 1) + " " + std::to_string(a + n + 1) + " " + std::to_string(a + n + 2) + "\n";
+    }
+  }
+  const std::string path = WriteText("decimals.obj", text);
+  ASSERT_TRUE(detail::LoadObjWithTinyobj(path, text, {}).has_value());
+  ExpectSameMesh(LoadModel(path), detail::LoadModelWithAssimp(path));
+  // Also with file normals.
+  std::string withNormals;
+  for (size_t at = 0; at < text.size();) {
+    const size_t eol = text.find('\n', at);
+    const std::string line = text.substr(at, eol - at);
+    at = eol + 1;
+    if (line[0] == 'v') {
+      withNormals += line + "\nvn" + line.substr(1) + "\n";
+    } else {
+      std::string f = "f";
+      size_t k = 1;
+      while (k < line.size()) {
+        const size_t next = line.find(' ', k + 1);
+        const std::string id = line.substr(k + 1, next == std::string::npos ? std::string::npos : next - k - 1);
+        f += " " + id + "//" + id;
+        k = next == std::string::npos ? line.size() : next;
+      }
+      withNormals += f + "\n";
+    }
+  }
+  const std::string normalsPath = WriteText("decimals_normals.obj", withNormals);
+  ASSERT_TRUE(detail::LoadObjWithTinyobj(normalsPath, withNormals, {}).has_value());
+  ExpectSameMesh(LoadModel(normalsPath), detail::LoadModelWithAssimp(normalsPath));
+}
+
+TEST(ObjReader, LeavesWhatItDoesNotModelToAssimp) {
+  struct Case {
+    const char* name;
+    const char* text;
+  };
+  const Case cases[] = {
+      // Normals on some corners only (assimp decides per mesh).
+      {"some_normals.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2 4 3\n"},
+      // A zero normal (assimp's path computes the mesh's normals instead).
+      {"zero_normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n"},
+      // A pentagon (assimp's ear clipping), a continued line, a repeated object name.
+      {"pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\nf 1 2 3 4 5\n"},
+      {"continued.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n 3\n"},
+      {"repeated.obj", "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\no b\nf 2 4 3\no a\nf 1 3 4\n"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = WriteText(c.name, c.text);
+    // LoadModel then loads through assimp: the same mesh as the assimp path.
+    ExpectSameMesh(LoadModel(path), detail::LoadModelWithAssimp(path));
+    if (std::string(c.name) == "some_normals.obj" || std::string(c.name) == "zero_normal.obj") {
+      EXPECT_FALSE(detail::LoadObjWithTinyobj(path, c.text, {}).has_value()) << c.name;
     }
   }
 }

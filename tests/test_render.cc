@@ -116,6 +116,8 @@ struct ModeCase {
   ShadingModel model;
   bool perspective;
   bool twoSided;
+  const char* method = "";  // empty: the model's default
+  bool adaptive = false;    // adaptive shading (docs/HIGHLIGHTS.md)
 };
 
 class AllModes : public ::testing::TestWithParam<ModeCase> {
@@ -125,6 +127,8 @@ class AllModes : public ::testing::TestWithParam<ModeCase> {
     s.shading.perspective_correct = GetParam().perspective;
     s.two_sided = GetParam().twoSided;
     if (s.two_sided) s.cull = CullMode::kNone;
+    s.shading.method = GetParam().method;
+    s.shading.adaptive = GetParam().adaptive;
     return s;
   }
 };
@@ -165,7 +169,14 @@ INSTANTIATE_TEST_SUITE_P(Render, AllModes,
                                            ModeCase{ShadingModel::kPhong, true, false},
                                            ModeCase{ShadingModel::kFlat, false, true},
                                            ModeCase{ShadingModel::kGouraud, false, true},
-                                           ModeCase{ShadingModel::kPhong, false, true}));
+                                           ModeCase{ShadingModel::kPhong, false, true},
+                                           // METHODS.md §4 and §9 (docs/HIGHLIGHTS.md)
+                                           ModeCase{ShadingModel::kGouraud, false, false, "highlight"},
+                                           ModeCase{ShadingModel::kGouraud, true, true, "highlight", true},
+                                           ModeCase{ShadingModel::kFlat, false, true, "", true},
+                                           ModeCase{ShadingModel::kGouraud, false, true, "", true},
+                                           ModeCase{ShadingModel::kPhong, false, false, "", true},
+                                           ModeCase{ShadingModel::kPhong, true, true, "", true}));
 
 // One triangle in the plane z = zPlane facing +z (CCW seen from the camera on +z).
 Model FacingTriangle(float zPlane, float size, bool clockwise, Vec3 color) {

@@ -208,6 +208,10 @@ TEST_F(SceneJsonTest, ShadingModelNames) {
   }
   // The method is free text here; the renderer validates it against the model.
   EXPECT_EQ(Parse(WithModel(R"(, "shading": {"method": "anything"})")).shading.method, "anything");
+  EXPECT_FLOAT_EQ(Parse(WithModel(R"(, "shading": {"model": "phong", "method": "hybrid", "tolerance": 0.02})"))
+                      .shading.tolerance,
+                  0.02f);
+  EXPECT_EQ(ParseError(WithModel(R"(, "shading": {"tolerance": 0})")), "scene.json: shading.tolerance must be in (0, 1]");
 }
 
 TEST_F(SceneJsonTest, IntegralFloatSizeIsAccepted) {

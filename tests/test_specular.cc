@@ -290,44 +290,9 @@ TEST(Specular, SceneFileKeys) {
 
 // ---- whole images ----
 
-int MaxDiff(const Image& a, const Image& b) {
-  int m = 0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) m = std::max(m, std::abs(int(a.rgb[i]) - int(b.rgb[i])));
-  return m;
-}
-
-double Psnr(const Image& a, const Image& b) {
-  double se = 0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) {
-    const double d = double(a.rgb[i]) - double(b.rgb[i]);
-    se += d * d;
-  }
-  if (se == 0) return INFINITY;
-  return 10 * std::log10(255.0 * 255.0 / (se / double(a.rgb.size())));
-}
-
-std::vector<std::pair<std::string, Scene>> StandardScenes() {
-  std::vector<std::pair<std::string, Scene>> s;
-  Scene teapot = BuiltinScene();
-  teapot.width = 640, teapot.height = 360;
-  s.push_back({"teapot", teapot});
-  s.push_back({"sphere-on-plane", testing::SphereOnPlane(640, 480, ShadingModel::kPhong)});
-  const std::string bunny = std::string(FASTSHADE_TEST_DATA) + "/../../bench/models/bunny.obj";
-  if (std::filesystem::exists(bunny)) {
-    Scene b = SceneFromModel(bunny);
-    b.width = 640, b.height = 480;
-    s.push_back({"bunny", b});
-  }
-  // Exponents that are not powers of two (Lyon's form with 2^j = n is exact t^n).
-  Scene sphere100 = testing::SphereOnPlane(640, 480, ShadingModel::kPhong);
-  sphere100.models[0].material.shininess = 100, sphere100.models[1].material.shininess = 30;
-  s.push_back({"sphere n=100,30", sphere100});
-  Scene teapot1000 = teapot;
-  for (Model& m : teapot1000.models) m.material.shininess = 1000;
-  s.push_back({"teapot n=1000", teapot1000});
-  for (auto& [name, scene] : s) scene.shading.model = ShadingModel::kPhong, scene.shading.method = "exact";
-  return s;
-}
+using testing::MaxDiff;  // MaxDiff, Psnr and StandardScenes: test_scenes.h
+using testing::Psnr;
+using testing::StandardScenes;
 
 TEST(SpecularImages, EachEvaluatorAgainstExact) {
   const std::vector<std::string> evaluators = {"cosk:1", "cosk:3", "cosk", "schlick", "schlick-k", "poly2",

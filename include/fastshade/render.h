@@ -22,6 +22,12 @@ struct RenderStats {
   uint64_t triangles_in = 0;      // triangles submitted
   uint64_t triangles_setup = 0;   // triangles that reached rasterization after clip/cull
   uint64_t pixels_shaded = 0;     // pixels that passed the depth test and were shaded
+  // ShadingOptions::adaptive: triangles set up with the full model (a specular term kept:
+  // phong and flat per triangle, gouraud when one of its vertices kept one).
+  uint64_t triangles_full_model = 0;
+  // Gouraud method "highlight": triangles split at their highlights, and the pieces drawn
+  // in their place.
+  uint64_t triangles_split = 0, highlight_pieces = 0;
   double ms_transform = 0, ms_setup = 0, ms_raster = 0, ms_total = 0;
 };
 

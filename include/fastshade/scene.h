@@ -55,6 +55,14 @@ struct ShadingOptions {
   // entry of SupportedMethods(model).
   std::string method;
   bool perspective_correct = false;
+  // Adaptive shading (METHODS.md §9, docs/HIGHLIGHTS.md), with every model and method: the
+  // triangles (gouraud: the vertices) on which no specular term can reach half an 8-bit
+  // level get the diffuse-only model. The image moves by at most one level.
+  bool adaptive = false;
+  // Max intensity error, in (0, 1], that an accelerated Phong method (adaptive-normalize,
+  // slerp, hybrid) may add to a pixel against `exact` (docs/PHONG.md); the specular
+  // evaluator's own error (specular_tolerance) comes on top.
+  float tolerance = 1.0f / 255.0f;
   // Evaluator of the specular power max(0, N.H)^n (docs/SPECULAR.md): "exact", "cosk",
   // "schlick", "schlick-k", "poly2", "poly3", "lyon", optionally with its parameter
   // ("cosk:3", "lyon:7"), or "auto". Empty: exact pow for Phong's "exact" method and for

@@ -10,12 +10,9 @@
 #include <string>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "fastshade/error.h"
 #include "io/stl_binary.h"
+#include "parallel/parallel.h"
 
 namespace fastshade {
 
@@ -84,7 +81,7 @@ FaceGeometry FaceOf(const Mesh& mesh, size_t t) {
                 mesh.positions[mesh.indices[3 * t + 2]]);
 }
 
-size_t Workers() { return static_cast<size_t>(std::max(1, tbb::this_task_arena::max_concurrency())); }
+size_t Workers() { return static_cast<size_t>(std::max(1, parallel::MaxConcurrency())); }
 
 // Fully smooth normals of a welded mesh: each vertex sums, in corner order, its corners'
 // face normals weighted by corner angle. Parallel without changing that order: worker p
@@ -94,10 +91,10 @@ size_t Workers() { return static_cast<size_t>(std::max(1, tbb::this_task_arena::
 void SmoothFully(Mesh& mesh) {
   const size_t vertexCount = mesh.positions.size();
   const size_t triangleCount = mesh.TriangleCount();
-  mesh.normals.assign(vertexCount, Vec3());
+  detail::ResizeFresh(mesh.normals, vertexCount);
   const size_t parts = std::clamp<size_t>(triangleCount / 8192, 1, Workers());
   std::vector<std::vector<uint32_t>> unresolved(parts);  // sums that cancelled
-  tbb::parallel_for(size_t{0}, parts, [&](size_t p) {
+  parallel::For(size_t{0}, parts, [&](size_t p) {
     const auto lo = static_cast<uint32_t>(vertexCount * p / parts);
     const auto hi = static_cast<uint32_t>(vertexCount * (p + 1) / parts);
     Vec3* sum = mesh.normals.data();
@@ -160,7 +157,7 @@ void SmoothWithCrease(Mesh& mesh, float creaseAngleDegrees) {
   const size_t cornerCount = mesh.indices.size();
   std::vector<Vec3> faceNormal(triangleCount);
   std::vector<float> cornerWeight(cornerCount, 0.0f);
-  tbb::parallel_for(size_t{0}, triangleCount, [&](size_t t) {
+  parallel::For(size_t{0}, triangleCount, [&](size_t t) {
     const FaceGeometry face = FaceOf(mesh, t);
     faceNormal[t] = face.normal;
     for (int k = 0; k < 3; ++k) cornerWeight[3 * t + k] = face.weight[k];
@@ -197,10 +194,9 @@ void SmoothWithCrease(Mesh& mesh, float creaseAngleDegrees) {
   std::vector<uint32_t> slotsOfGroup(groupCount);
   // Vertices are independent: parallel over them, each with its own scratch list. Corners
   // whose faces share one normal (flat fans) reuse one sum.
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, groupCount, 4096),
-                    [&](const tbb::blocked_range<size_t>& range) {
+  parallel::ForRanges(0, groupCount, 4096, [&](size_t lo, size_t hi) {
     std::vector<uint32_t> sorted;
-    for (size_t g = range.begin(); g < range.end(); ++g) {
+    for (size_t g = lo; g < hi; ++g) {
       const uint32_t begin = groupStart[g], end = groupStart[g + 1];
       sorted.assign(groupCorners.begin() + begin, groupCorners.begin() + end);
       std::sort(sorted.begin(), sorted.end(), [&](uint32_t a, uint32_t b) {

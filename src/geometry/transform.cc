@@ -1,7 +1,6 @@
 #include "geometry/transform.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "parallel/parallel.h"
 
 namespace fastshade::geometry {
 
@@ -17,8 +16,9 @@ void TransformVerts(const Mesh& mesh, const Mat4& clipFromObject, const Mat4& wo
   out->normal.resize(flat ? 0 : n);
   out->colorFront.resize(gouraud ? n : 0);
   out->colorBack.resize(gouraud && lighting.twoSided ? n : 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t i = range.begin(); i != range.end(); ++i) {
+  out->fullModel.resize(gouraud && lighting.specularCutoff ? n : 0);
+  parallel::ForRanges(0, n, 4096, [&](size_t lo, size_t hi) {
+    for (size_t i = lo; i != hi; ++i) {
       const Vec3 p = mesh.positions[i];
       out->clip[i] = clipFromObject * Vec4{p.x, p.y, p.z, 1.0f};
       if (flat) {
@@ -26,13 +26,19 @@ void TransformVerts(const Mesh& mesh, const Mat4& clipFromObject, const Mat4& wo
         continue;
       }
       const Vec3 normalWorld = Normalize(normalFromObject.TransformVector(mesh.normals[i]));
-      if (!gouraud) {
-        out->normal[i] = normalWorld;
-        continue;
-      }
-      out->colorFront[i] = shade::ShadeBlinnPhong(normalWorld, *lighting.material, lighting.lights, lighting.numLights);
+      // Gouraud keeps the normal too: the highlight method splits triangles by it.
+      out->normal[i] = normalWorld;
+      if (!gouraud) continue;
+      // Adaptive shading: a vertex leaves out each light's specular term below its cutoff
+      // (half a level in all), which moves every interpolated pixel by less than that.
+      const float* cut = lighting.specularCutoff;
+      out->colorFront[i] = shade::ShadeBlinnPhong(normalWorld, *lighting.material, lighting.lights, lighting.numLights, cut);
       if (lighting.twoSided)
-        out->colorBack[i] = shade::ShadeBlinnPhong(-normalWorld, *lighting.material, lighting.lights, lighting.numLights);
+        out->colorBack[i] = shade::ShadeBlinnPhong(-normalWorld, *lighting.material, lighting.lights, lighting.numLights, cut);
+      if (cut)
+        out->fullModel[i] = uint8_t(shade::SpecularKept(normalWorld, lighting.lights, lighting.numLights, cut) |
+                                    (lighting.twoSided && shade::SpecularKept(-normalWorld, lighting.lights,
+                                                                              lighting.numLights, cut)) << 1);
     }
   });
 }

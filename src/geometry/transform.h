@@ -13,9 +13,11 @@ namespace fastshade::geometry {
 struct VertexStream {
   std::vector<Vec4> clip;         // clip-space positions
   std::vector<Vec3> world;        // world-space positions (flat shading's face normals)
-  std::vector<Vec3> normal;       // unit world-space normals (phong)
+  std::vector<Vec3> normal;       // unit world-space normals (phong, gouraud)
   std::vector<Vec3> colorFront;   // lit intensity, clamped (gouraud)
   std::vector<Vec3> colorBack;    // lit with the flipped normal (gouraud, two-sided)
+  // Adaptive gouraud: bit 0, the front colour kept a specular term; bit 1, the back colour.
+  std::vector<uint8_t> fullModel;
 };
 
 struct VertexLighting {
@@ -24,6 +26,8 @@ struct VertexLighting {
   const shade::FrameMaterial* material;
   const shade::FrameLight* lights;
   int numLights;
+  // Adaptive shading (gouraud): the material's row of shade::AdaptiveCutoffs, or null.
+  const float* specularCutoff = nullptr;
 };
 
 // Fills `out` for every vertex of `mesh`, in parallel chunks (oneTBB).

@@ -14,6 +14,7 @@
 #include <assimp/Importer.hpp>
 #include <bit>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -31,6 +33,7 @@
 #include "fastshade/error.h"
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "io/obj_reader.h"
 #include "io/stl_binary.h"
 
 namespace fastshade {
@@ -383,10 +386,30 @@ void PrecheckPly(const std::string& path, const LoadOptions& options) {
 // OBJ is free-form text with no counts, so a cut-off file is only visible in its last
 // line; assimp turns a face cut to two vertices into a line (which we would then drop)
 // and random bytes into an empty scene. We check that the file is text and that every
-// v/vn/f line is complete. The same pass counts triangles for an early budget check.
+// v/vn/f line is complete. The same pass counts triangles for an early budget check, and
+// tells whether the file is plain enough for the tinyobjloader reader (io/obj_reader.h):
+// it returns false for what only assimp reads as the assimp path would (line
+// continuations, comments after data, polygons of more than 4 corners, repeated object or
+// group names, coordinates that are not three plain finite decimals such as "nan").
 
-void PrecheckObj(const std::string& path, const LoadOptions& options) {
-  const std::string data = ReadBytes(path);
+// A coordinate token the tinyobjloader reader takes: a finite float, the whole token.
+bool PlainNumber(std::string_view token) {
+  float value;
+  const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  return ec == std::errc() && end == token.data() + token.size() && std::isfinite(value);
+}
+
+// An index part of a face token: empty, or digits with an optional minus.
+bool PlainIndex(std::string_view part) {
+  if (!part.empty() && part[0] == '-') part.remove_prefix(1);
+  return std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+bool PrecheckObj(const std::string& path, const LoadOptions& options, std::string* text) {
+  *text = ReadBytes(path);
+  const std::string& data = *text;
+  bool plain = true;
+  std::set<std::string, std::less<>> objectNames, groupNames;
   for (size_t i = 0; i < data.size(); ++i) {
     const auto c = static_cast<unsigned char>(data[i]);
     // Text has no control characters but tab, line feed, vtab, form feed and return.
@@ -416,6 +439,7 @@ void PrecheckObj(const std::string& path, const LoadOptions& options) {
       pos = eol + 1;
       while (!part.empty() && (part.back() == '\r' || part.back() == ' ')) part.remove_suffix(1);
       if (!part.empty() && part.back() == '\\' && pos < data.size()) {
+        plain = false;
         part.remove_suffix(1);
         joined.append(part).push_back(' ');
         ++lineNo;
@@ -433,6 +457,12 @@ void PrecheckObj(const std::string& path, const LoadOptions& options) {
     if (hash != std::string_view::npos) line = line.substr(0, hash);
     const auto words = SplitWords(line);
     if (words.empty()) continue;
+    if (hash != std::string_view::npos) plain = false;
+    if (words[0] == "o" || words[0] == "g") {
+      auto& names = words[0] == "o" ? objectNames : groupNames;
+      const std::string_view name = words.size() > 1 ? words[1] : std::string_view();
+      if (words.size() > 2 || !names.emplace(name).second) plain = false;
+    }
     const size_t args = words.size() - 1;
     const std::string where = "line " + Str(firstLine) + ": ";
     if ((words[0] == "v" || words[0] == "vn") && args < 3) {
@@ -440,11 +470,28 @@ void PrecheckObj(const std::string& path, const LoadOptions& options) {
                      " coordinates (truncated file?)");
     }
     if (words[0] == "v") ++vertices;
+    if (plain && (words[0] == "v" || words[0] == "vn")) {
+      // Exactly x, y, z: assimp divides by a fourth (w) coordinate, tinyobjloader does not.
+      plain = args == 3;
+      for (size_t k = 1; k <= 3 && plain; ++k) plain = PlainNumber(words[k]);
+    }
     if (words[0] == "f") {
       if (args < 3) {
         Fail(path, where + "face with only " + Str(args) + " vertices (truncated file?)");
       }
       triangles += args - 2;
+      if (args > 4) plain = false;
+      for (size_t k = 1; k < words.size() && plain; ++k) {
+        const std::string_view w = words[k];
+        const size_t slash1 = w.find('/');
+        const size_t slash2 = slash1 == std::string_view::npos ? slash1 : w.find('/', slash1 + 1);
+        if (slash2 != std::string_view::npos && w.find('/', slash2 + 1) != std::string_view::npos) {
+          plain = false;
+        } else if (slash1 != std::string_view::npos) {
+          plain = PlainIndex(w.substr(slash1 + 1, slash2 == std::string_view::npos ? std::string_view::npos : slash2 - slash1 - 1)) &&
+                  (slash2 == std::string_view::npos || PlainIndex(w.substr(slash2 + 1)));
+        }
+      }
       for (size_t k = 1; k < words.size(); ++k) {
         std::string_view token = words[k].substr(0, words[k].find('/'));
         const bool negative = !token.empty() && token[0] == '-';
@@ -467,6 +514,7 @@ void PrecheckObj(const std::string& path, const LoadOptions& options) {
                    " but the file has only " + Str(vertices) + " vertices");
   }
   CheckTriangleBudget(path, triangles, options);
+  return plain;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -765,7 +813,8 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
   return withNormals;
 }
 
-Mesh Load(const std::string& path, const LoadOptions& options, bool directBinaryStl) {
+// direct: binary STL and plain OBJ by our own readers (else everything through assimp).
+Mesh Load(const std::string& path, const LoadOptions& options, bool direct) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) Fail(path, "no such file");
@@ -780,10 +829,12 @@ Mesh Load(const std::string& path, const LoadOptions& options, bool directBinary
   }
   uint32_t stlTriangles = 0;
   bool binaryStl = false;
+  bool plainObj = false;
+  std::string objText;
   try {
     switch (*format) {
       case Format::kObj:
-        PrecheckObj(path, options);
+        plainObj = PrecheckObj(path, options, &objText);
         break;
       case Format::kPly:
         PrecheckPly(path, options);
@@ -804,7 +855,7 @@ Mesh Load(const std::string& path, const LoadOptions& options, bool directBinary
     Fail(path, "out of memory while reading");
   }
 
-  if (binaryStl && directBinaryStl) {
+  if (binaryStl && direct) {
     Mesh mesh;
     try {
       mesh = detail::LoadBinaryStl(path, stlTriangles, options);
@@ -814,6 +865,20 @@ Mesh Load(const std::string& path, const LoadOptions& options, bool directBinary
     ValidateMesh(mesh, path);
     return mesh;
   }
+
+  if (plainObj && direct) {
+    std::optional<Mesh> mesh;
+    try {
+      mesh = detail::LoadObjWithTinyobj(path, objText, options);
+    } catch (const std::bad_alloc&) {
+      Fail(path, "out of memory while loading");
+    }
+    if (mesh) {
+      ValidateMesh(*mesh, path);
+      return std::move(*mesh);
+    }
+  }
+  objText = std::string();
 
   // No DefaultLogger is created: assimp then logs to its NullLogger, so nothing but our
   // error reaches stdout/stderr.
@@ -857,13 +922,13 @@ Mesh Load(const std::string& path, const LoadOptions& options, bool directBinary
 }  // namespace
 
 Mesh LoadModel(const std::string& path, const LoadOptions& options) {
-  return Load(path, options, /*directBinaryStl=*/true);
+  return Load(path, options, /*direct=*/true);
 }
 
 namespace detail {
 
 Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options) {
-  return Load(path, options, /*directBinaryStl=*/false);
+  return Load(path, options, /*direct=*/false);
 }
 
 }  // namespace detail

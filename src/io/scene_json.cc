@@ -390,7 +390,7 @@ class SceneReader {
 
   ShadingOptions ReadShading(const Json& value, const std::string& path) const {
     CheckKeys(Object(value, path), path,
-              {"model", "method", "perspective_correct", "specular", "specular_tolerance"});
+              {"model", "method", "perspective_correct", "adaptive", "specular", "specular_tolerance", "tolerance"});
     ShadingOptions shading;
     if (const Json* v = Find(value, "model")) {
       const std::string where = Child(path, "model");
@@ -404,12 +404,18 @@ class SceneReader {
     if (const Json* v = Find(value, "perspective_correct")) {
       shading.perspective_correct = Bool(*v, Child(path, "perspective_correct"));
     }
+    if (const Json* v = Find(value, "adaptive")) shading.adaptive = Bool(*v, Child(path, "adaptive"));
     // The evaluator's name is checked by the renderer (as the method is); the tolerance here.
     if (const Json* v = Find(value, "specular")) shading.specular = String(*v, Child(path, "specular"));
     if (const Json* v = Find(value, "specular_tolerance")) {
       const std::string where = Child(path, "specular_tolerance");
       shading.specular_tolerance = Number(*v, where);
       if (!(shading.specular_tolerance > 0 && shading.specular_tolerance <= 1)) Fail(where + " must be in (0, 1]");
+    }
+    if (const Json* v = Find(value, "tolerance")) {
+      const std::string where = Child(path, "tolerance");
+      shading.tolerance = Number(*v, where);
+      if (!(shading.tolerance > 0 && shading.tolerance <= 1)) Fail(where + " must be in (0, 1]");
     }
     return shading;
   }

@@ -10,15 +10,16 @@
 // tests hold the two to that.
 
 #include "io/stl_binary.h"
+#include "parallel/parallel.h"
 
 #include <assimp/types.h>
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -92,6 +93,7 @@ class FileBytes {
 
 constexpr size_t kHeader = 84, kFacet = 50;
 
+
 aiVector3D Read3(const unsigned char* p) {
   float f[3];
   std::memcpy(f, p, sizeof f);
@@ -127,6 +129,15 @@ Vec3 UnitNormal(const unsigned char* p) {
 
 }  // namespace
 
+void AdviseHugePages(void* p, size_t bytes) {
+  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+  // Below two huge pages the aligned part is at most one: not worth a system call.
+  if (p == nullptr || bytes < 2 * kHuge) return;
+  const uintptr_t lo = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t hi = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+}
+
 Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOptions& options) {
   const FileBytes file(path);
   if (file.size() != kHeader + kFacet * uint64_t{triangles}) {
@@ -141,10 +152,9 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   // e.g. the all-zero normals many writers emit, the mesh gets computed normals).
   std::atomic<size_t> firstBad{SIZE_MAX};
   std::atomic<bool> normalsUsable{true};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, triangles, 16384),
-                    [&](const tbb::blocked_range<size_t>& range) {
+  parallel::ForRanges(0, triangles, 16384, [&](size_t lo, size_t hi) {
     bool usable = normalsUsable.load(std::memory_order_relaxed);
-    for (size_t t = range.begin(); t < range.end(); ++t) {
+    for (size_t t = lo; t < hi; ++t) {
       const unsigned char* f = facet(t);
       if (usable) {
         const aiVector3D n = Read3(f);
@@ -168,39 +178,94 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   }
 
   Mesh mesh;
-  mesh.indices.resize(corners);
+  ResizeFresh(mesh.indices, corners);
   auto corner = [&](size_t c) { return facet(c / 3) + 12 + 12 * (c % 3); };
-  if (normalsUsable.load()) {
-    // File normals: one vertex per distinct (position, normal), as JoinIdenticalVertices.
-    const std::vector<uint32_t> first = WeldCorners<6>(
-        corners,
-        [&](size_t c) {
-          const Vec3 p = Position(corner(c));
-          const Vec3 n = UnitNormal(facet(c / 3));
-          return WeldKey<6>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
-                            FoldedBits(n.x), FoldedBits(n.y), FoldedBits(n.z)};
-        },
-        mesh.indices.data(), /*chunks=*/0, /*expectedVertices=*/corners * 2 / 3);
-    mesh.positions.resize(first.size());
-    mesh.normals.resize(first.size());
-    tbb::parallel_for(size_t{0}, first.size(), [&](size_t v) {
-      mesh.positions[v] = Position(corner(first[v]));
-      mesh.normals[v] = UnitNormal(facet(first[v] / 3));
-    });
-  } else {
+  auto positionKey = [&](size_t c) {
+    const Vec3 p = Position(corner(c));
+    return WeldKey<3>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z)};
+  };
+  if (!normalsUsable.load()) {
     // Computed normals: weld by position, then smooth (ComputeSmoothNormals' own steps).
-    const std::vector<uint32_t> first = WeldCorners<3>(
-        corners,
-        [&](size_t c) {
-          const Vec3 p = Position(corner(c));
-          return WeldKey<3>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z)};
-        },
-        mesh.indices.data());
-    mesh.positions.resize(first.size());
-    tbb::parallel_for(size_t{0}, first.size(),
-                      [&](size_t v) { mesh.positions[v] = Position(corner(first[v])); });
+    const std::vector<uint32_t> first = WeldCorners<3>(corners, positionKey, mesh.indices.data());
+    ResizeFresh(mesh.positions, first.size());
+    parallel::For(size_t{0}, first.size(),
+                  [&](size_t v) { mesh.positions[v] = Position(corner(first[v])); });
     SmoothNormalsOfWelded(mesh, options.crease_angle_deg);
+    return mesh;
   }
+
+  // File normals: one vertex per distinct (position, unit normal), numbered in order of
+  // first use, which is what JoinIdenticalVertices on the assimp path gives. Hashing the
+  // whole key of every corner was the slow part (most of a 1M-triangle load): every
+  // facet brings a new normal, so nearly every corner missed the cache of recent keys and
+  // went to a table of millions of slots. But two corners can share a vertex only if they
+  // share a position, and a position has only a few corners (its valence). So positions
+  // are welded first (the cheap weld: a position's corners are near each other in the
+  // file), then normals are compared only among the corners of each position.
+  std::vector<Vec3> unit;
+  ResizeFresh(unit, triangles);
+  parallel::ForRanges(0, triangles, 16384, [&](size_t lo, size_t hi) {
+    for (size_t t = lo; t < hi; ++t) unit[t] = UnitNormal(facet(t));
+  });
+  std::vector<uint32_t> positionOf;
+  ResizeFresh(positionOf, corners);
+  const size_t positions = WeldCorners<3>(corners, positionKey, positionOf.data()).size();
+  // The corners of each position, in corner order (a counting sort).
+  std::vector<uint32_t> start(positions + 1, 0);
+  for (size_t c = 0; c < corners; ++c) ++start[positionOf[c] + 1];
+  for (size_t v = 0; v < positions; ++v) start[v + 1] += start[v];
+  std::vector<uint32_t> members;
+  ResizeFresh(members, corners);
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t c = 0; c < corners; ++c) members[fill[positionOf[c]]++] = static_cast<uint32_t>(c);
+  }
+  positionOf = {};
+  // Per position: its corners sorted by normal bits, then by corner; each run of equal
+  // normals is one vertex, owned by the run's first corner. mesh.indices[c] holds c's
+  // owner until the numbering below.
+  parallel::ForRanges(0, positions, 4096, [&](size_t lo, size_t hi) {
+    std::vector<std::array<uint32_t, 4>> keys;  // normal bits, corner
+    for (size_t v = lo; v < hi; ++v) {
+      keys.clear();
+      for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
+        const Vec3 n = unit[members[i] / 3];
+        keys.push_back({FoldedBits(n.x), FoldedBits(n.y), FoldedBits(n.z), members[i]});
+      }
+      std::sort(keys.begin(), keys.end());
+      uint32_t owner = 0;
+      for (size_t k = 0; k < keys.size(); ++k) {
+        const bool sameNormal = k > 0 && keys[k][0] == keys[k - 1][0] &&
+                                keys[k][1] == keys[k - 1][1] && keys[k][2] == keys[k - 1][2];
+        if (!sameNormal) owner = keys[k][3];
+        mesh.indices[keys[k][3]] = owner;
+      }
+    }
+  });
+  // Number the vertices in order of their first corner; every other corner takes its
+  // owner's number (the owner comes earlier, so it is already numbered).
+  std::vector<uint32_t> first;
+  first.reserve(corners);
+  AdviseHugePages(first.data(), corners * sizeof(uint32_t));
+  for (size_t c = 0; c < corners; ++c) {
+    const uint32_t o = mesh.indices[c];
+    if (o == c) {
+      mesh.indices[c] = static_cast<uint32_t>(first.size());
+      first.push_back(static_cast<uint32_t>(c));
+    } else {
+      mesh.indices[c] = mesh.indices[o];
+    }
+  }
+  members = {};
+  start = {};
+  ResizeFresh(mesh.positions, first.size());
+  ResizeFresh(mesh.normals, first.size());
+  parallel::ForRanges(0, first.size(), 16384, [&](size_t lo, size_t hi) {
+    for (size_t v = lo; v < hi; ++v) {
+      mesh.positions[v] = Position(corner(first[v]));
+      mesh.normals[v] = unit[first[v] / 3];
+    }
+  });
   return mesh;
 }
 

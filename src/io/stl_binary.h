@@ -2,10 +2,7 @@
 // Internal to the library: the direct binary STL reader, the vertex weld it shares with
 // ComputeSmoothNormals and the loader's JoinIdenticalVertices, and hooks for the tests.
 // (The weld lives here rather than under geometry/ only because of who owned which files
-// when it was written; it depends on nothing but the standard library and oneTBB.)
-
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
+// when it was written; it depends on nothing but the standard library and the parallel loops.)
 
 #include <algorithm>
 #include <array>
@@ -17,6 +14,7 @@
 
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "parallel/parallel.h"
 
 namespace fastshade::detail {
 
@@ -25,14 +23,31 @@ namespace fastshade::detail {
 // LoadModelWithAssimp gives for the file; throws Error ("PATH: problem").
 Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOptions& options);
 
-// LoadModel without the direct binary STL reader: every format goes through assimp.
-// For tests and measurements that compare the two.
+// LoadModel without the direct readers (binary STL here, plain OBJ in io/obj_reader.h):
+// every format goes through assimp. For tests and measurements that compare the two.
 Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options = {});
 
 // ComputeSmoothNormals for a mesh that is already welded: no two positions with the same
 // bits (-0 counted as +0), every vertex used, vertices numbered in order of first use by
 // the index stream. Defined in src/geometry/mesh.cc. Indices must be in range.
 void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees);
+
+// Asks for transparent huge pages (2 MiB) on the whole 2 MiB pages inside
+// [p, p + bytes), which must not have been touched yet to profit. On the dev VMs a 4 KiB
+// first-touch fault costs 15-40 us (16 MB of fresh memory took 230-360 ms under load, 2-7
+// ms with huge pages), which made page faults a fifth of a 1M-triangle load. A hint only:
+// without THP (or below 4 MiB) nothing happens.
+void AdviseHugePages(void* p, size_t bytes);
+
+// v.resize(n) for a vector about to be filled, with its fresh memory advised first: on
+// the dev VMs a 36 MB output array took longer to fault in than to fill.
+template <class T>
+void ResizeFresh(std::vector<T>& v, size_t n, const T& value = T()) {
+  v.clear();
+  v.reserve(n);
+  AdviseHugePages(v.data(), n * sizeof(T));
+  v.resize(n, value);
+}
 
 // Bit pattern of a float with -0 folded into +0.
 inline uint32_t FoldedBits(float f) {
@@ -68,7 +83,7 @@ uint64_t HashWeldKey(const WeldKey<W>& k) {
 // Number of pieces WeldCorners cuts n items into by default: one per worker thread, but
 // none smaller than 16K items. The result never depends on it.
 inline size_t DefaultWeldChunks(size_t n) {
-  const size_t threads = static_cast<size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  const size_t threads = static_cast<size_t>(std::max(1, parallel::MaxConcurrency()));
   return std::clamp<size_t>(n / 16384, 1, std::min<size_t>(threads, 64));
 }
 
@@ -140,12 +155,12 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
   };
 
   // 1. Each chunk on its own.
-  tbb::parallel_for(size_t{0}, chunks, [&](size_t j) {
+  parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     const size_t count = part.end - part.begin;
     const size_t expected = std::min(count, expectedVertices * count / std::max<size_t>(n, 1) + 16);
     // At most 0.7 full; doubled when more keys are distinct than expected.
-    part.table.assign(std::bit_ceil(std::max<size_t>(64, expected * 5 / 3)), Slot{0, kEmpty});
+    ResizeFresh(part.table, std::bit_ceil(std::max<size_t>(64, expected * 5 / 3)), Slot{0, kEmpty});
     part.first.reserve(expected);
     constexpr size_t kRecent = 1 << 14;
     std::vector<Recent> recent(kRecent, Recent{Key{}, kEmpty});
@@ -186,7 +201,7 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
   });
 
   // 2. Keys a chunk shares with an earlier one belong to the earliest such chunk.
-  tbb::parallel_for(size_t{1}, chunks, [&](size_t j) {
+  parallel::For(size_t{1}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     for (uint32_t u = 0; u < part.first.size(); ++u) {
       const Key k = keyOf(part.first[u]);
@@ -207,8 +222,9 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
   }
 
   // 3. Number the vertices seen first in each chunk, then resolve the links.
-  std::vector<uint32_t> firstCorner(total);
-  tbb::parallel_for(size_t{0}, chunks, [&](size_t j) {
+  std::vector<uint32_t> firstCorner;
+  ResizeFresh(firstCorner, total);
+  parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     part.table = {};
     part.global.assign(part.first.size(), kEmpty);
@@ -221,7 +237,7 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
       }
     }
   });
-  tbb::parallel_for(size_t{0}, chunks, [&](size_t j) {
+  parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     for (const Link& link : part.links) {
       part.global[link.local] = parts[link.chunk].global[link.other];
@@ -229,7 +245,7 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
   });
 
   // 4. Local vertex numbers to output ones (chunk 0's are already).
-  tbb::parallel_for(size_t{1}, chunks, [&](size_t j) {
+  parallel::For(size_t{1}, chunks, [&](size_t j) {
     const Chunk& part = parts[j];
     for (size_t c = part.begin; c < part.end; ++c) index[c] = part.global[index[c]];
   });

@@ -44,10 +44,14 @@ struct TriangleSetup {
   Plane planes[kMaxPlanes];
   uint32_t flatColor;  // packed RGBA8 for flat shading
   uint16_t material;   // index into the frame's materials
-  uint16_t flags;      // kBackFacing
+  uint16_t flags;      // kBackFacing, kNoHighlight
 };
 
 inline constexpr uint16_t kBackFacing = 1;
+// Adaptive shading (METHODS.md §9, shade/highlight.h): no light's specular term can reach
+// half an 8-bit level anywhere on this triangle, so the span shaders take the diffuse-only
+// model (one branch per triangle). Set by frame setup with ShadingOptions::adaptive.
+inline constexpr uint16_t kNoHighlight = 2;
 
 // One projected vertex ready for setup: screen position in pixels (x right, y down),
 // window depth, 1/w, and the attribute values to interpolate.

@@ -10,6 +10,7 @@
 #include "raster/setup.h"
 #include "shade/gouraud_method.h"
 #include "shade/lighting.h"
+#include "shade/phong_method.h"
 
 namespace fastshade::render {
 
@@ -24,7 +25,16 @@ struct FrameShading {
   std::string method;
   // `method` resolved for Gouraud (once per frame; kReference for the other models).
   shade::GouraudMethod gouraudMethod = shade::GouraudMethod::kReference;
+  // `method` resolved for Phong (kExact for the other models), its intensity tolerance
+  // (ShadingOptions::tolerance) and each material's error-bound constants (phong_method.h).
+  shade::PhongMethod phongMethod = shade::PhongMethod::kExact;
+  float methodTolerance = 1.0f / 255.0f;
+  std::vector<shade::PhongMaterialBounds> phongBounds;
   bool perspectiveCorrect = false;
+  // Adaptive shading (ShadingOptions::adaptive): per material m and light l the cutoff
+  // specularCutoff[m * lights.size() + l] of shade::AdaptiveCutoffs; empty when off.
+  bool adaptive = false;
+  std::vector<float> specularCutoff;
   bool coverageCount = false;  // tests: count writes per pixel, no depth test, no shading
   std::vector<shade::FrameMaterial> materials;
   // The specular evaluator every material uses (each with its own constants, spec).

@@ -1,12 +1,12 @@
 #include "render/frame_setup.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "geometry/clip.h"
+#include "parallel/parallel.h"
 #include "raster/setup.h"
+#include "render/highlight_split.h"
 #include "shade/lighting.h"
 
 namespace fastshade::render {
@@ -85,8 +85,11 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
   const geometry::ClipVolume volume = geometry::MakeClipVolume(width, height);
   const float fw = float(width), fh = float(height);
   const bool flat = shading.model == ShadingModel::kFlat;
+  // METHODS.md §4 and §9 (render/highlight_split.h): per input triangle, before clipping.
+  const bool highlight = shading.model == ShadingModel::kGouraud && shading.gouraudMethod == shade::GouraudMethod::kHighlight;
+  std::vector<HighlightCounters> highlightCounts(numChunks);
 
-  tbb::parallel_for(size_t(0), numChunks, [&](size_t c) {
+  parallel::For(size_t(0), numChunks, [&](size_t c) {
     BinnedChunk& chunk = chunks[c];
     const size_t begin = c * kChunkTriangles, end = std::min(total, begin + kChunkTriangles);
     chunk.tris.clear();
@@ -123,22 +126,41 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       // Flat: lit once per input triangle with its world-space face normal (CCW front),
       // before clipping, so every clipped piece gets the same colour.
       uint32_t frontColor = 0, backColor = 0;
+      AdaptiveTriangle adaptive;  // what adaptive shading decides by (MarkAdaptive)
       if (flat) {
         const Vec3 p0 = vs.world[idx[0]], p1 = vs.world[idx[1]], p2 = vs.world[idx[2]];
         const Vec3 n = Normalize(Cross(p1 - p0, p2 - p0));
         const shade::FrameMaterial& mat = shading.materials[model.material];
         const int nl = int(shading.lights.size());
-        frontColor = shade::PackColor(shade::ShadeBlinnPhong(n, mat, shading.lights.data(), nl));
-        backColor = twoSided ? shade::PackColor(shade::ShadeBlinnPhong(-n, mat, shading.lights.data(), nl))
+        const float* cut = shading.adaptive ? shading.specularCutoff.data() + size_t(model.material) * nl : nullptr;
+        frontColor = shade::PackColor(shade::ShadeBlinnPhong(n, mat, shading.lights.data(), nl, cut));
+        backColor = twoSided ? shade::PackColor(shade::ShadeBlinnPhong(-n, mat, shading.lights.data(), nl, cut))
                              : frontColor;
+        if (cut) {
+          adaptive.faceFull[0] = shade::SpecularKept(n, shading.lights.data(), nl, cut);
+          adaptive.faceFull[1] = twoSided ? shade::SpecularKept(-n, shading.lights.data(), nl, cut) : adaptive.faceFull[0];
+        }
+      } else if (shading.adaptive || highlight) {
+        for (int i = 0; i < 3; ++i) {
+          adaptive.normal[i] = vs.normal[idx[i]];
+          if (!vs.fullModel.empty()) adaptive.vertexFull[i] = vs.fullModel[idx[i]];
+        }
       }
+      const size_t firstPiece = chunk.tris.size();
 
       ScreenVertex sv[geometry::kMaxClipVerts];
       if ((c0 | c1 | c2) == 0) {
         for (int i = 0; i < 3; ++i) sv[i] = ToScreen(cv[i], layout.numAttrs, fw, fh);
-        setupCounts[c] += EmitTriangle(sv, width, height, layout.setup, model.material, frontColor, backColor, &chunk);
+        if (highlight)
+          setupCounts[c] += EmitHighlightTriangle(sv, adaptive.normal, width, height, layout.setup, model.material,
+                                                  shading, &chunk, &highlightCounts[c]);
+        else
+          setupCounts[c] += EmitTriangle(sv, width, height, layout.setup, model.material, frontColor, backColor, &chunk);
+        if (shading.adaptive)
+          MarkAdaptive(shading, adaptive, model.material, twoSided, &chunk, firstPiece, &highlightCounts[c], highlight);
         continue;
       }
+      // A clipped triangle is shaded unsplit by the highlight method (docs/HIGHLIGHTS.md).
       ClipVertex poly[geometry::kMaxClipVerts];
       const int n = geometry::ClipPolygon(cv, layout.numAttrs, c0 | c1 | c2, volume, poly);
       for (int i = 0; i < n; ++i) sv[i] = ToScreen(poly[i], layout.numAttrs, fw, fh);
@@ -146,12 +168,18 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
         const ScreenVertex fan[3] = {sv[0], sv[i], sv[i + 1]};
         setupCounts[c] += EmitTriangle(fan, width, height, layout.setup, model.material, frontColor, backColor, &chunk);
       }
+      if (shading.adaptive) MarkAdaptive(shading, adaptive, model.material, twoSided, &chunk, firstPiece, &highlightCounts[c]);
     }
     BinTriangles(grid, &chunk);
   });
   if (stats) {
     stats->trianglesIn = total;
     for (uint64_t n : setupCounts) stats->trianglesSetup += n;
+    for (const HighlightCounters& h : highlightCounts) {
+      stats->trianglesFullModel += h.fullModel;
+      stats->trianglesSplit += h.split;
+      stats->highlightPieces += h.pieces;
+    }
   }
 }
 
@@ -162,7 +190,7 @@ std::vector<BinnedChunk> SetupAndBinScreenTriangles(const std::vector<ScreenVert
   std::vector<BinnedChunk> chunks(numChunks);
   raster::SetupOptions options;
   options.cullBack = cullBack;
-  tbb::parallel_for(size_t(0), numChunks, [&](size_t c) {
+  parallel::For(size_t(0), numChunks, [&](size_t c) {
     const size_t begin = c * kChunkTriangles, end = std::min(total, begin + kChunkTriangles);
     for (size_t t = begin; t < end; ++t) EmitTriangle(&verts[t * 3], width, height, options, 0, 0, 0, &chunks[c]);
     BinTriangles(grid, &chunks[c]);

@@ -17,6 +17,9 @@ struct ModelInput {
 
 struct SetupStats {
   uint64_t trianglesIn = 0, trianglesSetup = 0;
+  // Adaptive shading: triangles set up with the full model; the highlight method: input
+  // triangles split and the pieces they became (render/highlight_split.h).
+  uint64_t trianglesFullModel = 0, trianglesSplit = 0, highlightPieces = 0;
 };
 
 // Triangles per chunk: fixed, so binning order (and the image) never depends on threads.

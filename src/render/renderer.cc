@@ -1,9 +1,6 @@
 // One frame: transform -> setup and binning -> tile workers -> framebuffer -> image.
 #include "render/renderer.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,8 +9,10 @@
 #include "fastshade/error.h"
 #include "fastshade/render.h"
 #include "geometry/transform.h"
+#include "parallel/parallel.h"
 #include "render/frame.h"
 #include "render/frame_setup.h"
+#include "shade/highlight.h"
 
 namespace fastshade {
 namespace render {
@@ -31,7 +30,7 @@ TileGrid MakeGrid(int width, int height) {
 
 // More threads than cores are clamped to the cores (the image is the same either way).
 int ThreadCount(int requested) {
-  const int cores = tbb::this_task_arena::max_concurrency();
+  const int cores = parallel::MaxConcurrency();
   return requested > 0 ? std::min(requested, cores) : cores;
 }
 
@@ -57,7 +56,7 @@ FrameScratch& CallerScratch() {
 // shades into its own tile buffer, which stays in its cache from tile to tile.
 uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference) {
   std::vector<uint64_t> shaded(size_t(ctx.grid.Count()), 0);
-  tbb::parallel_for(0, ctx.grid.Count(), [&](int tile) {
+  parallel::For(0, ctx.grid.Count(), [&](int tile) {
     thread_local std::unique_ptr<TileBuffer> buffer = std::make_unique<TileBuffer>();
     shaded[tile] = scalarReference ? ShadeTileReference(ctx, tile, buffer.get())
                                    : ShadeTile(ctx, tile, buffer.get());
@@ -71,9 +70,8 @@ uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference) {
 
 std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& verts, int width,
                                      int height, int threads, bool cullBack) {
-  tbb::task_arena arena(ThreadCount(threads));
   std::vector<uint32_t> counts(size_t(width) * height);
-  arena.execute([&] {
+  parallel::WithThreads(ThreadCount(threads), [&] {
     const TileGrid grid = MakeGrid(width, height);
     std::vector<BinnedChunk> chunks = SetupAndBinScreenTriangles(verts, width, height, cullBack, grid);
     FrameShading shading;
@@ -109,6 +107,8 @@ void ValidateScene(const Scene& scene) {
     fail("unknown method '" + scene.shading.method + "' for " + ToString(scene.shading.model) +
          " shading (supported: " + list + ")");
   }
+  if (!(scene.shading.tolerance > 0.0f && scene.shading.tolerance <= 1.0f))
+    fail("shading tolerance must be in (0, 1], not " + std::to_string(scene.shading.tolerance));
   auto finite3 = [](Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
   if (!finite3(scene.background) || !finite3(scene.ambient)) fail("background and ambient must be finite");
   for (size_t i = 0; i < scene.lights.size(); ++i) {
@@ -167,14 +167,26 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
   }
   shading.specular = shade::ResolveSpecular(scene.shading.specular, scene.shading.specular_tolerance,
                                             shading.model, shading.method, &shading.materials);
+  // Adaptive shading (METHODS.md §9): the cutoffs need the resolved specular evaluators.
+  shading.adaptive = scene.shading.adaptive;
+  if (shading.adaptive) shading.specularCutoff = shade::AdaptiveCutoffs(shading.materials, shading.lights);
+  if (shading.model == ShadingModel::kPhong) {
+    shading.phongMethod = shade::ParsePhongMethod(shading.method).value_or(shade::PhongMethod::kExact);
+    // The blocked methods keep per-light state on the stack (kPhongMaxLights).
+    if (shading.lights.size() > size_t(shade::kPhongMaxLights) && shading.phongMethod > shade::PhongMethod::kFastRsqrt)
+      shading.phongMethod = shade::PhongMethod::kExact;
+    shading.methodTolerance = scene.shading.tolerance;
+    for (const shade::FrameMaterial& m : shading.materials)
+      shading.phongBounds.push_back(shade::MakePhongMaterialBounds(m, shading.lights.data(), int(shading.lights.size()),
+                                                                   shading.methodTolerance));
+  }
 
   // Every pixel is written by its tile: reuse the caller's storage without clearing it.
   out->width = scene.width;
   out->height = scene.height;
   out->rgb.resize(size_t(scene.width) * scene.height * 3);
   RenderStats local;
-  tbb::task_arena arena(ThreadCount(options.threads));
-  arena.execute([&] {
+  parallel::WithThreads(ThreadCount(options.threads), [&] {
     const auto tStart = Clock::now();
     // Per-frame arrays live on in the calling thread's scratch and keep their capacity,
     // so rendering frame after frame (bench, animation) allocates nothing once warm.
@@ -185,8 +197,9 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     for (size_t m = 0; m < scene.models.size(); ++m) {
       const Model& model = scene.models[m];
       const Mat4 worldFromObject = model.transform.WorldFromObject();
-      const geometry::VertexLighting lighting{shading.model, scene.two_sided, &shading.materials[m],
-                                              shading.lights.data(), int(shading.lights.size())};
+      const geometry::VertexLighting lighting{
+          shading.model, scene.two_sided, &shading.materials[m], shading.lights.data(), int(shading.lights.size()),
+          shading.adaptive ? shading.specularCutoff.data() + m * shading.lights.size() : nullptr};
       geometry::TransformVerts(model.mesh, clipFromWorld * worldFromObject, worldFromObject, lighting, &streams[m]);
       inputs.push_back({&model.mesh, &streams[m], uint16_t(m)});
     }
@@ -204,6 +217,9 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     const auto t3 = Clock::now();
     local.triangles_in = setupStats.trianglesIn;
     local.triangles_setup = setupStats.trianglesSetup;
+    local.triangles_full_model = setupStats.trianglesFullModel;
+    local.triangles_split = setupStats.trianglesSplit;
+    local.highlight_pieces = setupStats.highlightPieces;
     local.ms_transform = Ms(tStart, t1);
     local.ms_setup = Ms(t1, t2);
     local.ms_raster = Ms(t2, t3);

@@ -21,9 +21,10 @@ std::optional<ShadingModel> ParseShadingModel(const std::string& name) {
 std::vector<std::string> SupportedMethods(ShadingModel model) {
   switch (model) {
     case ShadingModel::kFlat: return {"face"};
-    // METHODS.md §1-§3; src/shade/gouraud_method.h. The first is the default.
-    case ShadingModel::kGouraud: return {"reference", "increments", "evenodd", "lanes", "sierpinski"};
-    case ShadingModel::kPhong: return {"exact"};
+    // METHODS.md §1-§4; src/shade/gouraud_method.h. The first is the default.
+    case ShadingModel::kGouraud: return {"reference", "increments", "evenodd", "lanes", "sierpinski", "highlight"};
+    // METHODS.md §6-§8; src/shade/phong_method.h. The first is the default.
+    case ShadingModel::kPhong: return {"exact", "fast-rsqrt", "adaptive-normalize", "slerp", "hybrid"};
   }
   return {};
 }

@@ -10,6 +10,7 @@
 #include "shade/gouraud-inl.h"
 #include "shade/gouraud_tile-inl.h"
 #include "shade/phong-inl.h"
+#include "shade/phong_methods-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::render::HWY_NAMESPACE {
@@ -90,6 +91,7 @@ uint64_t ShadeTileWithModel(const TileContext& ctx, const TileRect& r, int tile,
       // intensity is a quotient of planes, so they apply to the affine case only.
       switch (s.gouraudMethod) {
         case shade::GouraudMethod::kReference: break;
+        case shade::GouraudMethod::kHighlight: break;  // its pieces are ordinary triangles
         case shade::GouraudMethod::kIncrements: return sh::ShadeTileStepped<1>(ctx, r, tile, fb);
         case shade::GouraudMethod::kEvenOdd: return sh::ShadeTileStepped<2>(ctx, r, tile, fb);
         case shade::GouraudMethod::kLanes: return sh::ShadeTileStepped<0>(ctx, r, tile, fb);
@@ -98,11 +100,26 @@ uint64_t ShadeTileWithModel(const TileContext& ctx, const TileRect& r, int tile,
       return ShadeTileWith(ctx, r, tile, fb, sh::GouraudShader<false>());
     case ShadingModel::kPhong:
       // The specular evaluator is a template parameter: one switch per tile, none per pixel.
-      return sh::WithSpecularKind(s.specular, [&](auto spec) {
+      // The blocked methods interpolate along screen rows (affine): with perspective they
+      // shade as `exact` (docs/PHONG.md).
+      return sh::WithSpecularKind(s.specular, [&](auto spec) -> uint64_t {
         constexpr shade::SpecularKind kSpec = decltype(spec)::value;
-        return s.perspectiveCorrect
-                   ? ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<true, kSpec>(s.materials.data(), s.lights.data(), numLights))
-                   : ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<false, kSpec>(s.materials.data(), s.lights.data(), numLights));
+        using M = shade::PhongMethod;
+        const auto* materials = s.materials.data();
+        const auto* lights = s.lights.data();
+        if (s.perspectiveCorrect)
+          return s.phongMethod == M::kFastRsqrt
+                     ? ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<true, kSpec, true>(materials, lights, numLights))
+                     : ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<true, kSpec>(materials, lights, numLights));
+        switch (s.phongMethod) {
+          case M::kExact: break;
+          case M::kFastRsqrt:
+            return ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<false, kSpec, true>(materials, lights, numLights));
+          case M::kAdaptiveNormalize: return sh::ShadeTilePhongMethod<M::kAdaptiveNormalize, kSpec>(ctx, r, tile, fb);
+          case M::kSlerp: return sh::ShadeTilePhongMethod<M::kSlerp, kSpec>(ctx, r, tile, fb);
+          case M::kHybrid: return sh::ShadeTilePhongMethod<M::kHybrid, kSpec>(ctx, r, tile, fb);
+        }
+        return ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<false, kSpec>(materials, lights, numLights));
       });
   }
   return 0;

@@ -21,6 +21,8 @@ enum class GouraudMethod : uint8_t {
   kEvenOdd,     // §3: two serial streams (even and odd pixels) stepping by 2·ΔI_h
   kLanes,       // §3 for W = SIMD width: lane i starts at I_1 + i·ΔI_h, steps by W·ΔI_h
   kSierpinski,  // §2: one traversal of the top corner sub-triangle replayed onto four
+  kHighlight,   // §4: triangles split at their highlights in setup (render/highlight_split.h),
+                // the pieces shaded as kReference
 };
 
 inline std::optional<GouraudMethod> ParseGouraudMethod(std::string_view name) {
@@ -29,6 +31,7 @@ inline std::optional<GouraudMethod> ParseGouraudMethod(std::string_view name) {
   if (name == "evenodd") return GouraudMethod::kEvenOdd;
   if (name == "lanes") return GouraudMethod::kLanes;
   if (name == "sierpinski") return GouraudMethod::kSierpinski;
+  if (name == "highlight") return GouraudMethod::kHighlight;
   return std::nullopt;
 }
 

@@ -13,7 +13,8 @@ namespace fastshade::shade::HWY_NAMESPACE {
 uint64_t ShadeGouraudSpanKernel(GouraudMethod method, const raster::TriangleSetup& tri, int y, int x0, int x1,
                                 uint32_t* color, float* depth) {
   switch (method) {
-    case GouraudMethod::kReference: {
+    case GouraudMethod::kReference:
+    case GouraudMethod::kHighlight: {
       // ShadeSpan's loop (src/render/tile_worker.cc) with the reference shader.
       const DF df;
       const DI di;

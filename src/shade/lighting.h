@@ -48,17 +48,30 @@ SpecularKind ResolveSpecular(const std::string& name, float tolerance, ShadingMo
 // Blinn-Phong for a unit (or zero) normal; each channel clamped to [0, 1]:
 //   I = ka*ambient + sum color * (kd * max(0, N.L) + ks * max(0, N.H)^n)
 // with the power by the material's specular evaluator (SpecularTerm).
-inline Vec3 ShadeBlinnPhong(Vec3 n, const FrameMaterial& m, const FrameLight* lights, int count) {
+// Adaptive shading (METHODS.md §9, shade/highlight.h): with `cutoff` (one per light, a
+// row of AdaptiveCutoffs) light i's specular term is left out where N.H < cutoff[i], where
+// it is below half a level in all; specular = false leaves every specular term out (the
+// diffuse-only model of a triangle flagged raster::kNoHighlight). A term left out adds
+// ks * 0 = 0, so the sum is the one the SIMD kernels' diffuse-only model computes.
+inline Vec3 ShadeBlinnPhong(Vec3 n, const FrameMaterial& m, const FrameLight* lights, int count,
+                            const float* cutoff = nullptr, bool specular = true) {
   Vec3 c = m.ambientTerm;
   for (int i = 0; i < count; ++i) {
     const float ndl = std::max(0.0f, Dot(n, lights[i].L));
     const float ndh = std::max(0.0f, Dot(n, lights[i].H));
-    const float spec = SpecularTerm(m, ndh);
+    const float spec = specular && !(cutoff && ndh < cutoff[i]) ? SpecularTerm(m, ndh) : 0.0f;
     c.x = c.x + lights[i].color.x * (m.kd.x * ndl + m.ks.x * spec);
     c.y = c.y + lights[i].color.y * (m.kd.y * ndl + m.ks.y * spec);
     c.z = c.z + lights[i].color.z * (m.kd.z * ndl + m.ks.z * spec);
   }
   return {ClampUnit(c.x), ClampUnit(c.y), ClampUnit(c.z)};
+}
+
+// Whether ShadeBlinnPhong with `cutoff` keeps some light's specular term for normal n.
+inline bool SpecularKept(Vec3 n, const FrameLight* lights, int count, const float* cutoff) {
+  for (int i = 0; i < count; ++i)
+    if (!(std::max(0.0f, Dot(n, lights[i].H)) < cutoff[i])) return true;
+  return false;
 }
 
 // 8-bit value of an intensity: round(255 * clamp(I)), ties to even as the SIMD

@@ -1,7 +1,9 @@
-// Phong shading, method "exact": the world normal interpolated linearly in screen space,
-// normalized per pixel with an exact square root and division, the full Blinn-Phong
-// model per pixel. The specular power is the evaluator kSpecular of specular-inl.h
-// (exact: pow evaluated as exp(n·log(x))), with each material's constants.
+// Phong shading, methods "exact" and "fast-rsqrt": the world normal interpolated linearly in
+// screen space, normalized per pixel (an exact square root and division, or the reciprocal
+// square root estimate and one Newton step), the full Blinn-Phong model per pixel. The
+// specular power is the evaluator kSpecular of specular-inl.h (exact: pow evaluated as
+// exp(n·log(x))), with each material's constants. The accelerated methods of
+// phong_methods-inl.h share the lighting (ShadeFromDots) and shade exactly with this.
 #if defined(FASTSHADE_SHADE_PHONG_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef FASTSHADE_SHADE_PHONG_INL_H_
 #undef FASTSHADE_SHADE_PHONG_INL_H_
@@ -16,7 +18,78 @@
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::shade::HWY_NAMESPACE {
 
-template <bool kPerspective, SpecularKind kSpecular = SpecularKind::kExact>
+// Scalar meaning: Dot(n, v) = (nx*vx + ny*vy) + nz*vz.
+HWY_INLINE VF DotV(VF nx, VF ny, VF nz, Vec3 v) {
+  const DF df;
+  return hn::Add(hn::Add(hn::Mul(nx, hn::Set(df, v.x)), hn::Mul(ny, hn::Set(df, v.y))), hn::Mul(nz, hn::Set(df, v.z)));
+}
+
+// Scalar meaning: n = Normalize(n), the zero vector staying zero (ambient only); an exact
+// square root and division (kFastRsqrt: the hardware reciprocal square root estimate and one
+// Newton step r·(1.5 − 0.5·len²·r²), relative error <= 2e-7 on x86 targets, <= 5e-6 on
+// SCALAR, whose estimate is the 0x5F3759DF guess with one step already).
+template <bool kFastRsqrt>
+HWY_INLINE void NormalizeV(VF& nx, VF& ny, VF& nz) {
+  const DF df;
+  const VF len2 = hn::Add(hn::Add(hn::Mul(nx, nx), hn::Mul(ny, ny)), hn::Mul(nz, nz));
+  const auto nonzero = hn::Gt(len2, hn::Zero(df));
+  const VF safe = hn::IfThenElse(nonzero, len2, hn::Set(df, 1.0f));
+  VF invLen;
+  if constexpr (kFastRsqrt) {
+    const VF r = hn::ApproximateReciprocalSqrt(safe);
+    const VF halfLen2 = hn::Mul(hn::Set(df, 0.5f), safe);
+    invLen = hn::Mul(r, hn::Sub(hn::Set(df, 1.5f), hn::Mul(halfLen2, hn::Mul(r, r))));
+  } else {
+    invLen = hn::Div(hn::Set(df, 1.0f), hn::Sqrt(safe));
+  }
+  invLen = hn::IfThenElseZero(nonzero, invLen);
+  nx = hn::Mul(nx, invLen);
+  ny = hn::Mul(ny, invLen);
+  nz = hn::Mul(nz, invLen);
+}
+
+// The Blinn-Phong model on whole vectors from each light's N·L and N·H, which
+// dots(i, &ndl, &ndh) gives for light i (unclamped); specular false: the diffuse-only model.
+// Scalar meaning: PackColor(ShadeBlinnPhong(...)) of lighting.h.
+template <SpecularKind kSpecular, class DotsFn>
+HWY_INLINE VU ShadeFromDots(const FrameMaterial& m, const FrameLight* lights, int numLights, bool specular,
+                            DotsFn&& dots) {
+  const DF df;
+  VF r = hn::Set(df, m.ambientTerm.x);
+  VF g = hn::Set(df, m.ambientTerm.y);
+  VF b = hn::Set(df, m.ambientTerm.z);
+  for (int i = 0; i < numLights; ++i) {
+    const FrameLight& light = lights[i];
+    VF ndl, ndh;
+    dots(i, &ndl, &ndh);
+    ndl = hn::Max(hn::Zero(df), ndl);
+    VF spec = hn::Zero(df);
+    if (specular) {
+      ndh = hn::Max(hn::Zero(df), ndh);
+      spec = kSpecular == SpecularKind::kExact ? PowUnit(ndh, m.shininess) : EvalSpecularV<kSpecular>(m.spec, ndh);
+    }
+    // Scalar meaning: c += color * (kd * ndl + ks * spec).
+    r = hn::Add(r, hn::Mul(hn::Set(df, light.color.x),
+                           hn::Add(hn::Mul(hn::Set(df, m.kd.x), ndl), hn::Mul(hn::Set(df, m.ks.x), spec))));
+    g = hn::Add(g, hn::Mul(hn::Set(df, light.color.y),
+                           hn::Add(hn::Mul(hn::Set(df, m.kd.y), ndl), hn::Mul(hn::Set(df, m.ks.y), spec))));
+    b = hn::Add(b, hn::Mul(hn::Set(df, light.color.z),
+                           hn::Add(hn::Mul(hn::Set(df, m.kd.z), ndl), hn::Mul(hn::Set(df, m.ks.z), spec))));
+  }
+  return PackColor(r, g, b);
+}
+
+// The full model for a unit (or zero) normal.
+template <SpecularKind kSpecular>
+HWY_INLINE VU ShadeUnitNormal(const FrameMaterial& m, const FrameLight* lights, int numLights, bool specular, VF nx,
+                              VF ny, VF nz) {
+  return ShadeFromDots<kSpecular>(m, lights, numLights, specular, [&](int i, VF* ndl, VF* ndh) {
+    *ndl = DotV(nx, ny, nz, lights[i].L);
+    *ndh = DotV(nx, ny, nz, lights[i].H);
+  });
+}
+
+template <bool kPerspective, SpecularKind kSpecular = SpecularKind::kExact, bool kFastRsqrt = false>
 class PhongShader {
  public:
   struct Row {
@@ -28,13 +101,13 @@ class PhongShader {
   void BeginTriangle(const raster::TriangleSetup& tri) {
     tri_ = &tri;
     material_ = &materials_[tri.material];
+    specular_ = !(tri.flags & raster::kNoHighlight);  // adaptive shading: per triangle
   }
   Row BeginRow(const raster::TriangleSetup& tri, int dy) const {
     return {tri.planes[0].Row(dy), tri.planes[1].Row(dy), tri.planes[2].Row(dy),
             kPerspective ? tri.planes[3].Row(dy) : 1.0f};
   }
   VU Shade(const Row& row, VF dx) const {
-    const DF df;
     const raster::Plane* p = tri_->planes;
     VF nx = EvalPlane(row.nx, p[0].ax, dx);
     VF ny = EvalPlane(row.ny, p[1].ax, dx);
@@ -45,50 +118,17 @@ class PhongShader {
       ny = hn::Div(ny, q);
       nz = hn::Div(nz, q);
     }
-    // Scalar meaning: n = Normalize(n), the zero vector staying zero (ambient only).
-    const VF len2 = hn::Add(hn::Add(hn::Mul(nx, nx), hn::Mul(ny, ny)), hn::Mul(nz, nz));
-    const auto nonzero = hn::Gt(len2, hn::Zero(df));
-    const VF invLen =
-        hn::IfThenElseZero(nonzero, hn::Div(hn::Set(df, 1.0f), hn::Sqrt(hn::IfThenElse(nonzero, len2, hn::Set(df, 1.0f)))));
-    nx = hn::Mul(nx, invLen);
-    ny = hn::Mul(ny, invLen);
-    nz = hn::Mul(nz, invLen);
-
-    const FrameMaterial& m = *material_;
-    VF r = hn::Set(df, m.ambientTerm.x);
-    VF g = hn::Set(df, m.ambientTerm.y);
-    VF b = hn::Set(df, m.ambientTerm.z);
-    for (int i = 0; i < numLights_; ++i) {
-      const FrameLight& light = lights_[i];
-      const VF ndl = hn::Max(hn::Zero(df), Dot(nx, ny, nz, light.L));
-      const VF ndh = hn::Max(hn::Zero(df), Dot(nx, ny, nz, light.H));
-      const VF spec = kSpecular == SpecularKind::kExact ? PowUnit(ndh, m.shininess)
-                                                         : EvalSpecularV<kSpecular>(m.spec, ndh);
-      r = hn::Add(r, hn::Mul(hn::Set(df, light.color.x), Lobe(m.kd.x, ndl, m.ks.x, spec)));
-      g = hn::Add(g, hn::Mul(hn::Set(df, light.color.y), Lobe(m.kd.y, ndl, m.ks.y, spec)));
-      b = hn::Add(b, hn::Mul(hn::Set(df, light.color.z), Lobe(m.kd.z, ndl, m.ks.z, spec)));
-    }
-    return PackColor(r, g, b);
+    NormalizeV<kFastRsqrt>(nx, ny, nz);
+    return ShadeUnitNormal<kSpecular>(*material_, lights_, numLights_, specular_, nx, ny, nz);
   }
 
  private:
-  // Scalar meaning: Dot(n, v) = (nx*vx + ny*vy) + nz*vz.
-  static VF Dot(VF nx, VF ny, VF nz, Vec3 v) {
-    const DF df;
-    return hn::Add(hn::Add(hn::Mul(nx, hn::Set(df, v.x)), hn::Mul(ny, hn::Set(df, v.y))),
-                   hn::Mul(nz, hn::Set(df, v.z)));
-  }
-  // Scalar meaning: kd * ndl + ks * spec.
-  static VF Lobe(float kd, VF ndl, float ks, VF spec) {
-    const DF df;
-    return hn::Add(hn::Mul(hn::Set(df, kd), ndl), hn::Mul(hn::Set(df, ks), spec));
-  }
-
   const FrameMaterial* materials_;
   const FrameLight* lights_;
   int numLights_;
   const raster::TriangleSetup* tri_ = nullptr;
   const FrameMaterial* material_ = nullptr;
+  bool specular_ = true;
 };
 
 }  // namespace fastshade::shade::HWY_NAMESPACE

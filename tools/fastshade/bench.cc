@@ -3,25 +3,115 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "cli.h"
+#include "hwy/targets.h"
+#include "plot.h"
 #include "shade/gouraud_method.h"
+#include "shade/phong_method.h"
 
 namespace fastshade::cli {
 namespace {
 
-// `--method all`: every method of the shading model, at the given thread count or (with
-// none given) at 1 thread and at all threads, frames taken round-robin over the methods so
-// that a noisy machine slows all of them alike; speedups are against the first method of
-// SupportedMethods at the same thread count (gouraud: reference).
+// One timed configuration of `--method all`: a method, and for the blocked Phong methods
+// one of the tolerances asked for.
+struct Variant {
+  std::string method;
+  float tolerance = 1.0f / 255.0f;
+  bool tolerant = false;  // the tolerance applies (adaptive-normalize, slerp, hybrid)
+  std::string Label() const {
+    if (!tolerant) return method;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s@%g", method.c_str(), tolerance * 255.0f);
+    return buf;
+  }
+};
+
+double PsnrDb(const Image& a, const Image& b, int* maxDiff) {
+  double se = 0;
+  *maxDiff = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) {
+    const int d = int(a.rgb[i]) - int(b.rgb[i]);
+    se += double(d) * d;
+    *maxDiff = std::max(*maxDiff, std::abs(d));
+  }
+  return se == 0 ? INFINITY : 10.0 * std::log10(255.0 * 255.0 * double(a.rgb.size()) / se);
+}
+
+// The quality-speed plot: PSNR against `exact` over Mpixels/s, one point per variant, the
+// tolerances of a method joined by a line (infinite PSNR drawn at the top).
+void WriteQualitySpeedPlot(const std::string& path, const std::string& title, const std::vector<Variant>& variants,
+                           const std::vector<double>& mpix, const std::vector<double>& psnr) {
+  double xmax = 0, ymin = 1e9, ymax = 0;
+  for (size_t v = 0; v < variants.size(); ++v) {
+    xmax = std::max(xmax, mpix[v]);
+    if (std::isfinite(psnr[v])) ymin = std::min(ymin, psnr[v]), ymax = std::max(ymax, psnr[v]);
+  }
+  if (ymax <= ymin) ymin = 0, ymax = 100;
+  const double top = ymax + 0.1 * (ymax - ymin) + 1;  // where "identical" is drawn
+  plot::Canvas canvas(1100, 720);
+  plot::Panel panel{110, 60, 760, 640, 0, xmax * 1.1, std::floor(ymin - 2), std::ceil(top + 1)};
+  panel.title = title;
+  panel.xlabel = "Mpixels/s (median frame)";
+  panel.ylabel = "PSNR against exact (dB)";
+  panel.legendX = 790;
+  const plot::Rgb colors[] = {{0, 0, 0}, {0.5f, 0.5f, 0.5f}, {0.85f, 0.33f, 0.1f}, {0, 0.45f, 0.74f}, {0.47f, 0.67f, 0.19f}};
+  std::vector<std::string> methods;
+  for (const Variant& v : variants)
+    if (std::find(methods.begin(), methods.end(), v.method) == methods.end()) methods.push_back(v.method);
+  const double dx = xmax * 0.012, dy = (panel.ymax - panel.ymin) * 0.012;
+  for (size_t m = 0; m < methods.size(); ++m) {
+    const plot::Rgb c = colors[m % 5];
+    plot::Series line(methods[m], c);
+    for (size_t v = 0; v < variants.size(); ++v) {
+      if (variants[v].method != methods[m]) continue;
+      const double y = std::isfinite(psnr[v]) ? psnr[v] : top;
+      line.x.push_back(mpix[v]);
+      line.y.push_back(y);
+      // A cross at the point.
+      panel.series.push_back(plot::Series("", c, {mpix[v] - dx, mpix[v] + dx}, {y - dy, y + dy}, 2.5));
+      panel.series.push_back(plot::Series("", c, {mpix[v] - dx, mpix[v] + dx}, {y + dy, y - dy}, 2.5));
+    }
+    panel.series.push_back(line);
+  }
+  plot::DrawPanel(canvas, panel);
+  std::string levels;
+  for (const Variant& v : variants)
+    if (v.tolerant && levels.find(v.Label().substr(v.method.size() + 1)) == std::string::npos)
+      levels += (levels.empty() ? "" : ",") + v.Label().substr(v.method.size() + 1);
+  canvas.Text(790, 580, "top: identical", {0.3f, 0.3f, 0.3f}, 2);
+  if (!levels.empty()) {
+    canvas.Text(790, 605, "line: tolerance", {0.3f, 0.3f, 0.3f}, 2);
+    canvas.Text(790, 630, levels + " levels", {0.3f, 0.3f, 0.3f}, 2);
+  }
+  WriteImage(canvas.image(), path);
+}
+
+// `--method all`: every method of the shading model (the blocked Phong methods at each of
+// `tolerances`), at the given thread count or (with none given) at 1 thread and at all
+// threads, frames taken round-robin over the variants so that a noisy machine slows all of
+// them alike; speedups are against the first method of SupportedMethods at the same thread
+// count (gouraud: reference; phong: exact, and also against fast-rsqrt), and each image is
+// compared with the first method's (PSNR, max difference).
 int RunBenchAllMethods(const SceneOverrides& overrides, int threads, int frames, int warmup, bool json,
-                       bool scalarReference) {
+                       bool scalarReference, const BenchAllOptions& all) {
   SceneOverrides base = overrides;
   base.method.clear();
   Scene scene = LoadSceneWithOverrides(base);
-  const std::vector<std::string> methods = SupportedMethods(scene.shading.model);
+  const bool phong = scene.shading.model == ShadingModel::kPhong;
+  std::vector<Variant> variants;
+  for (const std::string& m : SupportedMethods(scene.shading.model)) {
+    const bool tolerant = phong && shade::ParsePhongMethod(m) > shade::PhongMethod::kFastRsqrt;
+    if (!tolerant) {
+      variants.push_back({m, scene.shading.tolerance, false});
+      continue;
+    }
+    for (float t : all.tolerances) variants.push_back({m, t, true});
+  }
   std::vector<int> threadCounts{threads};
   if (threads == 0) {
     threadCounts = {1};
@@ -31,54 +121,100 @@ int RunBenchAllMethods(const SceneOverrides& overrides, int threads, int frames,
   const std::string target = scalarReference ? std::string("scalar-reference") : ActiveSimdTarget();
   if (!json)
     std::printf("%s: %dx%d, %s, SIMD %s, %d frames per method (median)\n"
-                "| threads | method | ms/frame | min ms | Mpixels/s | speedup | speedup (min) | notes |\n"
-                "|--------:|--------|---------:|-------:|----------:|--------:|--------------:|-------|\n",
-                input, scene.width, scene.height, ToString(scene.shading.model), target.c_str(), frames);
+                "| threads | method | ms/frame | min ms | Mpixels/s | speedup | %s PSNR | max diff | notes |\n"
+                "|--------:|--------|---------:|-------:|----------:|--------:|%s------:|---------:|-------|\n",
+                input, scene.width, scene.height, ToString(scene.shading.model), target.c_str(), frames,
+                phong ? "vs fast-rsqrt | " : "", phong ? "--------------:|" : "");
   for (int t : threadCounts) {
     RenderOptions options;
     options.threads = t;
     options.scalar_reference = scalarReference;
-    std::vector<std::vector<double>> ms(methods.size());
-    std::vector<RenderStats> stats(methods.size());
-    std::vector<std::string> notes(methods.size());
-    Image image;
-    for (size_t m = 0; m < methods.size(); ++m) {
-      scene.shading.method = methods[m];
-      for (int i = 0; i < warmup; ++i) RenderInto(scene, &image, options, &stats[m]);
+    const size_t count = variants.size();
+    std::vector<std::vector<double>> ms(count);
+    std::vector<RenderStats> stats(count);
+    std::vector<std::string> notes(count);
+    std::vector<Image> images(count);
+    auto configure = [&](size_t v) {
+      scene.shading.method = variants[v].method;
+      scene.shading.tolerance = variants[v].tolerance;
+    };
+    for (size_t v = 0; v < count; ++v) {
+      configure(v);
+      for (int i = 0; i < std::max(1, warmup); ++i) RenderInto(scene, &images[v], options, &stats[v]);
     }
     for (int f = 0; f < frames; ++f)
-      for (size_t m = 0; m < methods.size(); ++m) {
-        scene.shading.method = methods[m];
+      for (size_t v = 0; v < count; ++v) {
+        configure(v);
         shade::SierpinskiCounters& c = shade::GetSierpinskiCounters();
         c.Reset();
+        shade::PhongCounters& pc = shade::GetPhongCounters();
+        pc.Reset();
         const auto t0 = std::chrono::steady_clock::now();
-        RenderInto(scene, &image, options, &stats[m]);
-        ms[m].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        RenderInto(scene, &images[v], options, &stats[v]);
+        ms[v].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         if (f == 0 && c.triangles > 0) {
           char buf[200];
           std::snprintf(buf, sizeof buf, "%llu of %llu triangles fell back; %.1f%% of pixels replayed",
                         (unsigned long long)c.fallbacks.load(), (unsigned long long)c.triangles.load(),
                         100.0 * double(c.replayedPixels) / double(std::max<uint64_t>(1, c.replayedPixels + c.leftoverPixels)));
-          notes[m] = buf;
+          notes[v] = buf;
+        }
+        if (f == 0 && stats[v].triangles_split > 0) {  // gouraud highlight (docs/HIGHLIGHTS.md)
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "%llu triangles split into %llu pieces",
+                        (unsigned long long)stats[v].triangles_split, (unsigned long long)stats[v].highlight_pieces);
+          notes[v] = buf;
+        }
+        if (f == 0 && scene.shading.adaptive) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "%s%sadaptive: %.1f%% of triangles took the full model", notes[v].c_str(),
+                        notes[v].empty() ? "" : "; ",
+                        100.0 * double(stats[v].triangles_full_model) / double(std::max<uint64_t>(1, stats[v].triangles_setup)));
+          notes[v] = buf;
+        }
+        if (f == 0 && pc.cheapPixels + pc.exactPixels > 0) {
+          char buf[200];
+          const double spanPixels = double(pc.cheapPixels + pc.exactPixels);
+          std::snprintf(buf, sizeof buf, "%.1f%% of span pixels from block ends; %.1f ends per 100 span pixels",
+                        100.0 * double(pc.cheapPixels) / spanPixels, 100.0 * double(pc.ends) / spanPixels);
+          notes[v] = buf;
         }
       }
-    double baseMedian = 0, baseMin = 0;
-    for (size_t m = 0; m < methods.size(); ++m) {
-      std::sort(ms[m].begin(), ms[m].end());
-      const double median = ms[m][ms[m].size() / 2];
-      if (m == 0) baseMedian = median, baseMin = ms[m].front();
-      const double mpix = double(stats[m].pixels_shaded) / (median * 1e3);
+    std::vector<double> medians(count), mpix(count), psnr(count);
+    for (size_t v = 0; v < count; ++v) {
+      std::sort(ms[v].begin(), ms[v].end());
+      medians[v] = ms[v][ms[v].size() / 2];
+      mpix[v] = double(stats[v].pixels_shaded) / (medians[v] * 1e3);
+    }
+    // fast-rsqrt: the second Phong method, the baseline the accelerated ones must beat.
+    const double rsqrtMedian = phong && count > 1 ? medians[1] : medians[0];
+    for (size_t v = 0; v < count; ++v) {
+      int maxDiff = 0;
+      psnr[v] = PsnrDb(images[v], images[0], &maxDiff);
+      const std::string label = variants[v].Label();
+      char psnrText[32];
+      std::snprintf(psnrText, sizeof psnrText, std::isfinite(psnr[v]) ? "%.2f" : "identical", psnr[v]);
       if (json) {
         std::printf("{\"input\":\"%s\",\"width\":%d,\"height\":%d,\"shading\":\"%s\",\"method\":\"%s\","
-                    "\"threads\":%d,\"simd_target\":\"%s\",\"frames\":%d,\"median_ms\":%.4f,\"min_ms\":%.4f,"
-                    "\"pixels_shaded\":%llu,\"mpixels_per_s\":%.3f,\"speedup\":%.3f,\"speedup_min\":%.3f,\"notes\":\"%s\"}\n",
-                    input, scene.width, scene.height, ToString(scene.shading.model), methods[m].c_str(), t,
-                    target.c_str(), frames, median, ms[m].front(), (unsigned long long)stats[m].pixels_shaded, mpix,
-                    baseMedian / median, baseMin / ms[m].front(), notes[m].c_str());
+                    "\"tolerance\":%.6g,\"threads\":%d,\"simd_target\":\"%s\",\"frames\":%d,\"median_ms\":%.4f,"
+                    "\"min_ms\":%.4f,\"pixels_shaded\":%llu,\"mpixels_per_s\":%.3f,\"speedup\":%.3f,"
+                    "\"speedup_vs_fast_rsqrt\":%.3f,\"psnr_db\":%.3f,\"max_diff\":%d,\"notes\":\"%s\"}\n",
+                    input, scene.width, scene.height, ToString(scene.shading.model), variants[v].method.c_str(),
+                    variants[v].tolerance, t, target.c_str(), frames, medians[v], ms[v].front(),
+                    (unsigned long long)stats[v].pixels_shaded, mpix[v], medians[0] / medians[v],
+                    rsqrtMedian / medians[v], std::isfinite(psnr[v]) ? psnr[v] : 999.0, maxDiff, notes[v].c_str());
       } else {
-        std::printf("| %d | %s | %.2f | %.2f | %.1f | %.2fx | %.2fx | %s |\n", t, methods[m].c_str(), median,
-                    ms[m].front(), mpix, baseMedian / median, baseMin / ms[m].front(), notes[m].c_str());
+        char vsRsqrt[32] = "";
+        if (phong) std::snprintf(vsRsqrt, sizeof vsRsqrt, "%.2fx | ", rsqrtMedian / medians[v]);
+        std::printf("| %d | %s | %.2f | %.2f | %.1f | %.2fx | %s%s | %d | %s |\n", t, label.c_str(), medians[v],
+                    ms[v].front(), mpix[v], medians[0] / medians[v], vsRsqrt, psnrText, maxDiff, notes[v].c_str());
       }
+    }
+    if (!all.plot.empty() && t == threadCounts.back()) {
+      char title[256];
+      std::snprintf(title, sizeof title, "%s %dx%d, %d thread%s, %s", input, scene.width, scene.height, t,
+                    t == 1 ? "" : "s", target.c_str());
+      WriteQualitySpeedPlot(all.plot, title, variants, mpix, psnr);
     }
   }
   return 0;
@@ -86,9 +222,19 @@ int RunBenchAllMethods(const SceneOverrides& overrides, int threads, int frames,
 
 }  // namespace
 
+void SelectSimdTarget(const std::string& name) {
+  std::string known;
+  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    if (name == hwy::TargetName(target)) return hwy::SetSupportedTargetsForTest(target);
+    known += std::string(known.empty() ? "" : ", ") + hwy::TargetName(target);
+  }
+  throw UsageError("--simd-target: '" + name + "' is not a target this binary and CPU run (" + known + ")");
+}
+
 int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmup, bool json,
-             bool scalarReference) {
-  if (overrides.method == "all") return RunBenchAllMethods(overrides, threads, frames, warmup, json, scalarReference);
+             bool scalarReference, const BenchAllOptions& all) {
+  if (overrides.method == "all")
+    return RunBenchAllMethods(overrides, threads, frames, warmup, json, scalarReference, all);
   const Scene scene = LoadSceneWithOverrides(overrides);
   RenderOptions options;
   options.threads = threads;
@@ -118,12 +264,15 @@ int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmu
         "{\"input\":\"%s\",\"width\":%d,\"height\":%d,\"shading\":\"%s\",\"method\":\"%s\",\"threads\":%d,"
         "\"simd_target\":\"%s\",\"frames\":%d,\"median_ms\":%.4f,\"min_ms\":%.4f,\"max_ms\":%.4f,"
         "\"p10_ms\":%.4f,\"p90_ms\":%.4f,\"triangles\":%llu,\"triangles_setup\":%llu,\"pixels_shaded\":%llu,"
-        "\"mpixels_per_s\":%.3f,\"mtriangles_per_s\":%.3f}\n",
+        "\"mpixels_per_s\":%.3f,\"mtriangles_per_s\":%.3f,\"adaptive\":%s,\"triangles_full_model\":%llu,"
+        "\"triangles_split\":%llu,\"highlight_pieces\":%llu}\n",
         overrides.input.empty() ? "builtin" : overrides.input.c_str(), scene.width, scene.height,
         ToString(scene.shading.model), method, threadCount, target.c_str(), frames, median, sorted.front(),
         sorted.back(), quantile(0.1), quantile(0.9), static_cast<unsigned long long>(stats.triangles_in),
         static_cast<unsigned long long>(stats.triangles_setup), static_cast<unsigned long long>(stats.pixels_shaded),
-        mpix, mtri);
+        mpix, mtri, scene.shading.adaptive ? "true" : "false",
+        static_cast<unsigned long long>(stats.triangles_full_model), static_cast<unsigned long long>(stats.triangles_split),
+        static_cast<unsigned long long>(stats.highlight_pieces));
   } else {
     std::printf("%s: %dx%d, %s/%s, %d threads, SIMD %s\n", overrides.input.empty() ? "builtin" : overrides.input.c_str(),
                 scene.width, scene.height, ToString(scene.shading.model), method, threadCount, target.c_str());
@@ -133,6 +282,15 @@ int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmu
                 static_cast<unsigned long long>(stats.triangles_in),
                 static_cast<unsigned long long>(stats.triangles_setup),
                 static_cast<unsigned long long>(stats.pixels_shaded), mpix, mtri);
+    if (scene.shading.adaptive)  // METHODS.md §9, docs/HIGHLIGHTS.md
+      std::printf("  adaptive: %llu of %llu triangles set up took the full model (%.1f%%)\n",
+                  static_cast<unsigned long long>(stats.triangles_full_model),
+                  static_cast<unsigned long long>(stats.triangles_setup),
+                  100.0 * double(stats.triangles_full_model) / double(std::max<uint64_t>(1, stats.triangles_setup)));
+    if (stats.triangles_split > 0)
+      std::printf("  highlight: %llu triangles split into %llu pieces\n",
+                  static_cast<unsigned long long>(stats.triangles_split),
+                  static_cast<unsigned long long>(stats.highlight_pieces));
   }
   return 0;
 }

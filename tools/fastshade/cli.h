@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fastshade/fastshade.h"
 
@@ -16,11 +17,13 @@ struct SceneOverrides {
   std::string method;
   std::string specular;                    // --specular NAME[:PARAM]
   std::optional<float> specularTolerance;  // --specular-tolerance
+  std::optional<float> tolerance;          // --tolerance (Phong methods)
   std::optional<float> shininess;
   std::string background;  // "R,G,B"
   std::string cull;
   bool twoSided = false;
   bool perspectiveCorrect = false;
+  bool adaptive = false;  // --adaptive (METHODS.md §9)
   float creaseAngle = 180.0f;
   size_t maxTriangles = LoadOptions{}.max_triangles;  // budget for the whole scene
 };
@@ -46,7 +49,18 @@ struct BrdfOptions {
 };
 int RunBrdf(const BrdfOptions& options);
 
+// Restricts the dynamic dispatch to the compiled target named `name` (bench --simd-target);
+// a usage error for a name this binary lacks or this CPU cannot run.
+void SelectSimdTarget(const std::string& name);
+
+// What `bench --method all` adds: the tolerances (intensity, in (0, 1]) at which the
+// blocked Phong methods run, and the quality-speed plot to write (PNG; empty: none).
+struct BenchAllOptions {
+  std::vector<float> tolerances{1.0f / 255.0f};
+  std::string plot;
+};
+
 int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmup, bool json,
-             bool scalarReference);
+             bool scalarReference, const BenchAllOptions& all = {});
 
 }  // namespace fastshade::cli

@@ -4,10 +4,14 @@
 #include <CLI/CLI.hpp>
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "cli.h"
@@ -93,6 +97,10 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
       throw UsageError("--specular-tolerance: must be in (0, 1]");
     scene.shading.specular_tolerance = *o.specularTolerance;
   }
+  if (o.tolerance) {
+    if (!(*o.tolerance > 0.0f && *o.tolerance <= 1.0f)) throw UsageError("--tolerance: must be in (0, 1]");
+    scene.shading.tolerance = *o.tolerance;
+  }
   if (o.shininess) {
     if (!(*o.shininess >= 0.0f)) throw UsageError("--shininess: must be >= 0");
     for (Model& m : scene.models) m.material.shininess = *o.shininess;
@@ -105,6 +113,7 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   }
   if (o.twoSided) scene.two_sided = true;
   if (o.perspectiveCorrect) scene.shading.perspective_correct = true;
+  if (o.adaptive) scene.shading.adaptive = true;
   // Reject an unknown method as a usage error before any work.
   const auto methods = SupportedMethods(scene.shading.model);
   if (!o.method.empty() && std::find(methods.begin(), methods.end(), o.method) == methods.end()) {
@@ -133,13 +142,48 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
                   "fixes k or j, e.g. cosk:3, lyon:7) or auto (docs/SPECULAR.md)");
   cmd->add_option("--specular-tolerance", o->specularTolerance,
                   "Max abs error of the specular power for auto and a NAME without parameter (default 1/255)");
+  cmd->add_option("--tolerance", o->tolerance,
+                  "Max intensity error an accelerated Phong method (adaptive-normalize, slerp, hybrid) may add "
+                  "against exact (default 1/255; docs/PHONG.md)");
   cmd->add_option("--background", o->background, "Background colour R,G,B in [0, 1]");
   cmd->add_option("--cull", o->cull, "Face culling: back or none");
   cmd->add_flag("--two-sided", o->twoSided, "Light back faces with flipped normals");
   cmd->add_flag("--perspective-correct", o->perspectiveCorrect, "Interpolate perspective-correctly");
+  cmd->add_flag("--adaptive", o->adaptive,
+                "Adaptive shading: the diffuse-only model where no highlight can show (at most 1 level off; "
+                "docs/HIGHLIGHTS.md)");
   cmd->add_option("--crease-angle", o->creaseAngle, "Crease angle in degrees for computed normals (default 180: smooth)");
   cmd->add_option("--max-triangles", o->maxTriangles, "Refuse models with more triangles than this, in all (default 50000000)")
       ->check(CLI::PositiveNumber);
+}
+
+// Models at least this big (file bytes) are rendered with transparent huge pages for
+// the whole process (MaybeRestartWithHugePages).
+constexpr uintmax_t kHugePagesFrom = uintmax_t{16} << 20;
+
+// On the VMs this runs on, a first-touch page fault costs 15-40 us, and rendering a
+// big model writes hundreds of MB of fresh memory once (vertex streams, setup records,
+// bins): for a 1M-triangle STL with facet normals, half of the frame was page faults.
+// glibc backs malloc with 2 MiB pages when the tunable glibc.malloc.hugetlb=1 is set,
+// but tunables are read only at process start; so for a model file this big, the
+// process starts itself again with it (a few ms, against hundreds saved). Nothing
+// happens when it is already set (no loop), when the kernel has transparent huge pages
+// off, or when the restart fails (then it goes on as it is). The output is the same.
+void MaybeRestartWithHugePages(char** argv, const std::string& input) {
+  std::error_code ec;
+  if (input.empty() || std::filesystem::file_size(input, ec) < kHugePagesFrom || ec) return;
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables != nullptr && std::strstr(tunables, "glibc.malloc.hugetlb") != nullptr) return;
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  std::getline(thp, mode);
+  if (mode.find("[never]") != std::string::npos || mode.empty()) return;
+  std::string value = "glibc.malloc.hugetlb=1";
+  if (tunables != nullptr && *tunables != '\0') value = std::string(tunables) + ":" + value;
+  if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+  std::fflush(nullptr);
+  ::execv("/proc/self/exe", argv);
+  // Still here: the restart failed; carry on without huge pages.
 }
 
 double MsSince(std::chrono::steady_clock::time_point t) {
@@ -167,6 +211,8 @@ int main(int argc, char** argv) {
   cli::SceneOverrides benchOpts;
   int benchThreads = 0, frames = 20, warmup = 2;
   bool json = false, benchScalar = false;
+  std::string benchTarget, benchTolerances;
+  cli::BenchAllOptions benchAll;
   CLI::App* bench = app.add_subcommand("bench", "Render repeatedly and report frame time and throughput");
   AddSceneOptions(bench, &benchOpts);
   bench->add_option("--threads", benchThreads, "Worker threads (default 0: all cores)");
@@ -174,6 +220,13 @@ int main(int argc, char** argv) {
   bench->add_option("--warmup", warmup, "Untimed frames first (default 2)");
   bench->add_flag("--json", json, "Machine-readable output (one JSON object)");
   bench->add_flag("--scalar-reference", benchScalar, "Use the scalar reference kernels instead of SIMD");
+  bench->add_option("--tolerances", benchTolerances,
+                    "With --method all: run the accelerated Phong methods at each of these tolerances, in 8-bit "
+                    "levels (e.g. 1,2,4,8; default: --tolerance)");
+  bench->add_option("--plot", benchAll.plot,
+                    "With --method all: write the quality-speed plot (PNG: PSNR against exact over Mpixels/s)");
+  bench->add_option("--simd-target", benchTarget,
+                    "Run the SIMD kernels of this target (AVX3, AVX2, SSE4, SSSE3, SCALAR; default: the best this CPU runs)");
 
   cli::BrdfOptions brdfOpts;
   CLI::App* brdf = app.add_subcommand("brdf", "Error table and plots of the specular power evaluators");
@@ -212,7 +265,30 @@ int main(int argc, char** argv) {
     if (frames < 1) throw cli::UsageError("--frames: must be at least 1, got " + std::to_string(frames));
     if (warmup < 0) throw cli::UsageError("--warmup: must be 0 or more, got " + std::to_string(warmup));
     if (*brdf) return cli::RunBrdf(brdfOpts);
-    if (*bench) return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar);
+    if (*bench && !benchTarget.empty()) cli::SelectSimdTarget(benchTarget);
+    if (*bench) {
+      benchAll.tolerances = {benchOpts.tolerance.value_or(1.0f / 255.0f)};
+      if (!benchTolerances.empty()) {
+        benchAll.tolerances.clear();
+        size_t pos = 0;
+        while (pos <= benchTolerances.size()) {
+          const size_t comma = std::min(benchTolerances.find(',', pos), benchTolerances.size());
+          const std::string item = benchTolerances.substr(pos, comma - pos);
+          char* endPtr = nullptr;
+          const float levels = std::strtof(item.c_str(), &endPtr);
+          if (item.empty() || *endPtr != '\0' || !(levels > 0.0f && levels <= 255.0f))
+            throw cli::UsageError("--tolerances: expected levels in (0, 255] separated by commas, got '" +
+                                  benchTolerances + "'");
+          benchAll.tolerances.push_back(levels / 255.0f);
+          pos = comma + 1;
+        }
+      }
+      if ((!benchAll.plot.empty() || !benchTolerances.empty()) && benchOpts.method != "all")
+        throw cli::UsageError("--plot and --tolerances need --method all");
+      if (!benchAll.plot.empty()) cli::CheckOutputPath(benchAll.plot);
+      return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
+    }
+    MaybeRestartWithHugePages(argv, renderOpts.input);
     const auto t0 = std::chrono::steady_clock::now();
     cli::CheckOutputPath(output);  // before any work: a big model is not rendered in vain
     const Scene scene = cli::LoadSceneWithOverrides(renderOpts);
@@ -242,6 +318,15 @@ int main(int argc, char** argv) {
                    msLoad, msRender, stats.ms_transform, stats.ms_setup, stats.ms_raster, msEncode,
                    static_cast<unsigned long long>(stats.triangles_in),
                    static_cast<unsigned long long>(stats.pixels_shaded), double(usage.ru_maxrss) / 1024.0);
+      if (scene.shading.adaptive)
+        std::fprintf(stderr, "adaptive: %llu of %llu triangles set up took the full model (%.1f%%)\n",
+                     static_cast<unsigned long long>(stats.triangles_full_model),
+                     static_cast<unsigned long long>(stats.triangles_setup),
+                     100.0 * double(stats.triangles_full_model) / double(std::max<uint64_t>(1, stats.triangles_setup)));
+      if (stats.triangles_split > 0)
+        std::fprintf(stderr, "highlight: %llu triangles split into %llu pieces\n",
+                     static_cast<unsigned long long>(stats.triangles_split),
+                     static_cast<unsigned long long>(stats.highlight_pieces));
     }
     return 0;
   } catch (const cli::UsageError& e) {

@@ -94,7 +94,7 @@ uint64_t SpanFor(GouraudMethod method, const TriangleSetup& tri, const Fixed3& f
 
 uint64_t ShadeGouraudSpanReference(GouraudMethod method, const TriangleSetup& tri, int y, int x0, int x1,
                                    uint32_t* color, float* depth) {
-  if (method != GouraudMethod::kReference) return SpanFor(method, tri, Fixed3(tri), y, x0, x1, color, depth);
+  if (method != GouraudMethod::kReference && method != GouraudMethod::kHighlight) return SpanFor(method, tri, Fixed3(tri), y, x0, x1, color, depth);
   // The float plane per pixel, as src/shade/reference/tile_reference.cc.
   const int dy = y - tri.oy;
   const float zRow = tri.depth.Row(dy);

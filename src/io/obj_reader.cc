@@ -1,0 +1,240 @@
+// OBJ through tinyobjloader. assimp's OBJ importer cost ~100 ms for even a 3.7k-triangle
+// file on the 2-core dev VM (most of it first-touch page faults of its buffers, which are
+// very expensive there), more than the whole render; tinyobjloader parses the text into
+// flat arrays in a few ms. assimp stays the reader for what this one does not reproduce
+// (see obj_reader.h): the loader falls back to it, and the tests hold the two paths to
+// the same mesh.
+//
+// The mesh is built as the assimp path builds it (model_loader.cc, MergeInstances): the
+// corners of every triangle in file order, positions through the identity node
+// transform, file normals through its inverse transpose and to unit length, then the same
+// welds (by position and normal, or by position with computed smooth normals).
+
+#include "io/obj_reader.h"
+
+#include <assimp/fast_atof.h>
+#include <assimp/types.h>  // aiVector3D and the matrices, with their inline operators
+#include <tiny_obj_loader.h>
+
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <stdexcept>
+#include <streambuf>
+#include <vector>
+
+#include "io/stl_binary.h"
+
+namespace fastshade::detail {
+
+namespace {
+
+// The file's bytes as a stream, without a copy.
+class MemoryBuf : public std::streambuf {
+ public:
+  explicit MemoryBuf(const std::string& data) {
+    char* p = const_cast<char*>(data.data());
+    setg(p, p, p + data.size());
+  }
+};
+
+bool Finite(const aiVector3D& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// assimp's TriangulateProcess for a quad: fan from the concave corner if there is one,
+// else from corner 0. The same aiVector3D arithmetic, so the same choice.
+unsigned QuadStart(const aiVector3D* const corner[4]) {
+  for (unsigned i = 0; i < 4; ++i) {
+    const aiVector3D& v0 = *corner[(i + 3) % 4];
+    const aiVector3D& v1 = *corner[(i + 2) % 4];
+    const aiVector3D& v2 = *corner[(i + 1) % 4];
+    const aiVector3D& v = *corner[i];
+    aiVector3D left = v0 - v, diag = v1 - v, right = v2 - v;
+    left.Normalize();
+    diag.Normalize();
+    right.Normalize();
+    const float angle = std::acos(left * diag) + std::acos(right * diag);
+    if (angle > AI_MATH_PI_F) return i;
+  }
+  return 0;
+}
+
+// What assimp's number parser throws on a malformed number (its own DeadlyImportError is
+// not exported by the shared library); the precheck lets only well-formed ones through.
+struct NumberError : std::runtime_error {
+  template <class... Args>
+  explicit NumberError(Args&&...) : std::runtime_error("malformed number") {}
+};
+
+// The x, y, z of every "v" and "vn" line, read with assimp's own number parser (what its
+// OBJ importer calls): tinyobjloader rounds some decimals to the neighbouring float
+// (assimp's parse is not correctly rounded either, differently), and the same floats as
+// the assimp path mean the same mesh and the same image whichever reader ran. The
+// precheck has seen exactly three finite decimals on each such line.
+void ReadCoordinates(const std::string& data, std::vector<float>* v, std::vector<float>* vn) {
+  const char* p = data.c_str();
+  const char* const end = p + data.size();
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; };
+  while (p < end) {
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+    if (eol == nullptr) eol = end;
+    while (p < eol && blank(*p)) ++p;
+    std::vector<float>* out = nullptr;
+    if (eol - p > 1 && p[0] == 'v' && blank(p[1])) {
+      out = v, p += 1;
+    } else if (eol - p > 2 && p[0] == 'v' && p[1] == 'n' && blank(p[2])) {
+      out = vn, p += 2;
+    }
+    for (int k = 0; out != nullptr && k < 3; ++k) {
+      while (p < eol && blank(*p)) ++p;
+      float value = 0.0f;
+      p = Assimp::fast_atoreal_move<float, NumberError>(p, value);
+      out->push_back(value);
+    }
+    p = eol + 1;
+  }
+}
+
+}  // namespace
+
+std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::string& data,
+                                       const LoadOptions& options) {
+  (void)path;
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warn, err;
+  MemoryBuf buf(data);
+  std::istream in(&buf);
+  // No material reader: materials are not used, and no file beside the model is opened.
+  // No triangulation: quads are split below as assimp splits them.
+  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, nullptr,
+                        /*triangulate=*/false, /*default_vcols_fallback=*/false)) {
+    return std::nullopt;
+  }
+
+  // tinyobjloader's structure (faces, indices) with assimp's numbers.
+  std::vector<float> coords, normalCoords;
+  coords.reserve(attrib.vertices.size());
+  normalCoords.reserve(attrib.normals.size());
+  try {
+    ReadCoordinates(data, &coords, &normalCoords);
+  } catch (const NumberError&) {
+    return std::nullopt;
+  }
+  if (coords.size() != attrib.vertices.size() || normalCoords.size() != attrib.normals.size()) {
+    return std::nullopt;
+  }
+  attrib.normals = std::move(normalCoords);
+  const size_t vertexCount = coords.size() / 3;
+  const size_t normalCount = attrib.normals.size() / 3;
+  std::vector<aiVector3D> raw(vertexCount);
+  for (size_t v = 0; v < vertexCount; ++v) {
+    raw[v] = aiVector3D(coords[3 * v], coords[3 * v + 1], coords[3 * v + 2]);
+    // The precheck saw finite decimals; a rounding to infinity at the float range's edge
+    // is left to assimp's message.
+    if (!Finite(raw[v])) return std::nullopt;
+  }
+
+  // Corners of the triangles in file order: vertex and normal index.
+  std::vector<uint32_t> vertexOf, normalOf;
+  size_t corners = 0;
+  for (const tinyobj::shape_t& shape : shapes) corners += shape.mesh.indices.size();
+  vertexOf.reserve(corners + corners / 2);
+  normalOf.reserve(corners + corners / 2);
+  bool anyNormal = false, allNormals = true;
+  for (const tinyobj::shape_t& shape : shapes) {
+    const tinyobj::index_t* index = shape.mesh.indices.data();
+    const size_t available = shape.mesh.indices.size();
+    size_t at = 0;
+    for (const unsigned char count : shape.mesh.num_face_vertices) {
+      if (count < 3 || count > 4 || at + count > available) return std::nullopt;
+      for (unsigned k = 0; k < count; ++k) {
+        const tinyobj::index_t& i = index[at + k];
+        if (i.vertex_index < 0 || static_cast<size_t>(i.vertex_index) >= vertexCount) return std::nullopt;
+        if (i.normal_index >= 0) {
+          if (static_cast<size_t>(i.normal_index) >= normalCount) return std::nullopt;
+          anyNormal = true;
+        } else {
+          allNormals = false;
+        }
+      }
+      unsigned order[6] = {0, 1, 2, 0, 1, 2};
+      unsigned triangles = 1;
+      if (count == 4) {
+        const aiVector3D* quad[4];
+        for (unsigned k = 0; k < 4; ++k) quad[k] = &raw[static_cast<size_t>(index[at + k].vertex_index)];
+        const unsigned s = QuadStart(quad);
+        const unsigned split[6] = {s, (s + 1) % 4, (s + 2) % 4, s, (s + 2) % 4, (s + 3) % 4};
+        std::copy(split, split + 6, order);
+        triangles = 2;
+      }
+      for (unsigned k = 0; k < 3 * triangles; ++k) {
+        const tinyobj::index_t& i = index[at + order[k]];
+        vertexOf.push_back(static_cast<uint32_t>(i.vertex_index));
+        normalOf.push_back(static_cast<uint32_t>(std::max(i.normal_index, 0)));
+      }
+      at += count;
+    }
+  }
+  // Normals on some corners only: assimp decides per mesh (object and material), which
+  // this reader does not model.
+  if (vertexOf.empty() || (anyNormal && !allNormals)) return std::nullopt;
+  if (vertexOf.size() / 3 > options.max_triangles) return std::nullopt;  // the precheck counted
+
+  // OBJ nodes carry identity transforms; computed exactly as MergeInstances does.
+  const aiMatrix4x4 transform;
+  std::vector<Vec3> positions(vertexCount);
+  for (size_t v = 0; v < vertexCount; ++v) {
+    const aiVector3D p = transform * raw[v];
+    positions[v] = Vec3(p.x, p.y, p.z);
+  }
+
+  Mesh mesh;
+  if (!anyNormal) {
+    // As the assimp path: every corner to ComputeSmoothNormals, which welds by position in
+    // corner order (unused vertices drop out).
+    mesh.positions = std::move(positions);
+    mesh.indices = std::move(vertexOf);
+    ComputeSmoothNormals(mesh, options.crease_angle_deg);
+    return mesh;
+  }
+
+  // File normals: every one used must be finite and non-zero (UsableNormals), else the
+  // assimp path computes them for that mesh.
+  aiMatrix3x3 normalMatrix(transform);
+  normalMatrix.Inverse().Transpose();
+  std::vector<Vec3> unit(normalCount);
+  std::vector<uint8_t> checked(normalCount, 0);
+  for (const uint32_t n : normalOf) {
+    if (checked[n]) continue;
+    checked[n] = 1;
+    aiVector3D v(attrib.normals[3 * n], attrib.normals[3 * n + 1], attrib.normals[3 * n + 2]);
+    if (!Finite(v) || !(v.SquareLength() > 1e-24f)) return std::nullopt;
+    v = normalMatrix * v;
+    const float len = v.Length();
+    v = len > 0.0f ? v / len : aiVector3D(0, 1, 0);
+    unit[n] = Vec3(v.x, v.y, v.z);
+  }
+  // One vertex per distinct (position, normal), numbered in order of first use: the
+  // loader's JoinIdenticalVertices on the same corners.
+  mesh.indices.resize(vertexOf.size());
+  const std::vector<uint32_t> first = WeldCorners<6>(
+      vertexOf.size(),
+      [&](size_t c) {
+        const Vec3 p = positions[vertexOf[c]], q = unit[normalOf[c]];
+        return WeldKey<6>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
+                          FoldedBits(q.x), FoldedBits(q.y), FoldedBits(q.z)};
+      },
+      mesh.indices.data());
+  mesh.positions.resize(first.size());
+  mesh.normals.resize(first.size());
+  for (size_t v = 0; v < first.size(); ++v) {
+    mesh.positions[v] = positions[vertexOf[first[v]]];
+    mesh.normals[v] = unit[normalOf[first[v]]];
+  }
+  return mesh;
+}
+
+}  // namespace fastshade::detail

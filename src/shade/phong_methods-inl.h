@@ -1,0 +1,289 @@
+// The accelerated Phong methods of METHODS.md §6–§8 on whole vectors: a span is cut into
+// blocks by ForEachPhongBlock (phong_method.h, shared with the scalar reference), and each
+// block that passed its error bound is shaded from its two exact ends:
+//   adaptive-normalize (§7): N = lerp of the unit end normals, not normalized per pixel;
+//   slerp (§8):              N·L and N·H by the cosine recurrence along the great arc;
+//   hybrid (§6):             the intensity itself linear between the ends' full models.
+// Blocks that failed are shaded by the exact per-pixel shader (phong-inl.h). Affine
+// interpolation only: with perspective_correct the tile worker uses `exact` for them.
+#if defined(FASTSHADE_SHADE_PHONG_METHODS_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef FASTSHADE_SHADE_PHONG_METHODS_INL_H_
+#undef FASTSHADE_SHADE_PHONG_METHODS_INL_H_
+#else
+#define FASTSHADE_SHADE_PHONG_METHODS_INL_H_
+#endif
+
+#include <cmath>
+
+#include "render/tile_loop.h"
+#include "shade/phong-inl.h"
+#include "shade/phong_method.h"
+#include "shade/span_common-inl.h"
+#include "shade/specular-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace fastshade::shade::HWY_NAMESPACE {
+
+// The vectors of pixels [x0, x1) of row y with the depth test, in order. color(dx) gives
+// the colours of the vector at x = xa + lane (dx = x − tri.ox) and is called only when a
+// lane is visible; advance(xa) is called after every vector, visible or not, so stateful
+// shaders (the recurrence) stay in step. Scalar meaning, per pixel x in [x0, x1):
+//   z = depth plane; if (z < depth[x]) { depth[x] = z; color[x] = color(x); }
+template <class ColorFn, class AdvanceFn>
+HWY_INLINE uint64_t ShadeSpanVectors(const raster::TriangleSetup& tri, float zRow, int x0, int x1,
+                                     uint32_t* HWY_RESTRICT colorRow, float* HWY_RESTRICT depthRow, ColorFn&& color,
+                                     AdvanceFn&& advance) {
+  const DF df;
+  const DI di;
+  const DU du;
+  const int N = int(hn::Lanes(df));
+  const auto lo = hn::Set(di, x0 - 1), hi = hn::Set(di, x1);
+  const auto lane = hn::Iota(di, 0);
+  uint64_t shaded = 0;
+  for (int xa = x0 & ~(N - 1); xa < x1; xa += N) {
+    const auto x = hn::Add(hn::Set(di, xa), lane);
+    const auto inSpan = hn::And(hn::Gt(x, lo), hn::Lt(x, hi));
+    const VF dx = hn::ConvertTo(df, hn::Sub(x, hn::Set(di, tri.ox)));
+    const VF z = EvalPlane(zRow, tri.depth.ax, dx);
+    const auto visible = hn::And(hn::RebindMask(df, inSpan), hn::Lt(z, hn::Load(df, depthRow + xa)));
+    if (!hn::AllFalse(df, visible)) {
+      hn::BlendedStore(z, visible, df, depthRow + xa);
+      hn::BlendedStore(color(dx), hn::RebindMask(du, visible), du, colorRow + xa);
+      shaded += hn::CountTrue(df, visible);
+    }
+    advance(xa);
+  }
+  return shaded;
+}
+
+// Scalar meaning: Lerp(t, a, d) = a + t·d, lane by lane.
+HWY_INLINE VF Lerp(VF t, float a, float d) {
+  const DF df;
+  return hn::Add(hn::Set(df, a), hn::Mul(t, hn::Set(df, d)));
+}
+// Scalar meaning: PackColor(i0 + t·d), each channel clamped to [0, 1] and rounded.
+HWY_INLINE VU LerpColor(VF t, Vec3 i0, Vec3 d) {
+  return PackColor(Lerp(t, i0.x, d.x), Lerp(t, i0.y, d.y), Lerp(t, i0.z, d.z));
+}
+
+// Slerp of block [a, b] with N·L and N·H of every light by the recurrence (§8)
+//   x(t + W) = 2cos(Wφ)·x(t) − x(t − W),
+// lane i of a vector holding pixel t = xa + i − a.x, so one step moves every lane W pixels.
+// Seeded from the closed form x(t) = P·cos(tφ) + Q·sin(tφ) at the block's first vector and
+// again every `reseed` steps, which bounds the rounding drift (PhongMaterialBounds).
+class SlerpRecurrence {
+ public:
+  SlerpRecurrence(const PhongEnd& a, const PhongEnd& b, const FrameLight* lights, int numLights, int reseed)
+      : basis_(MakeSlerpBasis(a.n, b.n, b.x - a.x)), ax_(a.x), numDots_(2 * numLights), reseed_(reseed) {
+    const DF df;
+    const int N = int(hn::Lanes(df));
+    for (int i = 0; i < numLights; ++i) {
+      p_[2 * i] = Dot(basis_.a, lights[i].L), q_[2 * i] = Dot(basis_.tangent, lights[i].L);
+      p_[2 * i + 1] = Dot(basis_.a, lights[i].H), q_[2 * i + 1] = Dot(basis_.tangent, lights[i].H);
+    }
+    const double stepAngle = double(N) * double(basis_.phi);
+    cosStep_ = float(std::cos(stepAngle));
+    sinStep_ = float(std::sin(stepAngle));
+    twoCos_ = 2.0f * cosStep_;
+  }
+
+  // Closed-form values at the vector starting at xa and the one before it.
+  void Seed(int xa) {
+    const DF df;
+    const DI di;
+    const VF t = hn::ConvertTo(df, hn::Add(hn::Set(di, xa - ax_), hn::Iota(di, 0)));
+    const VF angle = hn::Mul(t, hn::Set(df, basis_.phi));
+    const VF c = hn::Cos(df, angle), s = hn::Sin(df, angle);
+    // Scalar meaning: cos(a − Wφ) = cos a·cos Wφ + sin a·sin Wφ; sin(a − Wφ) likewise.
+    const VF cw = hn::Set(df, cosStep_), sw = hn::Set(df, sinStep_);
+    const VF cPrev = hn::Add(hn::Mul(c, cw), hn::Mul(s, sw));
+    const VF sPrev = hn::Sub(hn::Mul(s, cw), hn::Mul(c, sw));
+    for (int k = 0; k < numDots_; ++k) {
+      const VF p = hn::Set(df, p_[k]), q = hn::Set(df, q_[k]);
+      cur_[k] = hn::Add(hn::Mul(p, c), hn::Mul(q, s));
+      prev_[k] = hn::Add(hn::Mul(p, cPrev), hn::Mul(q, sPrev));
+    }
+    steps_ = 0;
+  }
+  // From the vector at xa to the next one: two multiplications and two subtractions per
+  // light (N·L and N·H) for W pixels.
+  void Advance(int xa) {
+    const DF df;
+    if (++steps_ >= reseed_) return Seed(xa + int(hn::Lanes(df)));
+    const VF twoC = hn::Set(df, twoCos_);
+    for (int k = 0; k < numDots_; ++k) {
+      const VF next = hn::Sub(hn::Mul(twoC, cur_[k]), prev_[k]);
+      prev_[k] = cur_[k];
+      cur_[k] = next;
+    }
+  }
+  VF NdotL(int light) const { return cur_[2 * light]; }
+  VF NdotH(int light) const { return cur_[2 * light + 1]; }
+
+ private:
+  SlerpBasis basis_;
+  int ax_, numDots_, reseed_;
+  int steps_ = 0;
+  float cosStep_ = 1, sinStep_ = 0, twoCos_ = 2;
+  float p_[2 * kPhongMaxLights], q_[2 * kPhongMaxLights];
+  VF cur_[2 * kPhongMaxLights], prev_[2 * kPhongMaxLights];
+};
+
+template <PhongMethod kMethod, SpecularKind kSpecular>
+class PhongMethodShader {
+ public:
+  explicit PhongMethodShader(const render::FrameShading& s)
+      : shading_(s), exact_(s.materials.data(), s.lights.data(), int(s.lights.size())) {}
+
+  // The triangle in tile r: its bound decided once for all its spans there.
+  void BeginTriangle(const raster::TriangleSetup& tri, const render::TileRect& r) {
+    tri_ = &tri;
+    exact_.BeginTriangle(tri);
+    cells_.Begin(shading_, tri, r);
+  }
+
+  ~PhongMethodShader() { GetPhongCounters().Add(cheapPixels_, exactPixels_, ends_); }
+
+  uint64_t ShadeSpan(int y, int x0, int x1, uint32_t* colorRow, float* depthRow) {
+    const raster::TriangleSetup& tri = *tri_;
+    const int dy = y - tri.oy;
+    const auto row = exact_.BeginRow(tri, dy);
+    const float zRow = tri.depth.Row(dy);
+    uint64_t shaded = 0;
+    PhongSpanContext c = cells_.context();
+    if constexpr (kMethod == PhongMethod::kSlerp) {
+      // Slerp runs along whole spans: with every cell it crosses passing, one block.
+      bool all = true;
+      cells_.ForEachPiece(y, x0, x1, [&](int, int, const render::PhongTileCells::Cell* cell) { all = all && cell; });
+      c.patchPasses = all;
+      ShadeBlocks(c, tri, row, zRow, x0, x1, colorRow, depthRow, &shaded);
+    } else {
+      ShadePieces(c, tri, row, zRow, y, x0, x1, colorRow, depthRow, &shaded);
+    }
+    return shaded;
+  }
+
+ private:
+  // Adaptive-normalize and hybrid: the span in pieces of passing cells (the cheap form over
+  // the whole cell) and runs of failing ones (blocks).
+  void ShadePieces(const PhongSpanContext& c, const raster::TriangleSetup& tri,
+                   const typename PhongShader<false, kSpecular, true>::Row& row, float zRow, int y, int x0, int x1,
+                   uint32_t* colorRow, float* depthRow, uint64_t* shadedOut) {
+    const DF df;
+    const raster::Plane* p = tri.planes;
+    const FrameMaterial& m = *c.material;
+    auto noState = [](int) {};
+    uint64_t shaded = 0;
+    cells_.ForEachPiece(y, x0, x1, [&](int px0, int px1, const render::PhongTileCells::Cell* cell) {
+      if (!cell) return ShadeBlocks(c, tri, row, zRow, px0, px1, colorRow, depthRow, &shaded);
+      cheapPixels_ += uint64_t(px1 - px0);
+      if constexpr (kMethod == PhongMethod::kAdaptiveNormalize) {
+        // The cell within the bound: the linear normal, unnormalized.
+        shaded += ShadeSpanVectors(
+            tri, zRow, px0, px1, colorRow, depthRow,
+            [&](VF dx) {
+              return ShadeUnitNormal<kSpecular>(m, c.lights, c.numLights, c.specular, EvalPlane(row.nx, p[0].ax, dx),
+                                                EvalPlane(row.ny, p[1].ax, dx), EvalPlane(row.nz, p[2].ax, dx));
+            },
+            noState);
+      } else {
+        // The cell within the bound: its corners' intensity, bilinearly.
+        Vec3 left, right;
+        float inv;
+        render::PhongTileCells::HybridRow(*cell, y, &left, &right, &inv);
+        const Vec3 d = (right - left) * inv;
+        const VF toT = hn::Set(df, float(tri.ox - cell->x0));
+        shaded += ShadeSpanVectors(
+            tri, zRow, px0, px1, colorRow, depthRow, [&](VF dx) { return LerpColor(hn::Add(dx, toT), left, d); },
+            noState);
+      }
+    });
+    *shadedOut += shaded;
+  }
+
+  // Span [x0, x1) cut into blocks (ForEachPhongBlock), each shaded from its ends or exactly.
+  void ShadeBlocks(const PhongSpanContext& c, const raster::TriangleSetup& tri,
+                   const typename PhongShader<false, kSpecular, true>::Row& row, float zRow, int x0, int x1,
+                   uint32_t* colorRow, float* depthRow, uint64_t* shadedOut) {
+    const DF df;
+    const raster::Plane* p = tri.planes;
+    const FrameMaterial& m = *c.material;
+    auto noState = [](int) {};
+    uint64_t shaded = 0;
+    // The interpolated normal at x, the same floats as the per-pixel shader's EvalPlane.
+    auto normalAt = [&](int x) {
+      ++ends_;
+      const int dx = x - tri.ox;
+      return Vec3{p[0].At(row.nx, dx), p[1].At(row.ny, dx), p[2].At(row.nz, dx)};
+    };
+    ForEachPhongBlock(c, x0, x1, normalAt, [&](int px0, int px1, const PhongEnd* a, const PhongEnd* b) {
+      (a ? cheapPixels_ : exactPixels_) += uint64_t(px1 - px0);
+      if (!a) {
+        shaded += ShadeSpanVectors(tri, zRow, px0, px1, colorRow, depthRow,
+                                   [&](VF dx) { return exact_.Shade(row, dx); }, noState);
+        return;
+      }
+      // t = x − a.x for the lanes; 1/(b.x − a.x) spreads the end difference per pixel.
+      const VF toT = hn::Set(df, float(tri.ox - a->x));
+      const float inv = b->x > a->x ? 1.0f / float(b->x - a->x) : 0.0f;
+      if constexpr (kMethod == PhongMethod::kAdaptiveNormalize) {
+        // Scalar meaning: N(x) = a.n + (x − a.x)·(b.n − a.n)/(b.x − a.x), used unnormalized.
+        const Vec3 d = (b->n - a->n) * inv;
+        shaded += ShadeSpanVectors(
+            tri, zRow, px0, px1, colorRow, depthRow,
+            [&](VF dx) {
+              const VF t = hn::Add(dx, toT);
+              return ShadeUnitNormal<kSpecular>(m, c.lights, c.numLights, c.specular, Lerp(t, a->n.x, d.x),
+                                                Lerp(t, a->n.y, d.y), Lerp(t, a->n.z, d.z));
+            },
+            noState);
+      } else if constexpr (kMethod == PhongMethod::kHybrid) {
+        // Scalar meaning: I(x) = a.I + (x − a.x)·(b.I − a.I)/(b.x − a.x), clamped per pixel.
+        const Vec3 d = (b->intensity - a->intensity) * inv;
+        const Vec3 i0 = a->intensity;
+        shaded += ShadeSpanVectors(
+            tri, zRow, px0, px1, colorRow, depthRow, [&](VF dx) { return LerpColor(hn::Add(dx, toT), i0, d); },
+            noState);
+      } else {
+        static_assert(kMethod == PhongMethod::kSlerp);
+        SlerpRecurrence rec(*a, *b, c.lights, c.numLights, c.bounds->slerpReseedSteps);
+        rec.Seed(px0 & ~(int(hn::Lanes(df)) - 1));
+        shaded += ShadeSpanVectors(
+            tri, zRow, px0, px1, colorRow, depthRow,
+            [&](VF) {
+              return ShadeFromDots<kSpecular>(m, c.lights, c.numLights, c.specular, [&](int i, VF* ndl, VF* ndh) {
+                *ndl = rec.NdotL(i);
+                *ndh = rec.NdotH(i);
+              });
+            },
+            [&](int xa) { rec.Advance(xa); });
+      }
+    });
+    *shadedOut += shaded;
+  }
+
+  const render::FrameShading& shading_;
+  // Blocks that fail their bound: the full model per pixel, normalized by the reciprocal
+  // square root and one Newton step (relative error <= 2e-7 on x86 SIMD targets).
+  PhongShader<false, kSpecular, true> exact_;
+  render::PhongTileCells cells_;
+  const raster::TriangleSetup* tri_ = nullptr;
+  uint64_t cheapPixels_ = 0, exactPixels_ = 0, ends_ = 0;
+};
+
+template <PhongMethod kMethod, SpecularKind kSpecular>
+uint64_t ShadeTilePhongMethod(const render::TileContext& ctx, const render::TileRect& r, int tile,
+                              render::TileBuffer* fb) {
+  PhongMethodShader<kMethod, kSpecular> shader(*ctx.shading);
+  uint64_t shaded = 0;
+  render::ForEachTileTriangle(ctx, r, tile, [&](const raster::TriangleSetup& tri, auto&& walk) {
+    shader.BeginTriangle(tri, r);
+    walk([&](int y, int x0, int x1) { shaded += shader.ShadeSpan(y, x0, x1, fb->ColorRow(y), fb->DepthRow(y)); });
+  });
+  return shaded;
+}
+
+}  // namespace fastshade::shade::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // FASTSHADE_SHADE_PHONG_METHODS_INL_H_

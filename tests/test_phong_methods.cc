@@ -1,0 +1,300 @@
+// The Phong methods of METHODS.md §6–§8 (fast-rsqrt, adaptive-normalize, slerp, hybrid)
+// against `exact`: every pixel within the method's tolerance on the standard scenes, large
+// smooth triangles and an analytic sphere; SIMD targets against the scalar reference (for
+// slerp: the closed form); the recurrence's drift over 16384 pixels; degenerate normals;
+// the bounds that decide a block.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "fastshade/fastshade.h"
+#include "hwy/targets.h"
+#include "shade/lighting.h"
+#include "shade/phong_method.h"
+#include "test_scenes.h"
+
+namespace fastshade {
+namespace {
+
+using shade::PhongEnd;
+using shade::PhongMethod;
+using testing::MaxDiff;
+using testing::Psnr;
+
+const std::vector<std::string> kMethods = {"fast-rsqrt", "adaptive-normalize", "slerp", "hybrid"};
+
+double MeanDiff(const Image& a, const Image& b) {
+  double sum = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) sum += std::abs(int(a.rgb[i]) - int(b.rgb[i]));
+  return sum / double(a.rgb.size());
+}
+
+// Large smooth triangles: a coarse sphere (960 triangles) filling the frame, and an
+// analytic one (exact normals, 16k triangles), both with a sharp highlight.
+std::vector<std::pair<std::string, Scene>> LargeTriangleScenes() {
+  std::vector<std::pair<std::string, Scene>> s;
+  for (auto [name, rings, segments] : {std::tuple{"coarse sphere", 16, 32}, std::tuple{"analytic sphere", 64, 128}}) {
+    Scene scene;
+    scene.width = 640, scene.height = 480;
+    scene.camera = Camera{{0, 0, 2.6f}, {0, 0, 0}, {0, 1, 0}, 45, 0.1f, 10};
+    scene.lights = {{{0.4f, 0.5f, 0.8f}, {1, 1, 1}}, {{-0.7f, -0.2f, 0.4f}, {0.3f, 0.3f, 0.45f}}};
+    scene.models = {testing::MakeModel(testing::UvSphere(rings, segments), name)};
+    scene.shading.model = ShadingModel::kPhong;
+    s.push_back({name, scene});
+  }
+  return s;
+}
+
+std::vector<std::pair<std::string, Scene>> AllScenes() {
+  std::vector<std::pair<std::string, Scene>> s = testing::StandardScenes();
+  for (auto& named : LargeTriangleScenes()) s.push_back(named);
+  Scene sharp = LargeTriangleScenes()[0].second;
+  sharp.models[0].material.shininess = 512;
+  s.push_back({"coarse sphere n=512", sharp});
+  return s;
+}
+
+// The share of span pixels the blocked methods took from block ends in one render.
+double CheapShare(const Scene& scene) {
+  shade::PhongCounters& c = shade::GetPhongCounters();
+  c.Reset();
+  Render(scene, {.threads = 2});
+  const double all = double(c.cheapPixels + c.exactPixels);
+  return all > 0 ? double(c.cheapPixels) / all : 0.0;
+}
+
+// With the specular power exact, each method's only error is its own: below 0.9·t in
+// intensity (the bounds' margin), so a byte is off by at most ceil(255·t) levels: 1 at the
+// default t = 1/255.
+TEST(PhongMethods, WithinToleranceOfExact) {
+  for (float tolerance : {1.0f / 255.0f, 4.0f / 255.0f}) {
+    const int allowed = int(std::ceil(255.0f * tolerance - 1e-3f));
+    for (auto& [name, base] : AllScenes()) {
+      Scene scene = base;
+      scene.shading.specular = "exact";
+      scene.shading.tolerance = tolerance;
+      scene.shading.method = "exact";
+      const Image exact = Render(scene, {.threads = 2});
+      for (const std::string& method : kMethods) {
+        scene.shading.method = method;
+        const Image img = Render(scene, {.threads = 2});
+        const int diff = MaxDiff(img, exact);
+        std::printf("tol %.4f %-20s %-18s max %d, mean %.4f, PSNR %6.2f dB, %5.1f%% from block ends\n", tolerance,
+                    name.c_str(), method.c_str(), diff, MeanDiff(img, exact), Psnr(img, exact),
+                    100.0 * CheapShare(scene));
+        EXPECT_LE(diff, allowed) << name << " " << method << " tolerance " << tolerance;
+      }
+    }
+  }
+}
+
+// The methods must actually take their cheap form where the surface is smooth, and more of
+// it as the tolerance grows; otherwise the comparison above tests `exact` against itself.
+TEST(PhongMethods, TakeTheCheapFormOnLargeSmoothTriangles) {
+  Scene scene = LargeTriangleScenes()[0].second;
+  scene.shading.specular = "exact";
+  for (const char* method : {"adaptive-normalize", "slerp", "hybrid"}) {
+    scene.shading.method = method;
+    scene.shading.tolerance = 1.0f / 255.0f;
+    const double tight = CheapShare(scene);
+    scene.shading.tolerance = 8.0f / 255.0f;
+    const double loose = CheapShare(scene);
+    std::printf("%-18s cheap share %.1f%% at 1/255, %.1f%% at 8/255\n", method, 100 * tight, 100 * loose);
+    EXPECT_GT(tight, 0.2) << method;
+    EXPECT_GE(loose, tight) << method;
+  }
+}
+
+// With the default evaluator (auto for the accelerated methods) the two tolerances add.
+TEST(PhongMethods, DefaultSpecularAddsItsTolerance) {
+  for (auto& [name, base] : AllScenes()) {
+    const Image exact = Render(base, {.threads = 2});
+    for (const std::string& method : kMethods) {
+      Scene scene = base;
+      scene.shading.method = method;
+      EXPECT_LE(MaxDiff(Render(scene, {.threads = 2}), exact), 2) << name << " " << method;
+    }
+  }
+}
+
+// Every compiled SIMD target against the scalar reference, which shades the same blocks one
+// pixel at a time (slerp by the closed form, so this also holds the recurrence to it).
+TEST(PhongMethods, SimdTargetsAgreeWithScalarReference) {
+  std::vector<std::pair<std::string, Scene>> scenes = LargeTriangleScenes();
+  scenes.push_back({"sphere-on-plane", testing::SphereOnPlane(320, 240, ShadingModel::kPhong)});
+  int targets = 0;
+  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    ++targets;
+    for (auto& [name, base] : scenes)
+      for (const std::string& method : kMethods) {
+        Scene scene = base;
+        scene.shading.method = method;
+        scene.shading.specular = "exact";
+        const Image simd = Render(scene, {.threads = 2});
+        const Image scalar = Render(scene, {.threads = 2, .scalar_reference = true});
+        EXPECT_LE(MaxDiff(simd, scalar), 1) << name << " " << method << " " << hwy::TargetName(target);
+      }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_GE(targets, 1);
+}
+
+TEST(PhongMethods, SameBytesAtAnyThreadCount) {
+  for (auto& [name, base] : LargeTriangleScenes())
+    for (const std::string& method : kMethods) {
+      Scene scene = base;
+      scene.shading.method = method;
+      const Image one = Render(scene, {.threads = 1});
+      for (int threads : {2, 3, 8}) EXPECT_EQ(Render(scene, {.threads = threads}).rgb, one.rgb) << name << " " << method;
+    }
+}
+
+// ---- the slerp recurrence ----
+
+PhongEnd UnitEnd(int x, Vec3 n, const shade::FrameLight& light) {
+  PhongEnd e;
+  e.x = x;
+  e.n = Normalize(n);
+  e.len = 1;
+  e.ndl[0] = Dot(e.n, light.L);
+  e.ndh[0] = Dot(e.n, light.H);
+  return e;
+}
+
+// §8's recurrence over one 16384-pixel run, re-seeded at the interval the material's bounds
+// set, against the closed-form slerp: the shaded bytes within 1 on every target.
+TEST(SlerpRecurrence, DriftOver16384PixelsWithinOneLevel) {
+  constexpr int kLength = 16384;
+  const Vec3 L = Normalize({0.3f, 0.5f, 0.8f});
+  const shade::FrameLight light{L, Normalize(L + Vec3{0, 0, 1}), {1, 1, 1}};
+  std::vector<float> ndl(kLength + 64), ndh(kLength + 64);
+  int targets = 0;
+  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    ++targets;
+    for (float shininess : {1.0f, 64.0f, 1000.0f})
+      for (Vec3 b : {Vec3{0.2f, 0.45f, 0.87f}, Vec3{-0.6f, 0.1f, 0.8f}, Vec3{0.3f, 0.5f, 0.8f}}) {
+        const shade::FrameMaterial m{{0.1f, 0.1f, 0.1f}, {0.6f, 0.6f, 0.6f}, {0.4f, 0.4f, 0.4f}, shininess,
+                                     shade::MakeSpecular(shade::SpecularKind::kExact, 0, shininess)};
+        const shade::PhongMaterialBounds bounds = shade::MakePhongMaterialBounds(m, &light, 1, 1.0f / 255.0f);
+        const PhongEnd a = UnitEnd(0, {-0.5f, 0.3f, 0.8f}, light), e = UnitEnd(kLength - 1, b, light);
+        shade::SlerpRecurrenceDots(a, e, light, bounds.slerpReseedSteps, ndl.data(), ndh.data());
+        const shade::SlerpBasis basis = shade::MakeSlerpBasis(a.n, e.n, kLength - 1);
+        int worst = 0;
+        double worstDot = 0;
+        for (int t = 0; t < kLength; ++t) {
+          const float refL = shade::SlerpDot(basis, L, t), refH = shade::SlerpDot(basis, light.H, t);
+          worstDot = std::max({worstDot, double(std::abs(ndl[t] - refL)), double(std::abs(ndh[t] - refH))});
+          const uint32_t got = shade::PackColor(shade::BlinnPhongFromDots(m, &light, 1, &ndl[t], &ndh[t], true));
+          const uint32_t want = shade::PackColor(shade::BlinnPhongFromDots(m, &light, 1, &refL, &refH, true));
+          for (int ch = 0; ch < 24; ch += 8)
+            worst = std::max(worst, std::abs(int((got >> ch) & 255) - int((want >> ch) & 255)));
+          ASSERT_TRUE(std::isfinite(ndl[t]) && std::isfinite(ndh[t])) << t;
+        }
+        std::printf("%-8s n=%-5g reseed every %4d steps: max dot error %.2e, max %d levels\n",
+                    hwy::TargetName(target), shininess, bounds.slerpReseedSteps, worstDot, worst);
+        EXPECT_LE(worst, 1) << hwy::TargetName(target) << " n=" << shininess;
+      }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_GE(targets, 1);
+}
+
+// Equal ends: the recurrence is constant (2·cos 0·x − x = x), no NaN from the zero angle.
+TEST(SlerpRecurrence, EqualNormalsStayConstant) {
+  const Vec3 L = Normalize({0.3f, 0.5f, 0.8f});
+  const shade::FrameLight light{L, Normalize(L + Vec3{0, 0, 1}), {1, 1, 1}};
+  const PhongEnd a = UnitEnd(0, {0.1f, 0.2f, 0.9f}, light), b = UnitEnd(999, {0.1f, 0.2f, 0.9f}, light);
+  std::vector<float> ndl(1000 + 64), ndh(1000 + 64);
+  shade::SlerpRecurrenceDots(a, b, light, 1 << 20, ndl.data(), ndh.data());
+  for (int t = 0; t < 1000; ++t) {
+    EXPECT_NEAR(ndl[t], a.ndl[0], 1e-6f) << t;
+    EXPECT_NEAR(ndh[t], a.ndh[0], 1e-6f) << t;
+  }
+}
+
+// ---- the block bounds ----
+
+shade::PhongSpanContext Context(PhongMethod method, const shade::FrameMaterial& m,
+                                const shade::PhongMaterialBounds& b, const shade::FrameLight* light) {
+  shade::PhongSpanContext c;
+  c.method = method;
+  c.material = &m;
+  c.bounds = &b;
+  c.lights = light;
+  c.numLights = 1;
+  return c;
+}
+
+TEST(PhongBlocks, BoundsRefuseWhatTheyCannotBound) {
+  const Vec3 L = Normalize({0.3f, 0.5f, 0.8f});
+  const shade::FrameLight light{L, Normalize(L + Vec3{0, 0, 1}), {1, 1, 1}};
+  const shade::FrameMaterial m{{0.1f, 0.1f, 0.1f}, {0.6f, 0.6f, 0.6f}, {0.4f, 0.4f, 0.4f}, 64,
+                               shade::MakeSpecular(shade::SpecularKind::kExact, 0, 64)};
+  const shade::PhongMaterialBounds b = shade::MakePhongMaterialBounds(m, &light, 1, 1.0f / 255.0f);
+  for (PhongMethod method : {PhongMethod::kAdaptiveNormalize, PhongMethod::kSlerp, PhongMethod::kHybrid}) {
+    const shade::PhongSpanContext c = Context(method, m, b, &light);
+    auto end = [&](int x, Vec3 n) { return shade::EvalPhongEnd(c, x, n); };
+    // Equal normals: nothing to interpolate, any method is exact.
+    EXPECT_TRUE(shade::AcceptPhongBlock(c, end(0, {0, 0, 1}), end(63, {0, 0, 1})));
+    // Opposite normals (the linear normal passes through zero) and a zero end: exact.
+    EXPECT_FALSE(shade::AcceptPhongBlock(c, end(0, {0, 0.2f, 1}), end(63, {0, -0.2f, -1})));
+    EXPECT_FALSE(shade::AcceptPhongBlock(c, end(0, {0, 0, 0}), end(63, {0, 0, 1})));
+    // A quarter turn across the highlight (H lies between the ends): too far to bound.
+    EXPECT_FALSE(shade::AcceptPhongBlock(c, end(0, Normalize(light.H + Vec3{0.7f, 0, 0})),
+                                         end(63, Normalize(light.H - Vec3{0.7f, 0, 0}))));
+    // One pixel is its own end.
+    EXPECT_TRUE(shade::AcceptPhongBlock(c, end(5, {0.3f, 0, 1}), end(5, {0.3f, 0, 1})));
+  }
+  // A small turn far from the highlight and the light passes for every method.
+  const Vec3 away = Normalize(Vec3{-1, -1, 0.2f});
+  for (PhongMethod method : {PhongMethod::kAdaptiveNormalize, PhongMethod::kSlerp, PhongMethod::kHybrid}) {
+    const shade::PhongSpanContext c = Context(method, m, b, &light);
+    EXPECT_TRUE(shade::AcceptPhongBlock(c, shade::EvalPhongEnd(c, 0, away),
+                                        shade::EvalPhongEnd(c, 63, Normalize(away + Vec3{0, 0, 0.01f}))))
+        << int(method);
+  }
+}
+
+// Degenerate normals through the whole renderer: equal, opposite and zero vertex normals on
+// triangles large enough for whole blocks, and one-pixel spans: finite, within 1 of exact.
+TEST(PhongMethods, DegenerateNormalsRenderAsExact) {
+  Mesh mesh;
+  mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0},         // equal normals
+                    {-1, -1, 0.1f}, {1, -1, 0.1f}, {0, 1, 0.1f},  // opposite normals at two vertices
+                    {-1, -1, 0.2f}, {1, -1, 0.2f}, {0, 1, 0.2f},  // a zero normal
+                    {-1, 0.5f, 0.3f}, {1, 0.5f, 0.3f}, {1, 0.504f, 0.3f}};  // a sliver: one-pixel spans
+  mesh.normals = {{0, 0, 1},  {0, 0, 1},    {0, 0, 1},  {0.6f, 0, 0.8f}, {-0.6f, 0, -0.8f}, {0, 0, 1},
+                  {0, 0, 0},  {0, 0.3f, 1}, {0.3f, 0, 1}, {0, 0, 1},      {0.5f, 0, 1},      {0, 0.5f, 1}};
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 3; ++k) mesh.indices.push_back(uint32_t(3 * i + k));
+  for (int tri = 0; tri < 4; ++tri) {
+    Scene scene;
+    scene.width = 320, scene.height = 320;
+    scene.camera = Camera{{0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 45, 0.1f, 10};
+    Mesh one;
+    for (int k = 0; k < 3; ++k) {
+      one.positions.push_back(mesh.positions[3 * tri + k]);
+      one.normals.push_back(mesh.normals[3 * tri + k]);
+      one.indices.push_back(uint32_t(k));
+    }
+    scene.models = {testing::MakeModel(one, "triangle")};
+    scene.shading.model = ShadingModel::kPhong;
+    scene.shading.specular = "exact";
+    scene.cull = CullMode::kNone;
+    const Image exact = Render(scene, {.threads = 2});
+    for (const std::string& method : kMethods) {
+      scene.shading.method = method;
+      EXPECT_LE(MaxDiff(Render(scene, {.threads = 2}), exact), 1) << "triangle " << tri << " " << method;
+      EXPECT_LE(MaxDiff(Render(scene, {.threads = 2, .scalar_reference = true}), exact), 1)
+          << "triangle " << tri << " " << method << " (scalar)";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fastshade
