@@ -80,6 +80,7 @@ class PhongTileCells {
   };
   static constexpr int kCell = shade::kPhongCell;
   static constexpr int kCells = kTileSize / kCell;
+  static constexpr int kMinCellArea = kCell * kCell / 2;
 
   void Begin(const FrameShading& s, const raster::TriangleSetup& tri, const TileRect& r) {
     tri_ = &tri;
@@ -96,6 +97,12 @@ class PhongTileCells {
     for (Cell& c : cells_) c.state = 0;
   }
   const shade::PhongSpanContext& context() const { return context_; }
+  // Whether every pixel of the triangle here is shaded exactly anyway: too narrow for a
+  // span of kPhongMinSpan and for a cell of kMinCellArea (most triangles of a dense mesh).
+  bool Trivial() const {
+    const int w = x1_ - x0_ + 1, h = y1_ - y0_ + 1;
+    return w < shade::kPhongMinSpan && w * std::min(h, kCell) < kMinCellArea;
+  }
 
   // The linear normal at pixel (x, y).
   Vec3 NormalAt(int x, int y) const {
@@ -111,6 +118,13 @@ class PhongTileCells {
     if (c.state != 0) return c;
     c.x0 = std::max(x0_, tileX0_ + cx * kCell), c.x1 = std::min(x1_, tileX0_ + cx * kCell + kCell - 1);
     c.y0 = std::max(y0_, tileY0_ + cy * kCell), c.y1 = std::min(y1_, tileY0_ + cy * kCell + kCell - 1);
+    // Deciding a cell costs four exact ends and a bound (about as much as shading 100 pixels
+    // exactly): not worth it for a small rectangle, whose pixels take the blocks (or, in
+    // spans shorter than kPhongMinSpan, the exact shader).
+    if ((c.x1 - c.x0 + 1) * (c.y1 - c.y0 + 1) < kMinCellArea) {
+      c.state = -1;
+      return c;
+    }
     shade::PhongEnd corners[4];
     int i = 0;
     for (int py : {c.y0, c.y1})

@@ -140,6 +140,7 @@ class PhongMethodShader {
     tri_ = &tri;
     exact_.BeginTriangle(tri);
     cells_.Begin(shading_, tri, r);
+    trivial_ = cells_.Trivial();
   }
 
   ~PhongMethodShader() { GetPhongCounters().Add(cheapPixels_, exactPixels_, ends_); }
@@ -150,6 +151,11 @@ class PhongMethodShader {
     const auto row = exact_.BeginRow(tri, dy);
     const float zRow = tri.depth.Row(dy);
     uint64_t shaded = 0;
+    if (trivial_) {  // the exact shader, as the block path would choose for every pixel
+      exactPixels_ += uint64_t(x1 - x0);
+      return ShadeSpanVectors(tri, zRow, x0, x1, colorRow, depthRow, [&](VF dx) { return exact_.Shade(row, dx); },
+                              [](int) {});
+    }
     PhongSpanContext c = cells_.context();
     if constexpr (kMethod == PhongMethod::kSlerp) {
       // Slerp runs along whole spans: with every cell it crosses passing, one block.
@@ -267,6 +273,7 @@ class PhongMethodShader {
   // square root and one Newton step (relative error <= 2e-7 on x86 SIMD targets).
   PhongShader<false, kSpecular, true> exact_;
   render::PhongTileCells cells_;
+  bool trivial_ = false;
   const raster::TriangleSetup* tri_ = nullptr;
   uint64_t cheapPixels_ = 0, exactPixels_ = 0, ends_ = 0;
 };
