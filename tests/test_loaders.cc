@@ -341,19 +341,26 @@ TEST(BinaryStl, FileNormalsAreKept) {
 }
 
 TEST(BinaryStl, NonFiniteVertexIsRefused) {
-  auto facets = GridFacets(false);
-  facets[7][2] = Vec3(1, NAN, 0);
-  facets[9][1] = Vec3(INFINITY, 0, 0);
-  const std::string path = WriteBinaryStl("nan.stl", facets);
-  EXPECT_EQ(LoadError(path), path + ": vertex with non-finite coordinates (1, nan, 0)");
-  EXPECT_EQ(LoadError(path), [&] {
-    try {
-      detail::LoadModelWithAssimp(path);
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("(loaded without error)");
-  }());
+  // Both paths (computed normals, file normals) find it among the welded positions; the
+  // earlier corner in the file is the one reported, as on assimp's path, even when a
+  // later one sits in an earlier weld chunk's range or repeats.
+  for (bool normals : {false, true}) {
+    auto facets = GridFacets(normals);
+    facets[9][1] = Vec3(INFINITY, 0, 0);
+    facets[7][2] = Vec3(1, NAN, 0);
+    facets[2000][3] = Vec3(1, NAN, 0);
+    facets[8][3] = Vec3(INFINITY, 0, 0);
+    const std::string path = WriteBinaryStl(normals ? "nan_normals.stl" : "nan.stl", facets);
+    EXPECT_EQ(LoadError(path), path + ": vertex with non-finite coordinates (1, nan, 0)");
+    EXPECT_EQ(LoadError(path), [&] {
+      try {
+        detail::LoadModelWithAssimp(path);
+      } catch (const Error& e) {
+        return std::string(e.what());
+      }
+      return std::string("(loaded without error)");
+    }());
+  }
 }
 
 TEST(BinaryStl, ResultDoesNotDependOnThreadCount) {
@@ -566,6 +573,35 @@ TEST(WeldCorners, FirstOccurrenceOrderForAnyChunkCount) {
           keys.size(), [&](size_t c) { return keys[c]; }, index.data(), chunks, expected);
       EXPECT_EQ(first, expectFirst) << chunks << " chunks";
       EXPECT_EQ(index, expectIndex) << chunks << " chunks";
+    }
+  }
+}
+
+TEST(WeldCorners, ManyDuplicatesAcrossChunksSameAtAnyThreadCount) {
+  // Few distinct keys, each repeated all over: nearly every vertex of every chunk after
+  // the first is first seen in an earlier chunk (the links of steps 2 and 3), and the
+  // default chunk count follows the thread count. The mesh must be the serial one.
+  std::mt19937 rng(11);
+  std::vector<std::array<uint32_t, 3>> keys(300000);
+  for (auto& k : keys) {
+    const uint32_t v = static_cast<uint32_t>(rng() % 5003);
+    k = {v * 2654435761u, v % 7, v / 7};
+  }
+  std::map<std::array<uint32_t, 3>, uint32_t> seen;
+  std::vector<uint32_t> expectIndex, expectFirst;
+  for (size_t c = 0; c < keys.size(); ++c) {
+    auto [it, fresh] = seen.emplace(keys[c], static_cast<uint32_t>(seen.size()));
+    if (fresh) expectFirst.push_back(static_cast<uint32_t>(c));
+    expectIndex.push_back(it->second);
+  }
+  for (size_t threads : {1, 2, 3, 8}) {
+    tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+    for (size_t chunks : {size_t{0}, threads * 5}) {
+      std::vector<uint32_t> index(keys.size());
+      const auto first = detail::WeldCorners<3>(
+          keys.size(), [&](size_t c) { return keys[c]; }, index.data(), chunks);
+      EXPECT_EQ(first, expectFirst) << threads << " threads, " << chunks << " chunks";
+      EXPECT_EQ(index, expectIndex) << threads << " threads, " << chunks << " chunks";
     }
   }
 }

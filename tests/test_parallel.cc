@@ -60,25 +60,24 @@ TEST(StdBackend, ThreadLimitIsScopedAndInheritedByHelpers) {
   EXPECT_EQ(StdMaxConcurrency(), all);
 }
 
-// With a limit of 2 the loop really runs on two threads: piece 0 waits (bounded) until
-// another thread has taken a piece.
+// With a limit of 2 the loop really runs on two threads: piece 0 waits (bounded) until a
+// second thread, whichever took piece 0, has taken a piece too.
 TEST(StdBackend, UsesTheHelperThreads) {
   const StdThreadLimit two(2);
   std::mutex mutex;
   std::set<std::thread::id> ids;
-  std::atomic<bool> other{false};
-  const std::thread::id caller = std::this_thread::get_id();
+  auto seen = [&] {
+    const std::lock_guard<std::mutex> lock(mutex);
+    return ids.size();
+  };
   StdForRanges(0, 64, 1, RangeFn([&](size_t lo, size_t) {
                  {
                    const std::lock_guard<std::mutex> lock(mutex);
                    ids.insert(std::this_thread::get_id());
                  }
-                 if (std::this_thread::get_id() != caller) other = true;
                  if (lo == 0) {
-                   const auto deadline =
-                       std::chrono::steady_clock::now() + std::chrono::seconds(20);
-                   while (!other && std::chrono::steady_clock::now() < deadline)
-                     std::this_thread::yield();
+                   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+                   while (seen() < 2 && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
                  }
                }));
   EXPECT_EQ(ids.size(), 2u);

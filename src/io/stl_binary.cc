@@ -147,39 +147,35 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   auto facet = [&](size_t t) { return facets + kFacet * t; };
   const size_t corners = 3 * size_t{triangles};
 
-  // One pass over the file: the first non-finite corner (the error assimp's path reports,
-  // CheckRawScene), and whether every facet normal is usable (finite, non-zero; otherwise,
-  // e.g. the all-zero normals many writers emit, the mesh gets computed normals).
-  std::atomic<size_t> firstBad{SIZE_MAX};
+  // Whether every facet normal is usable (finite, non-zero; otherwise, e.g. the all-zero
+  // normals many writers emit, the mesh gets computed normals). Stops at the first
+  // unusable one, so a file of zero normals is not read here at all.
   std::atomic<bool> normalsUsable{true};
   parallel::ForRanges(0, triangles, 16384, [&](size_t lo, size_t hi) {
-    bool usable = normalsUsable.load(std::memory_order_relaxed);
-    for (size_t t = lo; t < hi; ++t) {
-      const unsigned char* f = facet(t);
-      if (usable) {
-        const aiVector3D n = Read3(f);
-        usable = Finite(n) && n.SquareLength() > 1e-24f;
-      }
-      for (size_t k = 0; k < 3; ++k) {
-        if (!Finite(Read3(f + 12 + 12 * k))) {
-          size_t seen = firstBad.load();
-          const size_t c = 3 * t + k;
-          while (c < seen && !firstBad.compare_exchange_weak(seen, c)) {
-          }
-          break;
-        }
-      }
+    for (size_t t = lo; t < hi && normalsUsable.load(std::memory_order_relaxed); ++t) {
+      const aiVector3D n = Read3(facet(t));
+      if (!(Finite(n) && n.SquareLength() > 1e-24f)) normalsUsable.store(false, std::memory_order_relaxed);
     }
-    if (!usable) normalsUsable.store(false, std::memory_order_relaxed);
   });
-  if (firstBad.load() != SIZE_MAX) {
-    const size_t c = firstBad.load();
-    Fail(path, "vertex with non-finite coordinates " + Format3(Read3(facet(c / 3) + 12 + 12 * (c % 3))));
-  }
 
   Mesh mesh;
   ResizeFresh(mesh.indices, corners);
   auto corner = [&](size_t c) { return facet(c / 3) + 12 + 12 * (c % 3); };
+  // The first non-finite corner is the error assimp's path reports (CheckRawScene). It is
+  // found among the welded positions rather than in a pass over every corner: a corner has
+  // the bits of its vertex's first corner, and vertices are numbered in order of first
+  // corner, so it is the first corner of the lowest-numbered non-finite vertex. The weld
+  // itself compares bits only, so non-finite keys do it no harm.
+  std::atomic<size_t> firstBad{SIZE_MAX};
+  auto noteBad = [&](size_t v) {
+    size_t seen = firstBad.load();
+    while (v < seen && !firstBad.compare_exchange_weak(seen, v)) {
+    }
+  };
+  auto failIfBad = [&](const std::vector<uint32_t>& first) {
+    if (firstBad.load() == SIZE_MAX) return;
+    Fail(path, "vertex with non-finite coordinates " + Format3(Read3(corner(first[firstBad.load()]))));
+  };
   auto positionKey = [&](size_t c) {
     const Vec3 p = Position(corner(c));
     return WeldKey<3>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z)};
@@ -188,8 +184,17 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
     // Computed normals: weld by position, then smooth (ComputeSmoothNormals' own steps).
     const std::vector<uint32_t> first = WeldCorners<3>(corners, positionKey, mesh.indices.data());
     ResizeFresh(mesh.positions, first.size());
-    parallel::For(size_t{0}, first.size(),
-                  [&](size_t v) { mesh.positions[v] = Position(corner(first[v])); });
+    parallel::ForRanges(0, first.size(), 16384, [&](size_t lo, size_t hi) {
+      for (size_t v = lo; v < hi; ++v) {
+        const Vec3 p = Position(corner(first[v]));
+        mesh.positions[v] = p;
+        if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+          noteBad(v);
+          break;
+        }
+      }
+    });
+    failIfBad(first);
     SmoothNormalsOfWelded(mesh, options.crease_angle_deg);
     return mesh;
   }
@@ -209,7 +214,19 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   });
   std::vector<uint32_t> positionOf;
   ResizeFresh(positionOf, corners);
-  const size_t positions = WeldCorners<3>(corners, positionKey, positionOf.data()).size();
+  const size_t positions = [&] {
+    const std::vector<uint32_t> first = WeldCorners<3>(corners, positionKey, positionOf.data());
+    parallel::ForRanges(0, first.size(), 16384, [&](size_t lo, size_t hi) {
+      for (size_t v = lo; v < hi; ++v) {
+        if (!Finite(Read3(corner(first[v])))) {
+          noteBad(v);
+          break;
+        }
+      }
+    });
+    failIfBad(first);
+    return first.size();
+  }();
   // The corners of each position, in corner order (a counting sort).
   std::vector<uint32_t> start(positions + 1, 0);
   for (size_t c = 0; c < corners; ++c) ++start[positionOf[c] + 1];

@@ -94,6 +94,18 @@ bool SameKey(const WeldKey<W>& a, const WeldKey<W>& b) {
   return same;
 }
 
+// A cheap hash (one multiply per word, no mixing rounds) for WeldCorners' cache of recent
+// keys: most corners hit that cache, and HashWeldKey's two mixing rounds per corner were a
+// quarter of the weld. Only the top bits are used, which every bit of the key reaches.
+template <size_t W>
+uint32_t RecentHash(const WeldKey<W>& k) {
+  constexpr uint64_t kOdd[4] = {0x9e3779b97f4a7c15ull, 0xc2b2ae3d27d4eb4full,
+                                0x165667b19e3779f9ull, 0xd6e8feb86659fd93ull};
+  uint64_t h = 0;
+  for (size_t i = 0; i < W; ++i) h += (k[i] + uint64_t{1}) * kOdd[i % 4];
+  return static_cast<uint32_t>((h ^ (h >> 29)) >> 32);
+}
+
 // Welds n corners by an exact key: keyOf(c) gives corner c's WeldKey<W> (bit patterns, so
 // equality is exact; it is called several times per corner, so keep it cheap and pure).
 // Writes index[c], the output vertex of corner c, vertices numbered in order of first
@@ -104,12 +116,16 @@ bool SameKey(const WeldKey<W>& a, const WeldKey<W>& b) {
 // chunk are numbered chunk by chunk. A small direct-mapped cache of recent keys in front
 // of each table catches most repeats (meshes reuse a vertex within a few hundred
 // triangles), so the big table is touched about once per vertex, not once per corner.
+// Every step after the first is parallel over vertices or corners, not over chunks: with
+// one chunk per thread, a loop over chunks 1.. would leave each step to fewer threads
+// than there are (to one, on two cores).
 // expectedVertices sizes the tables (they grow when it is exceeded).
 template <size_t W, class KeyOf>
 std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
                                   size_t chunks = 0, size_t expectedVertices = 0) {
   using Key = WeldKey<W>;
   constexpr uint32_t kEmpty = UINT32_MAX;
+  constexpr uint64_t kNoLink = UINT64_MAX;
   struct Slot {
     uint32_t tag;  // high half of the hash
     uint32_t id;   // local vertex, kEmpty when free
@@ -118,16 +134,15 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     Key key;
     uint32_t id;
   };
-  struct Link {
-    uint32_t local, chunk, other;
-  };
   struct Chunk {
     size_t begin = 0, end = 0;
     std::vector<Slot> table;
     std::vector<uint32_t> first;   // local vertex -> first corner
     std::vector<uint32_t> global;  // local vertex -> output vertex
-    std::vector<Link> links;       // local vertices first seen in an earlier chunk
-    size_t offset = 0;
+    // local vertex -> (earlier chunk << 32 | its local vertex) when first seen there,
+    // else kNoLink
+    std::vector<uint64_t> link;
+    size_t linked = 0, offset = 0;
   };
   if (chunks == 0) chunks = DefaultWeldChunks(n);
   chunks = std::clamp<size_t>(chunks, 1, std::max<size_t>(n, 1));
@@ -162,17 +177,17 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     // At most 0.7 full; doubled when more keys are distinct than expected.
     ResizeFresh(part.table, std::bit_ceil(std::max<size_t>(64, expected * 5 / 3)), Slot{0, kEmpty});
     part.first.reserve(expected);
-    constexpr size_t kRecent = 1 << 14;
-    std::vector<Recent> recent(kRecent, Recent{Key{}, kEmpty});
+    constexpr int kRecentBits = 14;
+    std::vector<Recent> recent(size_t{1} << kRecentBits, Recent{Key{}, kEmpty});
     size_t mask = part.table.size() - 1;
     for (size_t c = part.begin; c < part.end; ++c) {
       const Key k = keyOf(c);
-      const uint64_t h = HashWeldKey<W>(k);
-      Recent& r = recent[(h >> 20) & (kRecent - 1)];
+      Recent& r = recent[RecentHash<W>(k) >> (32 - kRecentBits)];
       if (r.id != kEmpty && SameKey<W>(r.key, k)) {
         index[c] = r.id;
         continue;
       }
+      const uint64_t h = HashWeldKey<W>(k);
       const auto tag = static_cast<uint32_t>(h >> 32);
       for (size_t s = h & mask;; s = (s + 1) & mask) {
         const Slot slot = part.table[s];
@@ -200,25 +215,54 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     }
   });
 
-  // 2. Keys a chunk shares with an earlier one belong to the earliest such chunk.
-  parallel::For(size_t{1}, chunks, [&](size_t j) {
-    Chunk& part = parts[j];
-    for (uint32_t u = 0; u < part.first.size(); ++u) {
+  // 2. Keys a chunk shares with an earlier one belong to the earliest such chunk. The
+  // local vertices of chunks 1.. are numbered flat: chunk j's are [flat[j], flat[j + 1]).
+  std::vector<size_t> flat(chunks + 1, 0);
+  for (size_t j = 0; j < chunks; ++j) flat[j + 1] = flat[j] + (j == 0 ? 0 : parts[j].first.size());
+  auto chunkOf = [](const std::vector<size_t>& starts, size_t i) {
+    return static_cast<size_t>(std::upper_bound(starts.begin(), starts.end(), i) - starts.begin()) - 1;
+  };
+  parallel::For(size_t{1}, chunks, [&](size_t j) { parts[j].link.resize(parts[j].first.size()); });
+  parallel::ForRanges(0, flat[chunks], 4096, [&](size_t lo, size_t hi) {
+    // Every key here is looked up in tables far bigger than the caches: the slots of the
+    // keys kAhead places ahead are prefetched so that the waits overlap.
+    constexpr size_t kAhead = 8;
+    uint64_t ahead[kAhead];
+    auto look = [&](size_t f, size_t j) {
+      while (f >= flat[j + 1]) ++j;
+      const uint64_t h = HashWeldKey<W>(keyOf(parts[j].first[f - flat[j]]));
+      ahead[f % kAhead] = h;
+      for (size_t i = 0; i < j; ++i) __builtin_prefetch(&parts[i].table[h & (parts[i].table.size() - 1)]);
+    };
+    const size_t j0 = chunkOf(flat, lo);
+    for (size_t f = lo; f < std::min(lo + kAhead, hi); ++f) look(f, j0);
+    for (size_t j = j0, f = lo; f < hi; ++f) {
+      while (f >= flat[j + 1]) ++j;
+      Chunk& part = parts[j];
+      const size_t u = f - flat[j];
       const Key k = keyOf(part.first[u]);
-      const uint64_t h = HashWeldKey<W>(k);
+      const uint64_t h = ahead[f % kAhead];
+      if (f + kAhead < hi) look(f + kAhead, j);
+      uint64_t link = kNoLink;
       for (uint32_t i = 0; i < j; ++i) {
         const uint32_t v = find(parts[i], k, h);
         if (v != kEmpty) {
-          part.links.push_back({u, i, v});
+          link = (uint64_t{i} << 32) | v;
           break;
         }
       }
+      part.link[u] = link;
     }
+  });
+  parallel::For(size_t{1}, chunks, [&](size_t j) {
+    Chunk& part = parts[j];
+    part.linked = static_cast<size_t>(
+        std::count_if(part.link.begin(), part.link.end(), [](uint64_t l) { return l != kNoLink; }));
   });
   size_t total = 0;
   for (Chunk& part : parts) {
     part.offset = total;
-    total += part.first.size() - part.links.size();
+    total += part.first.size() - part.linked;
   }
 
   // 3. Number the vertices seen first in each chunk, then resolve the links.
@@ -227,27 +271,34 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
   parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     part.table = {};
-    part.global.assign(part.first.size(), kEmpty);
-    for (const Link& link : part.links) part.global[link.local] = 0;  // marks linked ones
+    ResizeFresh(part.global, part.first.size());
     auto next = static_cast<uint32_t>(part.offset);
-    for (uint32_t u = 0; u < part.first.size(); ++u) {
-      if (part.global[u] == kEmpty) {
+    for (size_t u = 0; u < part.first.size(); ++u) {
+      if (j == 0 || part.link[u] == kNoLink) {
         firstCorner[next] = part.first[u];
         part.global[u] = next++;
       }
     }
   });
-  parallel::For(size_t{0}, chunks, [&](size_t j) {
-    Chunk& part = parts[j];
-    for (const Link& link : part.links) {
-      part.global[link.local] = parts[link.chunk].global[link.other];
+  parallel::ForRanges(0, flat[chunks], 4096, [&](size_t lo, size_t hi) {
+    for (size_t j = chunkOf(flat, lo), f = lo; f < hi; ++f) {
+      while (f >= flat[j + 1]) ++j;
+      Chunk& part = parts[j];
+      const size_t u = f - flat[j];
+      const uint64_t link = part.link[u];
+      if (link != kNoLink) part.global[u] = parts[link >> 32].global[static_cast<uint32_t>(link)];
     }
   });
 
   // 4. Local vertex numbers to output ones (chunk 0's are already).
-  parallel::For(size_t{1}, chunks, [&](size_t j) {
-    const Chunk& part = parts[j];
-    for (size_t c = part.begin; c < part.end; ++c) index[c] = part.global[index[c]];
+  std::vector<size_t> begins(chunks + 1);
+  for (size_t j = 0; j < chunks; ++j) begins[j] = parts[j].begin;
+  begins[chunks] = n;
+  parallel::ForRanges(parts[0].end, n, 16384, [&](size_t lo, size_t hi) {
+    for (size_t j = chunkOf(begins, lo), c = lo; c < hi; ++c) {
+      while (c >= parts[j].end) ++j;
+      index[c] = parts[j].global[index[c]];
+    }
   });
   return firstCorner;
 }
