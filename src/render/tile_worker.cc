@@ -21,32 +21,18 @@ namespace sh = shade::HWY_NAMESPACE;
 // whole vector (the tile's padding), instead of a scalar tail; lanes outside the span are
 // masked. Scalar meaning, per pixel x in [x0, x1):
 //   z = depth plane; if (z < depth[x]) { depth[x] = z; color[x] = shader(x); }
+// One span [x0, x1) of row y with a per-pixel span shader, on the vector loop the Phong
+// methods share (sh::ShadeSpanVectors: whole vectors from the aligned x below x0, lanes
+// outside the span masked). Scalar meaning, per pixel x in [x0, x1):
+//   z = depth plane; if (z < depth[x]) { depth[x] = z; color[x] = shader(x); }
 template <class Shader>
-HWY_INLINE uint64_t ShadeSpan(const raster::TriangleSetup& tri, const Shader& shader, int y,
-                              int x0, int x1, uint32_t* HWY_RESTRICT colorRow,
-                              float* HWY_RESTRICT depthRow) {
-  const sh::DF df;
-  const sh::DI di;
-  const sh::DU du;
-  const int N = int(hn::Lanes(df));
+HWY_INLINE uint64_t ShadeSpan(const raster::TriangleSetup& tri, const Shader& shader, int y, int x0, int x1,
+                              uint32_t* HWY_RESTRICT colorRow, float* HWY_RESTRICT depthRow) {
   const int dy = y - tri.oy;
-  const float zRow = tri.depth.Row(dy);
   const typename Shader::Row row = shader.BeginRow(tri, dy);
-  const auto lo = hn::Set(di, x0 - 1), hi = hn::Set(di, x1);
-  const auto lane = hn::Iota(di, 0);
-  uint64_t shaded = 0;
-  for (int xa = x0 & ~(N - 1); xa < x1; xa += N) {
-    const auto x = hn::Add(hn::Set(di, xa), lane);
-    const auto inSpan = hn::And(hn::Gt(x, lo), hn::Lt(x, hi));
-    const sh::VF dx = hn::ConvertTo(df, hn::Sub(x, hn::Set(di, tri.ox)));
-    const sh::VF z = sh::EvalPlane(zRow, tri.depth.ax, dx);
-    const auto visible = hn::And(hn::RebindMask(df, inSpan), hn::Lt(z, hn::Load(df, depthRow + xa)));
-    if (hn::AllFalse(df, visible)) continue;
-    hn::BlendedStore(z, visible, df, depthRow + xa);
-    hn::BlendedStore(shader.Shade(row, dx), hn::RebindMask(du, visible), du, colorRow + xa);
-    shaded += hn::CountTrue(df, visible);
-  }
-  return shaded;
+  return sh::ShadeSpanVectors(
+      tri, tri.depth.Row(dy), x0, x1, colorRow, depthRow, [&](sh::VF dx) { return shader.Shade(row, dx); },
+      [](int) {});
 }
 
 template <class Shader>
