@@ -63,6 +63,7 @@ endif()
 add_library(fastshade STATIC
   src/geometry/math.cc
   src/geometry/mesh.cc
+  src/geometry/face_geometry.cc
   src/geometry/camera.cc
   src/geometry/transform.cc
   src/geometry/clip.cc

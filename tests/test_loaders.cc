@@ -5,8 +5,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <hwy/highway.h>
+#include <hwy/targets.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +25,7 @@
 #include "fastshade/error.h"
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "geometry/face_geometry.h"
 #include "io/obj_reader.h"
 #include "io/stl_binary.h"
 
@@ -714,6 +718,86 @@ TEST(ComputeSmoothNormals, OpposingFacesFallBackToAFaceNormal) {
   m.indices = {0, 1, 2, 0, 2, 1};
   ComputeSmoothNormals(m);
   ExpectUnitNormals(m);
+}
+
+// The corner angles are Cephes' atan (geometry/face_geometry.h) instead of std::atan2:
+// its stated bound, 2.4e-16 relative, rounded to the same float. Held here on a sweep
+// of ratios from 1e-12 to 1e12 of both signs, the reductions' edges (0.66, tan(3pi/8)),
+// and x = +-0.
+TEST(FaceGeometry, CornerAngleIsAtan2WithinItsBound) {
+  std::vector<std::pair<double, double>> cases = {{1, 0.0}, {1, -0.0}, {1, 1}, {1, -1},
+                                                  {0.66, 1}, {std::nextafter(0.66, 1.0), 1},
+                                                  {2.41421356237309504880, 1}, {1e-300, 1}, {1e300, 1e-300}};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> exponent(-12, 12), mantissa(0.5, 1.0);
+  for (int i = 0; i < 200000; ++i) {
+    const double y = mantissa(rng) * std::pow(10.0, exponent(rng) / 2);
+    const double x = (i % 2 ? -1 : 1) * mantissa(rng) * std::pow(10.0, exponent(rng) / 2);
+    cases.push_back({y, x});
+  }
+  double worst = 0;
+  int floatsDiffer = 0;
+  for (const auto& [y, x] : cases) {
+    const double want = std::atan2(y, x), got = geometry::CornerAngle(y, x);
+    worst = std::max(worst, std::abs(got - want) / want);
+    floatsDiffer += static_cast<float>(got) != static_cast<float>(want);
+  }
+  EXPECT_LE(worst, 2.4e-16);
+  EXPECT_EQ(floatsDiffer, 0);
+}
+
+// ComputeFaceGeometry (SIMD) is FaceGeometryOf (scalar) bit for bit on every compiled
+// target this CPU runs: random triangles, slivers, right and obtuse corners, repeated
+// and collinear corners, and sizes whose cross product underflows or overflows.
+TEST(FaceGeometry, SimdMatchesTheScalarReferenceOnEveryTarget) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<Vec3> positions;
+  auto add = [&](Vec3 a, Vec3 b, Vec3 c) {
+    positions.push_back(a), positions.push_back(b), positions.push_back(c);
+  };
+  for (int i = 0; i < 1000; ++i) add({u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)});
+  for (int i = 0; i < 100; ++i) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)};
+    add(a, b, a + (b - a) * 0.5f + Vec3(0, 1e-6f * u(rng), 0));  // slivers
+    add(a, b, a + (b - a) * 0.25f);                                // collinear
+  }
+  add({0, 0, 0}, {1, 0, 0}, {0, 1, 0});        // right corner: dot exactly 0
+  add({0, 0, 0}, {1, 0, 0}, {-5, 0.1f, 0});    // obtuse corner
+  add({1, 2, 3}, {1, 2, 3}, {1, 2, 3});        // one point
+  add({0, 0, 0}, {1e-30f, 0, 0}, {0, 1e-30f, 0});  // cross product underflows to 0
+  add({-3e38f, 0, 0}, {3e38f, 0, 0}, {0, 3e38f, 3e38f});  // finite, cross product too
+  add({-3e38f, -3e38f, 0}, {3e38f, -3e38f, 0}, {0, 3e38f, 3e38f});  // length overflows
+  std::vector<uint32_t> indices(positions.size());
+  for (size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<uint32_t>(i);
+  std::shuffle(indices.begin() + 3, indices.end() - 3, rng);  // mixed-up triangles too
+  const size_t count = indices.size() / 3;
+  auto bits = [](float f) {
+    uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b;
+  };
+  int targets = 0;
+  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    ++targets;
+    for (size_t first : {size_t{0}, size_t{1}, size_t{5}}) {  // unaligned starts, short tails
+      std::vector<geometry::FaceGeometry> simd(count - first);
+      geometry::ComputeFaceGeometry(positions.data(), indices.data() + 3 * first, count - first, simd.data());
+      for (size_t t = first; t < count; ++t) {
+        const geometry::FaceGeometry want = geometry::FaceGeometryOf(
+            positions[indices[3 * t]], positions[indices[3 * t + 1]], positions[indices[3 * t + 2]]);
+        const geometry::FaceGeometry& got = simd[t - first];
+        SCOPED_TRACE(hwy::TargetName(target) + std::string(", triangle ") + std::to_string(t));
+        for (int k = 0; k < 3; ++k) {
+          ASSERT_EQ(bits(got.normal[k]), bits(want.normal[k]));
+          ASSERT_EQ(bits(got.weight[k]), bits(want.weight[k]));
+        }
+      }
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_GE(targets, 2);
 }
 
 // --- ValidateMesh ---------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fastshade/error.h"
+#include "geometry/face_geometry.h"
 #include "io/stl_binary.h"
 #include "parallel/parallel.h"
 
@@ -43,41 +44,10 @@ std::string Format3(Vec3 v) {
   return buf;
 }
 
-// Unit normal and corner angles of triangle (a, b, c), in double. A zero (or non-finite)
-// cross product marks a degenerate face: normal and weights stay zero, so it adds nothing.
-struct FaceGeometry {
-  Vec3 normal;
-  float weight[3] = {0.0f, 0.0f, 0.0f};
-};
-
-FaceGeometry FaceOf(Vec3 a, Vec3 b, Vec3 c) {
-  FaceGeometry face;
-  double p[3][3];
-  const Vec3 v[3] = {a, b, c};
-  for (int k = 0; k < 3; ++k) p[k][0] = v[k].x, p[k][1] = v[k].y, p[k][2] = v[k].z;
-  double e1[3], e2[3];
-  for (int i = 0; i < 3; ++i) e1[i] = p[1][i] - p[0][i], e2[i] = p[2][i] - p[0][i];
-  const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                       e1[0] * e2[1] - e1[1] * e2[0]};
-  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  if (!(len > 0.0) || !std::isfinite(len)) return face;
-  face.normal = Vec3(static_cast<float>(n[0] / len), static_cast<float>(n[1] / len),
-                     static_cast<float>(n[2] / len));
-  // |a x b| is twice the area at every corner, so angle_k = atan2(len, dot of the two
-  // edges leaving corner k): robust for thin triangles, unlike acos.
-  for (int k = 0; k < 3; ++k) {
-    const double* pa = p[k];
-    const double* pb = p[(k + 1) % 3];
-    const double* pc = p[(k + 2) % 3];
-    const double dot = (pb[0] - pa[0]) * (pc[0] - pa[0]) + (pb[1] - pa[1]) * (pc[1] - pa[1]) +
-                       (pb[2] - pa[2]) * (pc[2] - pa[2]);
-    face.weight[k] = static_cast<float>(std::atan2(len, dot));
-  }
-  return face;
-}
+using geometry::FaceGeometry;
 
 FaceGeometry FaceOf(const Mesh& mesh, size_t t) {
-  return FaceOf(mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
+  return geometry::FaceGeometryOf(mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
                 mesh.positions[mesh.indices[3 * t + 2]]);
 }
 
@@ -99,14 +69,23 @@ void SmoothFully(Mesh& mesh) {
     const auto hi = static_cast<uint32_t>(vertexCount * (p + 1) / parts);
     Vec3* sum = mesh.normals.data();
     const uint32_t* idx = mesh.indices.data();
-    for (size_t t = 0; t < triangleCount; ++t) {
-      const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
-      const bool ownA = a - lo < hi - lo, ownB = b - lo < hi - lo, ownC = c - lo < hi - lo;
-      if (!(ownA || ownB || ownC)) continue;
-      const FaceGeometry face = FaceOf(mesh.positions[a], mesh.positions[b], mesh.positions[c]);
-      if (ownA) sum[a] = sum[a] + face.normal * face.weight[0];
-      if (ownB) sum[b] = sum[b] + face.normal * face.weight[1];
-      if (ownC) sum[c] = sum[c] + face.normal * face.weight[2];
+    // Blocks of triangles with an owned corner get their face geometry on whole SIMD
+    // vectors (ComputeFaceGeometry: the same bits as FaceGeometryOf), then add in order.
+    constexpr size_t kBlock = 64;
+    FaceGeometry faces[kBlock];
+    for (size_t t0 = 0; t0 < triangleCount; t0 += kBlock) {
+      const size_t count = std::min(kBlock, triangleCount - t0);
+      bool any = false;
+      for (size_t i = 3 * t0; i < 3 * (t0 + count); ++i) any |= idx[i] - lo < hi - lo;
+      if (!any) continue;
+      geometry::ComputeFaceGeometry(mesh.positions.data(), idx + 3 * t0, count, faces);
+      for (size_t t = t0; t < t0 + count; ++t) {
+        const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
+        const FaceGeometry& face = faces[t - t0];
+        if (a - lo < hi - lo) sum[a] = sum[a] + face.normal * face.weight[0];
+        if (b - lo < hi - lo) sum[b] = sum[b] + face.normal * face.weight[1];
+        if (c - lo < hi - lo) sum[c] = sum[c] + face.normal * face.weight[2];
+      }
     }
     for (uint32_t v = lo; v < hi; ++v) {
       const Vec3 n = Normalize(sum[v]);

@@ -129,15 +129,6 @@ Vec3 UnitNormal(const unsigned char* p) {
 
 }  // namespace
 
-void AdviseHugePages(void* p, size_t bytes) {
-  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
-  // Below two huge pages the aligned part is at most one: not worth a system call.
-  if (p == nullptr || bytes < 2 * kHuge) return;
-  const uintptr_t lo = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const uintptr_t hi = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-}
-
 Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOptions& options) {
   const FileBytes file(path);
   if (file.size() != kHeader + kFacet * uint64_t{triangles}) {

@@ -15,6 +15,7 @@
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
 #include "parallel/parallel.h"
+#include "util/fresh_memory.h"
 
 namespace fastshade::detail {
 
@@ -31,23 +32,6 @@ Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options = {
 // bits (-0 counted as +0), every vertex used, vertices numbered in order of first use by
 // the index stream. Defined in src/geometry/mesh.cc. Indices must be in range.
 void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees);
-
-// Asks for transparent huge pages (2 MiB) on the whole 2 MiB pages inside
-// [p, p + bytes), which must not have been touched yet to profit. On the dev VMs a 4 KiB
-// first-touch fault costs 15-40 us (16 MB of fresh memory took 230-360 ms under load, 2-7
-// ms with huge pages), which made page faults a fifth of a 1M-triangle load. A hint only:
-// without THP (or below 4 MiB) nothing happens.
-void AdviseHugePages(void* p, size_t bytes);
-
-// v.resize(n) for a vector about to be filled, with its fresh memory advised first: on
-// the dev VMs a 36 MB output array took longer to fault in than to fill.
-template <class T>
-void ResizeFresh(std::vector<T>& v, size_t n, const T& value = T()) {
-  v.clear();
-  v.reserve(n);
-  AdviseHugePages(v.data(), n * sizeof(T));
-  v.resize(n, value);
-}
 
 // Bit pattern of a float with -0 folded into +0.
 inline uint32_t FoldedBits(float f) {
@@ -169,33 +153,62 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     table[s] = {static_cast<uint32_t>(h >> 32), id};
   };
 
-  // 1. Each chunk on its own.
+  // 1. Each chunk on its own, in three steps. (a) The cache of recent keys, in corner
+  // order: a corner that hits it takes the cached key's candidate, a corner that misses
+  // it becomes a candidate (the first corner of every key is one, since its key cannot
+  // be cached yet). (b) Each candidate looks up or inserts its key in the chunk's table,
+  // in candidate order, which is corner order, so local vertices are still numbered in
+  // order of first corner. (c) Each corner takes its candidate's vertex. Splitting (a)
+  // from (b) is for speed: a table slot is a cache miss (the table is megabytes), and in
+  // one loop each of the ~20% of corners that missed the recent cache waited for it;
+  // (b) knows its keys ahead, so it prefetches their slots kAhead candidates early.
   parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     const size_t count = part.end - part.begin;
     const size_t expected = std::min(count, expectedVertices * count / std::max<size_t>(n, 1) + 16);
+    constexpr int kRecentBits = 14;
+    std::vector<uint32_t> candidates;  // candidate -> its corner
+    candidates.reserve(expected + expected / 4);
+    {
+      std::vector<Recent> recent(size_t{1} << kRecentBits, Recent{Key{}, kEmpty});
+      for (size_t c = part.begin; c < part.end; ++c) {
+        const Key k = keyOf(c);
+        Recent& r = recent[RecentHash<W>(k) >> (32 - kRecentBits)];
+        if (r.id != kEmpty && SameKey<W>(r.key, k)) {
+          index[c] = r.id;
+          continue;
+        }
+        r = {k, static_cast<uint32_t>(candidates.size())};
+        index[c] = r.id;
+        candidates.push_back(static_cast<uint32_t>(c));
+      }
+    }
     // At most 0.7 full; doubled when more keys are distinct than expected.
     ResizeFresh(part.table, std::bit_ceil(std::max<size_t>(64, expected * 5 / 3)), Slot{0, kEmpty});
     part.first.reserve(expected);
-    constexpr int kRecentBits = 14;
-    std::vector<Recent> recent(size_t{1} << kRecentBits, Recent{Key{}, kEmpty});
+    std::vector<uint32_t> vertexOf(candidates.size());  // candidate -> local vertex
     size_t mask = part.table.size() - 1;
-    for (size_t c = part.begin; c < part.end; ++c) {
+    constexpr size_t kAhead = 16;
+    uint64_t ahead[kAhead];
+    auto hashAhead = [&](size_t i) {
+      const uint64_t h = HashWeldKey<W>(keyOf(candidates[i]));
+      ahead[i % kAhead] = h;
+      __builtin_prefetch(&part.table[h & mask]);
+    };
+    for (size_t i = 0; i < std::min(kAhead, candidates.size()); ++i) hashAhead(i);
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      const uint32_t c = candidates[i];
+      const uint64_t h = ahead[i % kAhead];
+      if (i + kAhead < candidates.size()) hashAhead(i + kAhead);
       const Key k = keyOf(c);
-      Recent& r = recent[RecentHash<W>(k) >> (32 - kRecentBits)];
-      if (r.id != kEmpty && SameKey<W>(r.key, k)) {
-        index[c] = r.id;
-        continue;
-      }
-      const uint64_t h = HashWeldKey<W>(k);
       const auto tag = static_cast<uint32_t>(h >> 32);
       for (size_t s = h & mask;; s = (s + 1) & mask) {
         const Slot slot = part.table[s];
         if (slot.id == kEmpty) {
           const auto id = static_cast<uint32_t>(part.first.size());
           part.table[s] = {tag, id};
-          part.first.push_back(static_cast<uint32_t>(c));
-          index[c] = id;
+          part.first.push_back(c);
+          vertexOf[i] = id;
           if (10 * part.first.size() > 7 * part.table.size()) {
             std::vector<Slot> bigger(2 * part.table.size(), Slot{0, kEmpty});
             for (uint32_t v = 0; v < part.first.size(); ++v) {
@@ -207,12 +220,12 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
           break;
         }
         if (slot.tag == tag && SameKey<W>(keyOf(part.first[slot.id]), k)) {
-          index[c] = slot.id;
+          vertexOf[i] = slot.id;
           break;
         }
       }
-      r = {k, index[c]};
     }
+    for (size_t c = part.begin; c < part.end; ++c) index[c] = vertexOf[index[c]];
   });
 
   // 2. Keys a chunk shares with an earlier one belong to the earliest such chunk. The
