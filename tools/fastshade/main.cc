@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "cli.h"
@@ -157,35 +156,6 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
       ->check(CLI::PositiveNumber);
 }
 
-// Models at least this big (file bytes) are rendered with transparent huge pages for
-// the whole process (MaybeRestartWithHugePages).
-constexpr uintmax_t kHugePagesFrom = uintmax_t{16} << 20;
-
-// On the VMs this runs on, a first-touch page fault costs 15-40 us, and rendering a
-// big model writes hundreds of MB of fresh memory once (vertex streams, setup records,
-// bins): for a 1M-triangle STL with facet normals, half of the frame was page faults.
-// glibc backs malloc with 2 MiB pages when the tunable glibc.malloc.hugetlb=1 is set,
-// but tunables are read only at process start; so for a model file this big, the
-// process starts itself again with it (a few ms, against hundreds saved). Nothing
-// happens when it is already set (no loop), when the kernel has transparent huge pages
-// off, or when the restart fails (then it goes on as it is). The output is the same.
-void MaybeRestartWithHugePages(char** argv, const std::string& input) {
-  std::error_code ec;
-  if (input.empty() || std::filesystem::file_size(input, ec) < kHugePagesFrom || ec) return;
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (tunables != nullptr && std::strstr(tunables, "glibc.malloc.hugetlb") != nullptr) return;
-  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string mode;
-  std::getline(thp, mode);
-  if (mode.find("[never]") != std::string::npos || mode.empty()) return;
-  std::string value = "glibc.malloc.hugetlb=1";
-  if (tunables != nullptr && *tunables != '\0') value = std::string(tunables) + ":" + value;
-  if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-  std::fflush(nullptr);
-  ::execv("/proc/self/exe", argv);
-  // Still here: the restart failed; carry on without huge pages.
-}
-
 double MsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
@@ -288,7 +258,6 @@ int main(int argc, char** argv) {
       if (!benchAll.plot.empty()) cli::CheckOutputPath(benchAll.plot);
       return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
     }
-    MaybeRestartWithHugePages(argv, renderOpts.input);
     const auto t0 = std::chrono::steady_clock::now();
     cli::CheckOutputPath(output);  // before any work: a big model is not rendered in vain
     const Scene scene = cli::LoadSceneWithOverrides(renderOpts);
