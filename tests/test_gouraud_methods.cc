@@ -62,7 +62,7 @@ class TileHarness {
   // image keeps the result over the union of the triangles' tiles (other pixels are stale).
   uint64_t Shade(const std::vector<TriangleSetup>& tris, GouraudMethod method, bool scalar) {
     shading_.gouraudMethod = method;
-    chunk_.tris = tris;
+    chunk_.tris.Assign(tris);
     render::BinTriangles(grid_, &chunk_);
     const render::TileContext ctx{&shading_, &chunk_, 1, grid_, {kW, kH, rgb_.data(), nullptr}};
     uint64_t shaded = 0;

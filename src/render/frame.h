@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -65,12 +66,67 @@ struct FrameOutput {
   uint32_t* counts = nullptr;   // width*height (FrameShading::coverageCount)
 };
 
+// The setup records of the chunks one thread set up in a frame, back to back. Why not a
+// vector per chunk: a chunk's vector was reserved for all its input triangles (688 KiB)
+// and filled to a fraction, so its memory came from malloc in blocks too small for huge
+// pages, and for a 1M-triangle model the first touch of those 4 KiB pages was most of a
+// one-shot frame (47 MB of records: ~80 ms on 2 threads, against ~4 ms on 2 MiB pages).
+// An arena is one dense array, big enough for huge pages, reused from frame to frame.
+struct SetupArena {
+  std::vector<raster::TriangleSetup> records;
+};
+
+// A chunk's triangles: a run of one arena's records. While its chunk is set up the run
+// is the arena's last, so push_back appends to both; once setup is done the arenas no
+// longer grow and the run stays put. A list used on its own (never Start()ed: tests,
+// the highlight coverage counts) keeps an arena of its own.
+class SetupList {
+ public:
+  // Begins an empty run at the end of `arena`.
+  void Start(SetupArena* arena) {
+    owned_.reset();
+    arena_ = arena;
+    first_ = arena->records.size();
+    size_ = 0;
+  }
+  void push_back(const raster::TriangleSetup& tri) {
+    if (arena_ == nullptr) Own();
+    arena_->records.push_back(tri);  // the run is the arena's last (see Start)
+    ++size_;
+  }
+  // Replaces the list with a copy of `tris`, in an arena of its own.
+  void Assign(const std::vector<raster::TriangleSetup>& tris) {
+    Own();
+    owned_->records = tris;
+    size_ = tris.size();
+  }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  raster::TriangleSetup* data() { return arena_ ? arena_->records.data() + first_ : nullptr; }
+  const raster::TriangleSetup* data() const { return arena_ ? arena_->records.data() + first_ : nullptr; }
+  raster::TriangleSetup& operator[](size_t i) { return data()[i]; }
+  const raster::TriangleSetup& operator[](size_t i) const { return data()[i]; }
+  const raster::TriangleSetup* begin() const { return data(); }
+  const raster::TriangleSetup* end() const { return data() + size_; }
+
+ private:
+  void Own() {
+    owned_ = std::make_unique<SetupArena>();
+    arena_ = owned_.get();
+    first_ = size_ = 0;
+  }
+  SetupArena* arena_ = nullptr;
+  size_t first_ = 0, size_ = 0;
+  std::unique_ptr<SetupArena> owned_;
+};
+
 // Triangles of one fixed-size chunk of the input, in input order, with their tile bins
 // as a compressed list: ids[offsets[t] .. offsets[t+1]) index tris for tile t. Chunks are
 // a fixed number of input triangles, independent of the thread count, and a tile reads
-// the chunks in order, so every pixel sees the triangles in submission order.
+// the chunks in order, so every pixel sees the triangles in submission order. Which
+// arena holds a chunk's records changes nothing but where they lie in memory.
 struct BinnedChunk {
-  std::vector<raster::TriangleSetup> tris;
+  SetupList tris;
   std::vector<uint32_t> offsets;
   std::vector<uint32_t> ids;
 };

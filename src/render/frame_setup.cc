@@ -8,6 +8,7 @@
 #include "raster/setup.h"
 #include "render/highlight_split.h"
 #include "shade/lighting.h"
+#include "util/fresh_memory.h"
 
 namespace fastshade::render {
 namespace {
@@ -68,11 +69,49 @@ bool EmitTriangle(const ScreenVertex v[3], int width, int height, const raster::
   return true;
 }
 
+// Room for the records of `total` input triangles set up by `threads` threads: an even
+// share each and two chunks more, so an arena rarely grows. Only what is written is
+// touched; the rest of the reservation is address space.
+size_t ArenaRecords(size_t total, size_t threads) { return total / std::max<size_t>(threads, 1) + 2 * kChunkTriangles; }
+
 }  // namespace
+
+void SetupArenas::BeginFrame(size_t threads, size_t records) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  while (arenas_.size() < std::max<size_t>(threads, 1)) arenas_.push_back(std::make_unique<SetupArena>());
+  free_.clear();
+  for (const std::unique_ptr<SetupArena>& arena : arenas_) {
+    arena->records.clear();
+    detail::ReserveFresh(arena->records, records);
+    free_.push_back(arena.get());
+  }
+}
+
+SetupArena* SetupArenas::Acquire() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (free_.empty()) {  // more threads at once than BeginFrame was told: one more arena
+    arenas_.push_back(std::make_unique<SetupArena>());
+    return arenas_.back().get();
+  }
+  SetupArena* arena = free_.back();
+  free_.pop_back();
+  return arena;
+}
+
+void SetupArenas::Release(SetupArena* arena) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  free_.push_back(arena);
+}
+
+size_t SetupArenas::CapacityRecords() const {
+  size_t records = 0;
+  for (const std::unique_ptr<SetupArena>& arena : arenas_) records += arena->records.capacity();
+  return records;
+}
 
 void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShading& shading,
                           int width, int height, bool cullBack, bool twoSided, const TileGrid& grid,
-                          std::vector<BinnedChunk>* chunksOut, SetupStats* stats) {
+                          SetupArenas* arenas, std::vector<BinnedChunk>* chunksOut, SetupStats* stats) {
   std::vector<size_t> firstTriangle(models.size() + 1, 0);
   for (size_t m = 0; m < models.size(); ++m)
     firstTriangle[m + 1] = firstTriangle[m] + models[m].mesh->TriangleCount();
@@ -89,11 +128,13 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
   const bool highlight = shading.model == ShadingModel::kGouraud && shading.gouraudMethod == shade::GouraudMethod::kHighlight;
   std::vector<HighlightCounters> highlightCounts(numChunks);
 
+  const size_t threads = size_t(parallel::MaxConcurrency());
+  arenas->BeginFrame(threads, ArenaRecords(total, threads));
   parallel::For(size_t(0), numChunks, [&](size_t c) {
     BinnedChunk& chunk = chunks[c];
     const size_t begin = c * kChunkTriangles, end = std::min(total, begin + kChunkTriangles);
-    chunk.tris.clear();
-    chunk.tris.reserve(end - begin);
+    SetupArena* arena = arenas->Acquire();
+    chunk.tris.Start(arena);
     size_t m = std::upper_bound(firstTriangle.begin(), firstTriangle.end(), begin) - firstTriangle.begin() - 1;
     for (size_t g = begin; g < end; ++g) {
       while (g >= firstTriangle[m + 1]) ++m;
@@ -171,6 +212,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       if (shading.adaptive) MarkAdaptive(shading, adaptive, model.material, twoSided, &chunk, firstPiece, &highlightCounts[c]);
     }
     BinTriangles(grid, &chunk);
+    arenas->Release(arena);
   });
   if (stats) {
     stats->trianglesIn = total;
@@ -184,16 +226,22 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
 }
 
 std::vector<BinnedChunk> SetupAndBinScreenTriangles(const std::vector<ScreenVertex>& verts, int width,
-                                                    int height, bool cullBack, const TileGrid& grid) {
+                                                    int height, bool cullBack, const TileGrid& grid,
+                                                    SetupArenas* arenas) {
   const size_t total = verts.size() / 3;
   const size_t numChunks = (total + kChunkTriangles - 1) / kChunkTriangles;
   std::vector<BinnedChunk> chunks(numChunks);
   raster::SetupOptions options;
   options.cullBack = cullBack;
+  const size_t threads = size_t(parallel::MaxConcurrency());
+  arenas->BeginFrame(threads, ArenaRecords(total, threads));
   parallel::For(size_t(0), numChunks, [&](size_t c) {
     const size_t begin = c * kChunkTriangles, end = std::min(total, begin + kChunkTriangles);
+    SetupArena* arena = arenas->Acquire();
+    chunks[c].tris.Start(arena);
     for (size_t t = begin; t < end; ++t) EmitTriangle(&verts[t * 3], width, height, options, 0, 0, 0, &chunks[c]);
     BinTriangles(grid, &chunks[c]);
+    arenas->Release(arena);
   });
   return chunks;
 }

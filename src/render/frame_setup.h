@@ -2,6 +2,8 @@
 // cull, set up (src/raster/setup.h) and bin them, in parallel over fixed-size chunks.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "geometry/transform.h"
@@ -25,16 +27,34 @@ struct SetupStats {
 // Triangles per chunk: fixed, so binning order (and the image) never depends on threads.
 inline constexpr size_t kChunkTriangles = 4096;
 
-// Fills `chunks` (resized to the chunk count; the chunks' storage is reused from the
-// previous frame, so a steady stream of frames allocates nothing here).
+// The arenas a frame's chunks are set up into: one per thread setting up a chunk at the
+// same time, taken for a chunk and given back after it.
+class SetupArenas {
+ public:
+  // Empties every arena (keeping its memory) and makes sure there are `threads` of them,
+  // each with room for at least `records` (fresh room advised for huge pages).
+  void BeginFrame(size_t threads, size_t records);
+  SetupArena* Acquire();
+  void Release(SetupArena* arena);
+  size_t CapacityRecords() const;
+
+ private:
+  std::vector<std::unique_ptr<SetupArena>> arenas_;
+  std::vector<SetupArena*> free_;
+  std::mutex mutex_;
+};
+
+// Fills `chunks` (resized to the chunk count), their records in `arenas`. The chunks'
+// and arenas' storage is reused from the previous frame, so a steady stream of frames
+// allocates nothing here.
 void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShading& shading,
                           int width, int height, bool cullBack, bool twoSided, const TileGrid& grid,
-                          std::vector<BinnedChunk>* chunks, SetupStats* stats);
+                          SetupArenas* arenas, std::vector<BinnedChunk>* chunks, SetupStats* stats);
 
 // Sets up and bins triangles given directly in screen space (pixels, y down), 3
 // vertices each: the same setup, binning and tile path as a frame, for the coverage tests.
 std::vector<BinnedChunk> SetupAndBinScreenTriangles(const std::vector<raster::ScreenVertex>& verts,
                                                     int width, int height, bool cullBack,
-                                                    const TileGrid& grid);
+                                                    const TileGrid& grid, SetupArenas* arenas);
 
 }  // namespace fastshade::render

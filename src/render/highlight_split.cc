@@ -96,7 +96,7 @@ struct Ctx {
   float sign = 1;              // -1: a back face, lit with the flipped normal
   bool perspective = false;
   const TriangleSetup* parent = nullptr;
-  std::vector<TriangleSetup>* out = nullptr;
+  SetupList* out = nullptr;
   std::vector<PieceVertices>* record = nullptr;
   int pieces = 1;  // pieces the triangle has if splitting stopped now
 };
@@ -467,18 +467,18 @@ void MarkAdaptive(const FrameShading& shading, const AdaptiveTriangle& t, uint16
 std::vector<TriangleSetup> HighlightPieces(const raster::ScreenVertex v[3], const Vec3 normals[3],
                                            const FrameShading& shading, int width, int height,
                                            std::vector<PieceVertices>* vertices) {
-  std::vector<TriangleSetup> out;
+  SetupList out;
   raster::SetupOptions options;
   options.numPlanes = 3;
   TriangleSetup tri;
-  if (raster::SetupTriangle(v, width, height, options, &tri) != raster::SetupResult::kOk) return out;
+  if (raster::SetupTriangle(v, width, height, options, &tri) != raster::SetupResult::kOk) return {};
   Ctx c;
   c.s = &shading;
   c.m = &shading.materials[0];
   c.out = &out;
   c.record = vertices;
   SplitTriangle(c, v, normals, tri, -1);
-  return out;
+  return std::vector<TriangleSetup>(out.begin(), out.end());
 }
 
 std::vector<uint32_t> HighlightCoverageCounts(const std::vector<raster::ScreenVertex>& verts,

@@ -38,12 +38,11 @@ int ThreadCount(int requested) {
 struct FrameScratch {
   std::vector<geometry::VertexStream> streams;
   std::vector<BinnedChunk> chunks;
+  std::unique_ptr<SetupArenas> arenas = std::make_unique<SetupArenas>();
 
   // A frame of more than 4M triangles gives its memory back rather than keep it.
   void ReleaseIfLarge() {
-    size_t tris = 0;
-    for (const BinnedChunk& c : chunks) tris += c.tris.capacity();
-    if (tris > (size_t(4) << 20)) *this = FrameScratch();
+    if (arenas->CapacityRecords() > (size_t(4) << 20)) *this = FrameScratch();
   }
 };
 
@@ -73,7 +72,8 @@ std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& ve
   std::vector<uint32_t> counts(size_t(width) * height);
   parallel::WithThreads(ThreadCount(threads), [&] {
     const TileGrid grid = MakeGrid(width, height);
-    std::vector<BinnedChunk> chunks = SetupAndBinScreenTriangles(verts, width, height, cullBack, grid);
+    SetupArenas arenas;
+    std::vector<BinnedChunk> chunks = SetupAndBinScreenTriangles(verts, width, height, cullBack, grid, &arenas);
     FrameShading shading;
     shading.coverageCount = true;
     FrameOutput output{width, height, nullptr, counts.data()};
@@ -208,7 +208,7 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     SetupStats setupStats;
     std::vector<BinnedChunk>& chunks = scratch.chunks;
     SetupAndBinTriangles(inputs, shading, scene.width, scene.height, scene.cull == CullMode::kBack,
-                         scene.two_sided, grid, &chunks, &setupStats);
+                         scene.two_sided, grid, scratch.arenas.get(), &chunks, &setupStats);
     const auto t2 = Clock::now();
     const FrameOutput output{scene.width, scene.height, out->rgb.data(), nullptr};
     const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, output};
