@@ -30,8 +30,62 @@ struct VertexLighting {
   const float* specularCutoff = nullptr;
 };
 
+// What the vertex stage computes for one vertex (the fields its model uses).
+struct TransformedVertex {
+  Vec4 clip;
+  Vec3 world;                   // flat
+  Vec3 normal;                  // phong, gouraud
+  Vec3 colorFront, colorBack;   // gouraud (back: two-sided)
+  uint8_t fullModel = 0;        // adaptive gouraud
+};
+
+// The vertex stage's constants for one model.
+struct VertexTransform {
+  Mat4 clipFromObject, worldFromObject;
+  // Normals transform by the inverse transpose of the upper 3x3 (non-uniform scale).
+  Mat4 normalFromObject;
+  VertexLighting lighting;
+
+  VertexTransform(const Mat4& clipFromObject_, const Mat4& worldFromObject_, const VertexLighting& lighting_)
+      : clipFromObject(clipFromObject_),
+        worldFromObject(worldFromObject_),
+        normalFromObject(worldFromObject_.Inverse().Transpose()),
+        lighting(lighting_) {}
+};
+
+// One vertex: object position (and normal, unless flat) to what TransformVerts stores.
+inline TransformedVertex TransformVertex(const VertexTransform& t, Vec3 p, Vec3 objectNormal) {
+  TransformedVertex v;
+  v.clip = t.clipFromObject * Vec4{p.x, p.y, p.z, 1.0f};
+  const VertexLighting& lighting = t.lighting;
+  if (lighting.model == ShadingModel::kFlat) {
+    v.world = t.worldFromObject.TransformPoint(p);
+    return v;
+  }
+  // Gouraud keeps the normal too: the highlight method splits triangles by it.
+  v.normal = Normalize(t.normalFromObject.TransformVector(objectNormal));
+  if (lighting.model != ShadingModel::kGouraud) return v;
+  // Adaptive shading: a vertex leaves out each light's specular term below its cutoff
+  // (half a level in all), which moves every interpolated pixel by less than that.
+  const float* cut = lighting.specularCutoff;
+  v.colorFront = shade::ShadeBlinnPhong(v.normal, *lighting.material, lighting.lights, lighting.numLights, cut);
+  if (lighting.twoSided)
+    v.colorBack = shade::ShadeBlinnPhong(-v.normal, *lighting.material, lighting.lights, lighting.numLights, cut);
+  if (cut)
+    v.fullModel = uint8_t(shade::SpecularKept(v.normal, lighting.lights, lighting.numLights, cut) |
+                          (lighting.twoSided && shade::SpecularKept(-v.normal, lighting.lights, lighting.numLights, cut))
+                              << 1);
+  return v;
+}
+
+// Whether the triangle stage should transform each corner itself (TransformVertex, the
+// same numbers) instead of reading a stream: when at least half the corners have a vertex
+// of their own, as in a mesh of facet normals (an STL: one vertex per corner), the
+// stream's memory traffic (28-64 bytes a vertex, fresh memory written once and read
+// once) costs more than transforming a vertex up to twice.
+inline bool TransformPerCorner(const Mesh& mesh) { return 2 * mesh.positions.size() >= mesh.indices.size(); }
+
 // Fills `out` for every vertex of `mesh`, in parallel chunks (oneTBB).
-void TransformVerts(const Mesh& mesh, const Mat4& clipFromObject, const Mat4& worldFromObject,
-                    const VertexLighting& lighting, VertexStream* out);
+void TransformVerts(const Mesh& mesh, const VertexTransform& transform, VertexStream* out);
 
 }  // namespace fastshade::geometry

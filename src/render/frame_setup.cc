@@ -139,23 +139,41 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
     for (size_t g = begin; g < end; ++g) {
       while (g >= firstTriangle[m + 1]) ++m;
       const ModelInput& model = models[m];
-      const geometry::VertexStream& vs = *model.verts;
       const uint32_t* idx = &model.mesh->indices[(g - firstTriangle[m]) * 3];
+      // The corners' vertex-stage output: from the model's stream, or computed here.
+      geometry::TransformedVertex tv[3];
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t k = idx[i];
+        if (model.verts == nullptr) {
+          tv[i] = geometry::TransformVertex(*model.transform, model.mesh->positions[k],
+                                            flat ? Vec3() : model.mesh->normals[k]);
+          continue;
+        }
+        const geometry::VertexStream& vs = *model.verts;
+        tv[i].clip = vs.clip[k];
+        if (flat) {
+          tv[i].world = vs.world[k];
+          continue;
+        }
+        tv[i].normal = vs.normal[k];
+        if (!vs.colorFront.empty()) tv[i].colorFront = vs.colorFront[k];
+        if (!vs.colorBack.empty()) tv[i].colorBack = vs.colorBack[k];
+        if (!vs.fullModel.empty()) tv[i].fullModel = vs.fullModel[k];
+      }
       ClipVertex cv[3];
       bool finite = true;
       for (int i = 0; i < 3; ++i) {
-        const uint32_t k = idx[i];
-        cv[i].clip = vs.clip[k];
+        cv[i].clip = tv[i].clip;
         finite = finite && Finite(cv[i].clip);
         if (shading.model == ShadingModel::kGouraud) {
-          const Vec3 f = vs.colorFront[k];
+          const Vec3 f = tv[i].colorFront;
           cv[i].attr[0] = f.x, cv[i].attr[1] = f.y, cv[i].attr[2] = f.z;
           if (twoSided) {
-            const Vec3 b = vs.colorBack[k];
+            const Vec3 b = tv[i].colorBack;
             cv[i].attr[3] = b.x, cv[i].attr[4] = b.y, cv[i].attr[5] = b.z;
           }
         } else if (shading.model == ShadingModel::kPhong) {
-          const Vec3 n = vs.normal[k];
+          const Vec3 n = tv[i].normal;
           cv[i].attr[0] = n.x, cv[i].attr[1] = n.y, cv[i].attr[2] = n.z;
         }
       }
@@ -169,7 +187,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       uint32_t frontColor = 0, backColor = 0;
       AdaptiveTriangle adaptive;  // what adaptive shading decides by (MarkAdaptive)
       if (flat) {
-        const Vec3 p0 = vs.world[idx[0]], p1 = vs.world[idx[1]], p2 = vs.world[idx[2]];
+        const Vec3 p0 = tv[0].world, p1 = tv[1].world, p2 = tv[2].world;
         const Vec3 n = Normalize(Cross(p1 - p0, p2 - p0));
         const shade::FrameMaterial& mat = shading.materials[model.material];
         const int nl = int(shading.lights.size());
@@ -183,8 +201,8 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
         }
       } else if (shading.adaptive || highlight) {
         for (int i = 0; i < 3; ++i) {
-          adaptive.normal[i] = vs.normal[idx[i]];
-          if (!vs.fullModel.empty()) adaptive.vertexFull[i] = vs.fullModel[idx[i]];
+          adaptive.normal[i] = tv[i].normal;
+          adaptive.vertexFull[i] = tv[i].fullModel;
         }
       }
       const size_t firstPiece = chunk.tris.size();

@@ -13,6 +13,9 @@ namespace fastshade::render {
 
 struct ModelInput {
   const Mesh* mesh;
+  // The model's vertex stage; its stream, or null when the triangle stage transforms
+  // each corner itself (geometry::TransformPerCorner).
+  const geometry::VertexTransform* transform;
   const geometry::VertexStream* verts;
   uint16_t material;
 };

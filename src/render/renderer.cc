@@ -194,14 +194,22 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     std::vector<geometry::VertexStream>& streams = scratch.streams;
     streams.resize(scene.models.size());
     std::vector<ModelInput> inputs;
+    std::vector<geometry::VertexTransform> transforms;
+    transforms.reserve(scene.models.size());  // inputs point into it
     for (size_t m = 0; m < scene.models.size(); ++m) {
       const Model& model = scene.models[m];
       const Mat4 worldFromObject = model.transform.WorldFromObject();
       const geometry::VertexLighting lighting{
           shading.model, scene.two_sided, &shading.materials[m], shading.lights.data(), int(shading.lights.size()),
           shading.adaptive ? shading.specularCutoff.data() + m * shading.lights.size() : nullptr};
-      geometry::TransformVerts(model.mesh, clipFromWorld * worldFromObject, worldFromObject, lighting, &streams[m]);
-      inputs.push_back({&model.mesh, &streams[m], uint16_t(m)});
+      transforms.emplace_back(clipFromWorld * worldFromObject, worldFromObject, lighting);
+      const bool perCorner = geometry::TransformPerCorner(model.mesh);
+      if (perCorner) {
+        streams[m] = geometry::VertexStream();
+      } else {
+        geometry::TransformVerts(model.mesh, transforms.back(), &streams[m]);
+      }
+      inputs.push_back({&model.mesh, &transforms.back(), perCorner ? nullptr : &streams[m], uint16_t(m)});
     }
     const auto t1 = Clock::now();
     const TileGrid grid = MakeGrid(scene.width, scene.height);
