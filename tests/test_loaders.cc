@@ -19,6 +19,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -278,6 +279,19 @@ void ExpectSameMesh(const Mesh& a, const Mesh& b) {
   EXPECT_EQ(std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)), 0);
 }
 
+// The same corners: triangle for triangle, each corner's position and normal bit for bit,
+// however the corners share vertices. What the direct STL reader promises for a file with
+// facet normals; the image depends on nothing else.
+void ExpectSameCorners(const Mesh& a, const Mesh& b) {
+  ASSERT_EQ(a.indices.size(), b.indices.size());
+  for (size_t c = 0; c < a.indices.size(); ++c) {
+    const Vec3 pa = a.positions[a.indices[c]], pb = b.positions[b.indices[c]];
+    const Vec3 na = a.normals[a.indices[c]], nb = b.normals[b.indices[c]];
+    ASSERT_EQ(std::memcmp(&pa, &pb, sizeof pa), 0) << "corner " << c;
+    ASSERT_EQ(std::memcmp(&na, &nb, sizeof na), 0) << "corner " << c;
+  }
+}
+
 // A binary STL written by the test: facets of (normal, three corners).
 std::string WriteBinaryStl(const std::string& name, const std::vector<std::array<Vec3, 4>>& facets) {
   const std::string path = std::string(FASTSHADE_TEST_OUT) + "/" + name;
@@ -318,8 +332,13 @@ std::vector<std::array<Vec3, 4>> GridFacets(bool withNormals) {
 }
 
 TEST(BinaryStl, DirectReaderMatchesAssimp) {
-  for (const char* name : {"cube_binary.stl"}) {
-    ExpectSameMesh(LoadModel(Model(name)), detail::LoadModelWithAssimp(Model(name)));
+  {
+    // Facet normals, the corners of each face written next to each other: the reader's
+    // cache of recent corners shares them as assimp's full weld does.
+    const Mesh direct = LoadModel(Model("cube_binary.stl"));
+    const Mesh viaAssimp = detail::LoadModelWithAssimp(Model("cube_binary.stl"));
+    ExpectSameCorners(direct, viaAssimp);
+    EXPECT_EQ(direct.positions.size(), viaAssimp.positions.size());
   }
   for (bool normals : {false, true}) {
     const std::string path =
@@ -328,9 +347,62 @@ TEST(BinaryStl, DirectReaderMatchesAssimp) {
       LoadOptions options;
       options.crease_angle_deg = crease;
       const Mesh direct = LoadModel(path, options);
+      const Mesh viaAssimp = detail::LoadModelWithAssimp(path, options);
       EXPECT_EQ(direct.TriangleCount(), 2401u);
-      ExpectSameMesh(direct, detail::LoadModelWithAssimp(path, options));
+      if (normals) {
+        ExpectSameCorners(direct, viaAssimp);
+        EXPECT_GE(direct.positions.size(), viaAssimp.positions.size());
+        EXPECT_LE(direct.positions.size(), direct.indices.size());
+      } else {
+        ExpectSameMesh(direct, viaAssimp);
+      }
     }
+  }
+}
+
+// Facet normals with coplanar fans far apart in the file: a flat grid written twice, the
+// second copy after a strip of other facets that puts it in the reader's next block of
+// 16384 facets. Its corners get vertices of their own, and the corners are still the
+// assimp path's, at any thread count.
+TEST(BinaryStl, FacetNormalsFarRepeatsKeepTheirCorners) {
+  std::vector<std::array<Vec3, 4>> facets;
+  for (int copy = 0; copy < 2; ++copy) {
+    while (copy == 1 && facets.size() < 16384) {
+      const float x = 0.01f * float(facets.size());
+      facets.push_back({Vec3(0, 0, 1), Vec3(x, 5, 1), Vec3(x + 1, 5, 1), Vec3(x, 6, 1)});
+    }
+    for (int i = 0; i < 50; ++i) {
+      for (int j = 0; j < 20; ++j) {
+        const Vec3 a(0.1f * i, 0, 0.1f * j), b(0.1f * (i + 1), 0, 0.1f * j), c(0.1f * i, 0, 0.1f * (j + 1)),
+            d(0.1f * (i + 1), 0, 0.1f * (j + 1));
+        facets.push_back({Vec3(0, 1, 0), a, c, b});
+        facets.push_back({Vec3(0, 1, 0), b, c, d});
+      }
+    }
+  }
+  const std::string path = WriteBinaryStl("far_repeats.stl", facets);
+  const Mesh viaAssimp = detail::LoadModelWithAssimp(path);
+  Mesh reference;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    reference = LoadModel(path);
+  }
+  ExpectSameCorners(reference, viaAssimp);
+  // The vertices of each copy's corners: shared between the copies by assimp's weld, one
+  // per grid point; not by the reader, which still shares each copy's fans.
+  const size_t copyCorners = 3 * 2000, second = 3 * (facets.size() - 2000);
+  auto verticesOf = [&](const Mesh& m, size_t from) {
+    return std::set<uint32_t>(m.indices.begin() + from, m.indices.begin() + from + copyCorners);
+  };
+  EXPECT_EQ(verticesOf(viaAssimp, 0), verticesOf(viaAssimp, second));
+  EXPECT_EQ(verticesOf(viaAssimp, 0).size(), 51u * 21u);
+  const std::set<uint32_t> first = verticesOf(reference, 0), last = verticesOf(reference, second);
+  EXPECT_LT(first.size(), copyCorners / 2);
+  EXPECT_LT(last.size(), copyCorners / 2);
+  EXPECT_LT(*first.rbegin(), *last.begin());
+  for (size_t threads : {2, 3, 8}) {
+    tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+    ExpectSameMesh(LoadModel(path), reference);
   }
 }
 

@@ -6,8 +6,10 @@
 // copies of its output were most; a third of it was page faults on fresh memory. This
 // reader maps the file and welds straight from it, so the only large allocations are
 // the output mesh. Everything else (ASCII STL, every other format) still goes through
-// assimp; LoadModelWithAssimp gives the same mesh for a binary STL, bit for bit, and the
-// tests hold the two to that.
+// assimp. For a file whose normals are computed, LoadModelWithAssimp gives the same mesh,
+// bit for bit; for one with facet normals, the same corners (each corner's position and
+// normal, bit for bit) with fewer corners sharing a vertex (below). The tests hold the two
+// to that, so the image does not depend on the reader.
 
 #include "io/stl_binary.h"
 #include "parallel/parallel.h"
@@ -138,17 +140,6 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   auto facet = [&](size_t t) { return facets + kFacet * t; };
   const size_t corners = 3 * size_t{triangles};
 
-  // Whether every facet normal is usable (finite, non-zero; otherwise, e.g. the all-zero
-  // normals many writers emit, the mesh gets computed normals). Stops at the first
-  // unusable one, so a file of zero normals is not read here at all.
-  std::atomic<bool> normalsUsable{true};
-  parallel::ForRanges(0, triangles, 16384, [&](size_t lo, size_t hi) {
-    for (size_t t = lo; t < hi && normalsUsable.load(std::memory_order_relaxed); ++t) {
-      const aiVector3D n = Read3(facet(t));
-      if (!(Finite(n) && n.SquareLength() > 1e-24f)) normalsUsable.store(false, std::memory_order_relaxed);
-    }
-  });
-
   Mesh mesh;
   ResizeFresh(mesh.indices, corners);
   auto corner = [&](size_t c) { return facet(c / 3) + 12 + 12 * (c % 3); };
@@ -171,7 +162,96 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
     const Vec3 p = Position(corner(c));
     return WeldKey<3>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z)};
   };
-  if (!normalsUsable.load()) {
+  // File normals, when every facet has a usable one (finite and non-zero; otherwise,
+  // e.g. the all-zero normals many writers emit, the mesh gets computed normals). Every
+  // facet is flat, so a corner shares a vertex only with corners of the same position and
+  // the same facet normal, which on a curved surface is none: the exact weld
+  // (JoinIdenticalVertices on the assimp path) cost most of a 1M-triangle load and left
+  // ~3 vertices per facet anyway. So a corner is a vertex of its own unless its
+  // (position, unit normal) bits equal a key in a small cache of recent corners of its
+  // block, which catches the fans of coplanar facets that CAD exporters write next to
+  // each other. A vertex that is not shared only repeats another's bits, so the image is
+  // the same; the tests hold every corner to the assimp path's bits. Blocks are fixed
+  // runs of facets, so the mesh is the same at any thread count; vertices are numbered in
+  // order of first corner. The normals are checked on the way, so a file is read once;
+  // one of zero normals stops at its first facet.
+  auto LoadFacetNormals = [&](Mesh& out) {
+    constexpr size_t kBlockFacets = 16384;
+    constexpr int kRecentBits = 12;
+    constexpr uint32_t kFirst = uint32_t{1} << 31;  // on a corner's local index: its vertex's first corner
+    using Key = WeldKey<6>;
+    struct Recent {
+      Key key;
+      uint32_t id;
+    };
+    struct Block {
+      uint32_t vertices = 0;
+      size_t offset = 0;           // its first output vertex
+      size_t firstBad = SIZE_MAX;  // its first corner with a non-finite coordinate
+    };
+    const size_t blockCount = (size_t{triangles} + kBlockFacets - 1) / kBlockFacets;
+    std::vector<Block> blocks(blockCount);
+    std::atomic<bool> usable{true};
+    parallel::For(size_t{0}, blockCount, [&](size_t b) {
+      Block& block = blocks[b];
+      const size_t t0 = b * kBlockFacets, t1 = std::min<size_t>(triangles, t0 + kBlockFacets);
+      auto usableAt = [&](size_t t) {
+        const aiVector3D raw = Read3(facet(t));
+        if (!(Finite(raw) && raw.SquareLength() > 1e-24f)) usable.store(false, std::memory_order_relaxed);
+        return usable.load(std::memory_order_relaxed);
+      };
+      if (!usableAt(t0)) return;  // before the cache is allocated: a zero-normal file costs nothing here
+      std::vector<Recent> recent(size_t{1} << kRecentBits, Recent{Key{}, UINT32_MAX});
+      for (size_t t = t0; t < t1; ++t) {
+        if (!usableAt(t)) return;
+        const Vec3 n = UnitNormal(facet(t));
+        for (size_t c = 3 * t; c < 3 * t + 3; ++c) {
+          const Vec3 p = Position(corner(c));
+          if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+            block.firstBad = std::min(block.firstBad, c);
+          }
+          const Key k{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
+                      FoldedBits(n.x), FoldedBits(n.y), FoldedBits(n.z)};
+          Recent& r = recent[RecentHash<6>(k) >> (32 - kRecentBits)];
+          if (r.id != UINT32_MAX && SameKey<6>(r.key, k)) {
+            out.indices[c] = r.id;
+          } else {
+            r = {k, block.vertices++};
+            out.indices[c] = r.id | kFirst;
+          }
+        }
+      }
+    });
+    if (!usable.load()) return false;
+    size_t vertices = 0;
+    for (Block& block : blocks) {
+      // The first non-finite corner in the file is the error assimp's path reports.
+      if (block.firstBad != SIZE_MAX) {
+        Fail(path, "vertex with non-finite coordinates " + Format3(Read3(corner(block.firstBad))));
+      }
+      block.offset = vertices;
+      vertices += block.vertices;
+    }
+    ResizeFresh(out.positions, vertices);
+    ResizeFresh(out.normals, vertices);
+    parallel::For(size_t{0}, blockCount, [&](size_t b) {
+      const size_t c0 = 3 * b * kBlockFacets, c1 = std::min(corners, c0 + 3 * kBlockFacets);
+      const size_t offset = blocks[b].offset;
+      for (size_t c = c0; c < c1; ++c) {
+        const uint32_t local = out.indices[c];
+        const size_t v = offset + (local & ~kFirst);
+        if (local & kFirst) {
+          out.positions[v] = Position(corner(c));
+          out.normals[v] = UnitNormal(facet(c / 3));
+        }
+        out.indices[c] = static_cast<uint32_t>(v);
+      }
+    });
+    return true;
+  };
+
+  if (LoadFacetNormals(mesh)) return mesh;
+  {
     // Computed normals: weld by position, then smooth (ComputeSmoothNormals' own steps).
     const std::vector<uint32_t> first = WeldCorners<3>(corners, positionKey, mesh.indices.data());
     ResizeFresh(mesh.positions, first.size());
@@ -190,91 +270,6 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
     return mesh;
   }
 
-  // File normals: one vertex per distinct (position, unit normal), numbered in order of
-  // first use, which is what JoinIdenticalVertices on the assimp path gives. Hashing the
-  // whole key of every corner was the slow part (most of a 1M-triangle load): every
-  // facet brings a new normal, so nearly every corner missed the cache of recent keys and
-  // went to a table of millions of slots. But two corners can share a vertex only if they
-  // share a position, and a position has only a few corners (its valence). So positions
-  // are welded first (the cheap weld: a position's corners are near each other in the
-  // file), then normals are compared only among the corners of each position.
-  std::vector<Vec3> unit;
-  ResizeFresh(unit, triangles);
-  parallel::ForRanges(0, triangles, 16384, [&](size_t lo, size_t hi) {
-    for (size_t t = lo; t < hi; ++t) unit[t] = UnitNormal(facet(t));
-  });
-  std::vector<uint32_t> positionOf;
-  ResizeFresh(positionOf, corners);
-  const size_t positions = [&] {
-    const std::vector<uint32_t> first = WeldCorners<3>(corners, positionKey, positionOf.data());
-    parallel::ForRanges(0, first.size(), 16384, [&](size_t lo, size_t hi) {
-      for (size_t v = lo; v < hi; ++v) {
-        if (!Finite(Read3(corner(first[v])))) {
-          noteBad(v);
-          break;
-        }
-      }
-    });
-    failIfBad(first);
-    return first.size();
-  }();
-  // The corners of each position, in corner order (a counting sort).
-  std::vector<uint32_t> start(positions + 1, 0);
-  for (size_t c = 0; c < corners; ++c) ++start[positionOf[c] + 1];
-  for (size_t v = 0; v < positions; ++v) start[v + 1] += start[v];
-  std::vector<uint32_t> members;
-  ResizeFresh(members, corners);
-  {
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t c = 0; c < corners; ++c) members[fill[positionOf[c]]++] = static_cast<uint32_t>(c);
-  }
-  positionOf = {};
-  // Per position: its corners sorted by normal bits, then by corner; each run of equal
-  // normals is one vertex, owned by the run's first corner. mesh.indices[c] holds c's
-  // owner until the numbering below.
-  parallel::ForRanges(0, positions, 4096, [&](size_t lo, size_t hi) {
-    std::vector<std::array<uint32_t, 4>> keys;  // normal bits, corner
-    for (size_t v = lo; v < hi; ++v) {
-      keys.clear();
-      for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
-        const Vec3 n = unit[members[i] / 3];
-        keys.push_back({FoldedBits(n.x), FoldedBits(n.y), FoldedBits(n.z), members[i]});
-      }
-      std::sort(keys.begin(), keys.end());
-      uint32_t owner = 0;
-      for (size_t k = 0; k < keys.size(); ++k) {
-        const bool sameNormal = k > 0 && keys[k][0] == keys[k - 1][0] &&
-                                keys[k][1] == keys[k - 1][1] && keys[k][2] == keys[k - 1][2];
-        if (!sameNormal) owner = keys[k][3];
-        mesh.indices[keys[k][3]] = owner;
-      }
-    }
-  });
-  // Number the vertices in order of their first corner; every other corner takes its
-  // owner's number (the owner comes earlier, so it is already numbered).
-  std::vector<uint32_t> first;
-  first.reserve(corners);
-  AdviseHugePages(first.data(), corners * sizeof(uint32_t));
-  for (size_t c = 0; c < corners; ++c) {
-    const uint32_t o = mesh.indices[c];
-    if (o == c) {
-      mesh.indices[c] = static_cast<uint32_t>(first.size());
-      first.push_back(static_cast<uint32_t>(c));
-    } else {
-      mesh.indices[c] = mesh.indices[o];
-    }
-  }
-  members = {};
-  start = {};
-  ResizeFresh(mesh.positions, first.size());
-  ResizeFresh(mesh.normals, first.size());
-  parallel::ForRanges(0, first.size(), 16384, [&](size_t lo, size_t hi) {
-    for (size_t v = lo; v < hi; ++v) {
-      mesh.positions[v] = Position(corner(first[v]));
-      mesh.normals[v] = unit[first[v] / 3];
-    }
-  });
-  return mesh;
 }
 
 }  // namespace fastshade::detail

@@ -20,8 +20,10 @@
 namespace fastshade::detail {
 
 // Loads a binary STL whose size the caller has checked against its header count
-// (`triangles`, non-zero and within options.max_triangles). Same mesh, bit for bit, as
-// LoadModelWithAssimp gives for the file; throws Error ("PATH: problem").
+// (`triangles`, non-zero and within options.max_triangles); throws Error ("PATH:
+// problem"). With computed normals, the same mesh, bit for bit, as LoadModelWithAssimp
+// gives for the file; with facet normals, the same corners (every corner's position and
+// normal bits), though fewer of them share a vertex.
 Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOptions& options);
 
 // LoadModel without the direct readers (binary STL here, plain OBJ in io/obj_reader.h):

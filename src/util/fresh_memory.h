@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+
 namespace fastshade::detail {
 
 // Asks for transparent huge pages (2 MiB) on the whole 2 MiB pages inside

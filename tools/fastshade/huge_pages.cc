@@ -1,6 +1,7 @@
-// The command's operator new: blocks of 1 MiB and more come from their own mappings,
+// The command's operator new: blocks of 256 KiB and more come from their own mappings,
 // aligned to 2 MiB and rounded up to whole 2 MiB pages, with MADV_HUGEPAGE; smaller ones
-// from malloc as usual. Why: `fastshade render` is a short process, and every big array
+// from malloc as usual. (From 256 KiB, one 2 MiB page is cheaper to fault in than the
+// block's 64 or more small pages; the cost is resident memory, at most 2 MiB a block.) Why: `fastshade render` is a short process, and every big array
 // it has (the model file's mesh, the weld's tables, the renderer's vertex streams, setup
 // records and bins) is fresh memory touched once. On the VMs this runs on, a fresh 4 KiB
 // page costs ~13 us to fault in (memset of fresh memory: ~300 MB/s) and a 2 MiB page
@@ -24,7 +25,7 @@
 namespace {
 
 constexpr size_t kHugePage = size_t{2} << 20;
-constexpr size_t kBigFrom = size_t{1} << 20;
+constexpr size_t kBigFrom = size_t{256} << 10;
 
 // The live big blocks: start address and mapped length. A delete looks here only for
 // 2 MiB-aligned pointers (malloc's are 16 bytes past a chunk header, so almost never),
