@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "geometry/clip.h"
 #include "parallel/parallel.h"
@@ -23,7 +24,12 @@ ScreenVertex ToScreen(const ClipVertex& v, int numAttrs, float width, float heig
   s.x = (v.clip.x * s.invW * 0.5f + 0.5f) * width;
   s.y = (0.5f - v.clip.y * s.invW * 0.5f) * height;
   s.z = v.clip.z * s.invW * 0.5f + 0.5f;
-  for (int k = 0; k < numAttrs; ++k) s.attr[k] = v.attr[k];
+  // All six attribute slots, not numAttrs of them: a fixed copy is a few vector moves,
+  // while the variable-length loop became a memcpy call per vertex, a third of this loop's
+  // time in a Gouraud frame of small triangles. The unused slots are never read.
+  static_assert(sizeof(s.attr) <= sizeof(v.attr));
+  (void)numAttrs;
+  std::memcpy(s.attr, v.attr, sizeof(s.attr));
   return s;
 }
 
@@ -128,6 +134,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
   const bool highlight = shading.model == ShadingModel::kGouraud && shading.gouraudMethod == shade::GouraudMethod::kHighlight;
   std::vector<HighlightCounters> highlightCounts(numChunks);
 
+  const bool needNormals = !flat && (shading.adaptive || highlight);  // AdaptiveTriangle's normals
   const size_t threads = size_t(parallel::MaxConcurrency());
   arenas->BeginFrame(threads, ArenaRecords(total, threads));
   parallel::For(size_t(0), numChunks, [&](size_t c) {
@@ -140,42 +147,46 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       while (g >= firstTriangle[m + 1]) ++m;
       const ModelInput& model = models[m];
       const uint32_t* idx = &model.mesh->indices[(g - firstTriangle[m]) * 3];
-      // The corners' vertex-stage output: from the model's stream, or computed here.
-      geometry::TransformedVertex tv[3];
+      // The corners' vertex-stage output: from the model's stream, or computed here. Only
+      // what the mode uses is copied (this loop is a fifth of a Gouraud frame).
+      ClipVertex cv[3];
+      Vec3 world[3], normal[3];  // flat; adaptive and highlight (normal)
+      uint8_t fullModel[3] = {0, 0, 0};
+      auto attributes = [&](int i, Vec3 front, Vec3 back, Vec3 n) {
+        if (shading.model == ShadingModel::kGouraud) {
+          cv[i].attr[0] = front.x, cv[i].attr[1] = front.y, cv[i].attr[2] = front.z;
+          if (twoSided) cv[i].attr[3] = back.x, cv[i].attr[4] = back.y, cv[i].attr[5] = back.z;
+        } else if (shading.model == ShadingModel::kPhong) {
+          cv[i].attr[0] = n.x, cv[i].attr[1] = n.y, cv[i].attr[2] = n.z;
+        }
+      };
+      bool finite = true;
       for (int i = 0; i < 3; ++i) {
         const uint32_t k = idx[i];
         if (model.verts == nullptr) {
-          tv[i] = geometry::TransformVertex(*model.transform, model.mesh->positions[k],
-                                            flat ? Vec3() : model.mesh->normals[k]);
-          continue;
-        }
-        const geometry::VertexStream& vs = *model.verts;
-        tv[i].clip = vs.clip[k];
-        if (flat) {
-          tv[i].world = vs.world[k];
-          continue;
-        }
-        tv[i].normal = vs.normal[k];
-        if (!vs.colorFront.empty()) tv[i].colorFront = vs.colorFront[k];
-        if (!vs.colorBack.empty()) tv[i].colorBack = vs.colorBack[k];
-        if (!vs.fullModel.empty()) tv[i].fullModel = vs.fullModel[k];
-      }
-      ClipVertex cv[3];
-      bool finite = true;
-      for (int i = 0; i < 3; ++i) {
-        cv[i].clip = tv[i].clip;
-        finite = finite && Finite(cv[i].clip);
-        if (shading.model == ShadingModel::kGouraud) {
-          const Vec3 f = tv[i].colorFront;
-          cv[i].attr[0] = f.x, cv[i].attr[1] = f.y, cv[i].attr[2] = f.z;
-          if (twoSided) {
-            const Vec3 b = tv[i].colorBack;
-            cv[i].attr[3] = b.x, cv[i].attr[4] = b.y, cv[i].attr[5] = b.z;
+          const geometry::TransformedVertex v = geometry::TransformVertex(
+              *model.transform, model.mesh->positions[k], flat ? Vec3() : model.mesh->normals[k]);
+          cv[i].clip = v.clip;
+          world[i] = v.world, normal[i] = v.normal, fullModel[i] = v.fullModel;
+          attributes(i, v.colorFront, v.colorBack, v.normal);
+        } else {
+          const geometry::VertexStream& vs = *model.verts;
+          cv[i].clip = vs.clip[k];
+          if (flat) {
+            world[i] = vs.world[k];
+          } else if (shading.model == ShadingModel::kGouraud) {
+            cv[i].attr[0] = vs.colorFront[k].x, cv[i].attr[1] = vs.colorFront[k].y, cv[i].attr[2] = vs.colorFront[k].z;
+            if (twoSided) cv[i].attr[3] = vs.colorBack[k].x, cv[i].attr[4] = vs.colorBack[k].y, cv[i].attr[5] = vs.colorBack[k].z;
+            if (needNormals) {
+              normal[i] = vs.normal[k];
+              if (!vs.fullModel.empty()) fullModel[i] = vs.fullModel[k];
+            }
+          } else {
+            normal[i] = vs.normal[k];
+            attributes(i, Vec3(), Vec3(), normal[i]);
           }
-        } else if (shading.model == ShadingModel::kPhong) {
-          const Vec3 n = tv[i].normal;
-          cv[i].attr[0] = n.x, cv[i].attr[1] = n.y, cv[i].attr[2] = n.z;
         }
+        finite = finite && Finite(cv[i].clip);
       }
       if (!finite) continue;
       const uint32_t c0 = geometry::OutCode(cv[0].clip, volume), c1 = geometry::OutCode(cv[1].clip, volume),
@@ -187,7 +198,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       uint32_t frontColor = 0, backColor = 0;
       AdaptiveTriangle adaptive;  // what adaptive shading decides by (MarkAdaptive)
       if (flat) {
-        const Vec3 p0 = tv[0].world, p1 = tv[1].world, p2 = tv[2].world;
+        const Vec3 p0 = world[0], p1 = world[1], p2 = world[2];
         const Vec3 n = Normalize(Cross(p1 - p0, p2 - p0));
         const shade::FrameMaterial& mat = shading.materials[model.material];
         const int nl = int(shading.lights.size());
@@ -201,8 +212,8 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
         }
       } else if (shading.adaptive || highlight) {
         for (int i = 0; i < 3; ++i) {
-          adaptive.normal[i] = tv[i].normal;
-          adaptive.vertexFull[i] = tv[i].fullModel;
+          adaptive.normal[i] = normal[i];
+          adaptive.vertexFull[i] = fullModel[i];
         }
       }
       const size_t firstPiece = chunk.tris.size();

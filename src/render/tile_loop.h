@@ -58,8 +58,9 @@ inline void ForEachTileTriangle(const TileContext& ctx, const TileRect& r, int t
                                 TriangleFn&& shadeTriangle) {
   for (size_t c = 0; c < ctx.numChunks; ++c) {
     const BinnedChunk& chunk = ctx.chunks[c];
+    const raster::TriangleSetup* tris = chunk.tris.data();
     for (uint32_t i = chunk.offsets[tile], end = chunk.offsets[tile + 1]; i < end; ++i) {
-      const raster::TriangleSetup& tri = chunk.tris[chunk.ids[i]];
+      const raster::TriangleSetup& tri = tris[chunk.ids[i]];
       shadeTriangle(tri, [&](auto&& spanFn) { raster::WalkSpans(tri, r.x0, r.y0, r.x1, r.y1, spanFn); });
     }
   }
