@@ -22,12 +22,11 @@ class FloorStepper {
   int64_t value() const { return q_; }
   void Step() {
     // (q, r) + (qStep, rStep) with 0 <= r < d kept: scalar meaning q = floor(m / d).
-    q_ += qStep_;
+    // Branch-free (the carry is data-dependent): if (r >= d) { r -= d; q += 1; }
     r_ += rStep_;
-    if (r_ >= d_) {
-      r_ -= d_;
-      q_ += 1;
-    }
+    const bool carry = r_ >= d_;
+    q_ += qStep_ + int64_t{carry};
+    r_ -= carry ? d_ : 0;
   }
 
  private:
@@ -50,41 +49,43 @@ inline void WalkSpans(const TriangleSetup& tri, int rx0, int ry0, int rx1, int r
   const int x0 = std::max<int>(rx0, tri.minX), x1 = std::min<int>(rx1, tri.maxX);
   const int y0 = std::max<int>(ry0, tri.minY), y1 = std::min<int>(ry1, tri.maxY);
   if (x0 >= x1 || y0 >= y1) return;
-  const int width = x1 - x0;
+  const int64_t width = x1 - x0;
 
   // For edge i, E(x0 + k, y) = E0(y) + stepX*k must be >= 0.
   //   stepX > 0:  k >= ceil(-E0 / stepX)  = floor((-E0 + stepX - 1) / stepX)   (lower bound)
   //   stepX < 0:  k <= floor(E0 / -stepX)                                      (upper bound)
-  //   stepX == 0: the whole row or nothing, by the sign of E0.
-  FloorStepper lower[3], upper[3];
-  int numLower = 0, numUpper = 0;
-  int64_t flatE[3], flatStep[3];
-  int numFlat = 0;
+  //   stepX == 0: the whole row or nothing, by the sign of E0 (a stepper of d = 1 that
+  //               tracks E0 itself: its value is E0, its remainder stays 0).
+  // The row loop is branch-free over all three edges, so that the steppers stay in
+  // registers and no data-dependent branch mispredicts (with small triangles, a few rows
+  // each, the walk was a fifth of a Gouraud frame); its scalar meaning per edge:
+  //   lower: kLo = max(kLo, value);  upper: kHi = min(kHi, value + 1);
+  //   flat:  if (value < 0) kHi = 0.
+  FloorStepper edge[3];
+  int kind[3];  // +1 lower bound, -1 upper bound, 0 flat
   for (int i = 0; i < 3; ++i) {
     const int64_t e0 = tri.edges.e00[i] + tri.edges.stepX[i] * x0 + tri.edges.stepY[i] * y0;
     const int64_t sx = tri.edges.stepX[i], sy = tri.edges.stepY[i];
     if (sx > 0) {
-      lower[numLower++] = FloorStepper(-e0 + sx - 1, sx, -sy);
+      edge[i] = FloorStepper(-e0 + sx - 1, sx, -sy);
+      kind[i] = 1;
     } else if (sx < 0) {
-      upper[numUpper++] = FloorStepper(e0, -sx, sy);
+      edge[i] = FloorStepper(e0, -sx, sy);
+      kind[i] = -1;
     } else {
-      flatE[numFlat] = e0;
-      flatStep[numFlat++] = sy;
+      edge[i] = FloorStepper(e0, 1, sy);
+      kind[i] = 0;
     }
   }
   for (int y = y0; y < y1; ++y) {
     int64_t kLo = 0, kHi = width;  // [kLo, kHi)
-    for (int i = 0; i < numLower; ++i) {
-      kLo = std::max(kLo, lower[i].value());
-      lower[i].Step();
-    }
-    for (int i = 0; i < numUpper; ++i) {
-      kHi = std::min(kHi, upper[i].value() + 1);
-      upper[i].Step();
-    }
-    for (int i = 0; i < numFlat; ++i) {
-      if (flatE[i] < 0) kHi = 0;
-      flatE[i] += flatStep[i];
+    for (int i = 0; i < 3; ++i) {
+      const int64_t v = edge[i].value();
+      const int64_t lo = kind[i] > 0 ? v : int64_t{0};
+      const int64_t hi = kind[i] < 0 ? v + 1 : (kind[i] == 0 && v < 0 ? int64_t{0} : width);
+      kLo = std::max(kLo, lo);
+      kHi = std::min(kHi, hi);
+      edge[i].Step();
     }
     if (kLo < kHi) span(y, x0 + int(kLo), x0 + int(kHi));
   }
