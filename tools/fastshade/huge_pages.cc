@@ -12,7 +12,16 @@
 // operator new is the program's choice, not a library's); it advises the fresh buffers
 // it owns (detail::ResizeFresh). Under ASan and TSan their own allocators stay in charge.
 
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define FASTSHADE_SANITIZED_ALLOCATOR 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define FASTSHADE_SANITIZED_ALLOCATOR 1
+#endif
+
+#if !defined(FASTSHADE_SANITIZED_ALLOCATOR)
 
 #include <sys/mman.h>
 
