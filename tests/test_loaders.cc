@@ -19,7 +19,6 @@
 #include <map>
 #include <optional>
 #include <random>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -332,13 +331,8 @@ std::vector<std::array<Vec3, 4>> GridFacets(bool withNormals) {
 }
 
 TEST(BinaryStl, DirectReaderMatchesAssimp) {
-  {
-    // Facet normals, the corners of each face written next to each other: the reader's
-    // cache of recent corners shares them as assimp's full weld does.
-    const Mesh direct = LoadModel(Model("cube_binary.stl"));
-    const Mesh viaAssimp = detail::LoadModelWithAssimp(Model("cube_binary.stl"));
-    ExpectSameCorners(direct, viaAssimp);
-    EXPECT_EQ(direct.positions.size(), viaAssimp.positions.size());
+  for (const char* name : {"cube_binary.stl"}) {  // zero normals: computed
+    ExpectSameMesh(LoadModel(Model(name)), detail::LoadModelWithAssimp(Model(name)));
   }
   for (bool normals : {false, true}) {
     const std::string path =
@@ -351,8 +345,7 @@ TEST(BinaryStl, DirectReaderMatchesAssimp) {
       EXPECT_EQ(direct.TriangleCount(), 2401u);
       if (normals) {
         ExpectSameCorners(direct, viaAssimp);
-        EXPECT_GE(direct.positions.size(), viaAssimp.positions.size());
-        EXPECT_LE(direct.positions.size(), direct.indices.size());
+        EXPECT_EQ(direct.positions.size(), direct.indices.size());
       } else {
         ExpectSameMesh(direct, viaAssimp);
       }
@@ -360,46 +353,29 @@ TEST(BinaryStl, DirectReaderMatchesAssimp) {
   }
 }
 
-// Facet normals with coplanar fans far apart in the file: a flat grid written twice, the
-// second copy after a strip of other facets that puts it in the reader's next block of
-// 16384 facets. Its corners get vertices of their own, and the corners are still the
-// assimp path's, at any thread count.
-TEST(BinaryStl, FacetNormalsFarRepeatsKeepTheirCorners) {
+// Facet normals, big enough for several of the reader's blocks (16384 facets each), a
+// flat grid whose corners repeat many times: every corner keeps the assimp path's bits,
+// each is a vertex of its own, numbered in corner order, at any thread count.
+TEST(BinaryStl, FacetNormalsOneVertexPerCornerAtAnyThreadCount) {
   std::vector<std::array<Vec3, 4>> facets;
-  for (int copy = 0; copy < 2; ++copy) {
-    while (copy == 1 && facets.size() < 16384) {
-      const float x = 0.01f * float(facets.size());
-      facets.push_back({Vec3(0, 0, 1), Vec3(x, 5, 1), Vec3(x + 1, 5, 1), Vec3(x, 6, 1)});
-    }
-    for (int i = 0; i < 50; ++i) {
-      for (int j = 0; j < 20; ++j) {
-        const Vec3 a(0.1f * i, 0, 0.1f * j), b(0.1f * (i + 1), 0, 0.1f * j), c(0.1f * i, 0, 0.1f * (j + 1)),
-            d(0.1f * (i + 1), 0, 0.1f * (j + 1));
-        facets.push_back({Vec3(0, 1, 0), a, c, b});
-        facets.push_back({Vec3(0, 1, 0), b, c, d});
-      }
-    }
+  while (facets.size() < 40000) {
+    const int i = int(facets.size() / 2) % 200, j = int(facets.size() / 400);
+    const Vec3 a(0.1f * i, 0, 0.1f * j), b(0.1f * (i + 1), 0, 0.1f * j), c(0.1f * i, 0, 0.1f * (j + 1)),
+        d(0.1f * (i + 1), 0, 0.1f * (j + 1));
+    facets.push_back({Vec3(0, 2, 0), a, c, b});
+    facets.push_back({Vec3(0, 2, 0), b, c, d});
   }
-  const std::string path = WriteBinaryStl("far_repeats.stl", facets);
+  const std::string path = WriteBinaryStl("facets_blocks.stl", facets);
   const Mesh viaAssimp = detail::LoadModelWithAssimp(path);
+  EXPECT_EQ(viaAssimp.positions.size(), 201u * 101u);  // one vertex per grid point
   Mesh reference;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     reference = LoadModel(path);
   }
   ExpectSameCorners(reference, viaAssimp);
-  // The vertices of each copy's corners: shared between the copies by assimp's weld, one
-  // per grid point; not by the reader, which still shares each copy's fans.
-  const size_t copyCorners = 3 * 2000, second = 3 * (facets.size() - 2000);
-  auto verticesOf = [&](const Mesh& m, size_t from) {
-    return std::set<uint32_t>(m.indices.begin() + from, m.indices.begin() + from + copyCorners);
-  };
-  EXPECT_EQ(verticesOf(viaAssimp, 0), verticesOf(viaAssimp, second));
-  EXPECT_EQ(verticesOf(viaAssimp, 0).size(), 51u * 21u);
-  const std::set<uint32_t> first = verticesOf(reference, 0), last = verticesOf(reference, second);
-  EXPECT_LT(first.size(), copyCorners / 2);
-  EXPECT_LT(last.size(), copyCorners / 2);
-  EXPECT_LT(*first.rbegin(), *last.begin());
+  ASSERT_EQ(reference.positions.size(), reference.indices.size());
+  for (size_t c = 0; c < reference.indices.size(); ++c) ASSERT_EQ(reference.indices[c], c);
   for (size_t threads : {2, 3, 8}) {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
     ExpectSameMesh(LoadModel(path), reference);

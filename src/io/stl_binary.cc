@@ -8,7 +8,7 @@
 // the output mesh. Everything else (ASCII STL, every other format) still goes through
 // assimp. For a file whose normals are computed, LoadModelWithAssimp gives the same mesh,
 // bit for bit; for one with facet normals, the same corners (each corner's position and
-// normal, bit for bit) with fewer corners sharing a vertex (below). The tests hold the two
+// normal, bit for bit), each corner a vertex of its own (below). The tests hold the two
 // to that, so the image does not depend on the reader.
 
 #include "io/stl_binary.h"
@@ -164,90 +164,54 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   };
   // File normals, when every facet has a usable one (finite and non-zero; otherwise,
   // e.g. the all-zero normals many writers emit, the mesh gets computed normals). Every
-  // facet is flat, so a corner shares a vertex only with corners of the same position and
-  // the same facet normal, which on a curved surface is none: the exact weld
-  // (JoinIdenticalVertices on the assimp path) cost most of a 1M-triangle load and left
-  // ~3 vertices per facet anyway. So a corner is a vertex of its own unless its
-  // (position, unit normal) bits equal a key in a small cache of recent corners of its
-  // block, which catches the fans of coplanar facets that CAD exporters write next to
-  // each other. A vertex that is not shared only repeats another's bits, so the image is
-  // the same; the tests hold every corner to the assimp path's bits. Blocks are fixed
-  // runs of facets, so the mesh is the same at any thread count; vertices are numbered in
-  // order of first corner. The normals are checked on the way, so a file is read once;
-  // one of zero normals stops at its first facet.
+  // facet is flat, so a corner could share a vertex only with corners of the same
+  // position and the same facet normal, which on a curved surface is none: the exact
+  // weld (JoinIdenticalVertices on the assimp path) cost most of a 1M-triangle load and
+  // left ~3 vertices per facet anyway. So every corner is a vertex of its own, written in
+  // one parallel pass over the file, which also checks the normals. A vertex that another
+  // reader would share only repeats that vertex's bits, so the image is the same (the
+  // triangle stage transforms such a mesh per corner anyway, geometry::TransformPerCorner);
+  // the tests hold every corner to the assimp path's bits. A file whose first normal is
+  // unusable (a file of zero normals) is not read here at all.
   auto LoadFacetNormals = [&](Mesh& out) {
+    auto usableNormal = [&](size_t t) {
+      const aiVector3D raw = Read3(facet(t));
+      return Finite(raw) && raw.SquareLength() > 1e-24f;
+    };
+    if (!usableNormal(0)) return false;
+    // Two fresh arrays of 36 MB for 1M facets: each is faulted in (and zeroed by the
+    // kernel) on a thread of its own, which halved this step on two cores.
+    parallel::For(0, 2, [&](int i) { ResizeFresh(i == 0 ? out.positions : out.normals, corners); });
     constexpr size_t kBlockFacets = 16384;
-    constexpr int kRecentBits = 12;
-    constexpr uint32_t kFirst = uint32_t{1} << 31;  // on a corner's local index: its vertex's first corner
-    using Key = WeldKey<6>;
-    struct Recent {
-      Key key;
-      uint32_t id;
-    };
-    struct Block {
-      uint32_t vertices = 0;
-      size_t offset = 0;           // its first output vertex
-      size_t firstBad = SIZE_MAX;  // its first corner with a non-finite coordinate
-    };
     const size_t blockCount = (size_t{triangles} + kBlockFacets - 1) / kBlockFacets;
-    std::vector<Block> blocks(blockCount);
+    std::vector<size_t> blockBad(blockCount, SIZE_MAX);  // per block: its first non-finite corner
     std::atomic<bool> usable{true};
     parallel::For(size_t{0}, blockCount, [&](size_t b) {
-      Block& block = blocks[b];
       const size_t t0 = b * kBlockFacets, t1 = std::min<size_t>(triangles, t0 + kBlockFacets);
-      auto usableAt = [&](size_t t) {
-        const aiVector3D raw = Read3(facet(t));
-        if (!(Finite(raw) && raw.SquareLength() > 1e-24f)) usable.store(false, std::memory_order_relaxed);
-        return usable.load(std::memory_order_relaxed);
-      };
-      if (!usableAt(t0)) return;  // before the cache is allocated: a zero-normal file costs nothing here
-      std::vector<Recent> recent(size_t{1} << kRecentBits, Recent{Key{}, UINT32_MAX});
       for (size_t t = t0; t < t1; ++t) {
-        if (!usableAt(t)) return;
+        if (!usableNormal(t)) usable.store(false, std::memory_order_relaxed);
+        if (!usable.load(std::memory_order_relaxed)) return;
         const Vec3 n = UnitNormal(facet(t));
         for (size_t c = 3 * t; c < 3 * t + 3; ++c) {
           const Vec3 p = Position(corner(c));
           if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
-            block.firstBad = std::min(block.firstBad, c);
+            blockBad[b] = std::min(blockBad[b], c);
           }
-          const Key k{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
-                      FoldedBits(n.x), FoldedBits(n.y), FoldedBits(n.z)};
-          Recent& r = recent[RecentHash<6>(k) >> (32 - kRecentBits)];
-          if (r.id != UINT32_MAX && SameKey<6>(r.key, k)) {
-            out.indices[c] = r.id;
-          } else {
-            r = {k, block.vertices++};
-            out.indices[c] = r.id | kFirst;
-          }
+          out.positions[c] = p;
+          out.normals[c] = n;
+          out.indices[c] = static_cast<uint32_t>(c);
         }
       }
     });
-    if (!usable.load()) return false;
-    size_t vertices = 0;
-    for (Block& block : blocks) {
-      // The first non-finite corner in the file is the error assimp's path reports.
-      if (block.firstBad != SIZE_MAX) {
-        Fail(path, "vertex with non-finite coordinates " + Format3(Read3(corner(block.firstBad))));
-      }
-      block.offset = vertices;
-      vertices += block.vertices;
+    if (!usable.load()) {
+      out.positions = {};
+      out.normals = {};
+      return false;
     }
-    // Two fresh arrays of 36 MB for 1M facets: each is faulted in (and zeroed by the
-    // kernel) on a thread of its own, which halved this step on two cores.
-    parallel::For(0, 2, [&](int i) { ResizeFresh(i == 0 ? out.positions : out.normals, vertices); });
-    parallel::For(size_t{0}, blockCount, [&](size_t b) {
-      const size_t c0 = 3 * b * kBlockFacets, c1 = std::min(corners, c0 + 3 * kBlockFacets);
-      const size_t offset = blocks[b].offset;
-      for (size_t c = c0; c < c1; ++c) {
-        const uint32_t local = out.indices[c];
-        const size_t v = offset + (local & ~kFirst);
-        if (local & kFirst) {
-          out.positions[v] = Position(corner(c));
-          out.normals[v] = UnitNormal(facet(c / 3));
-        }
-        out.indices[c] = static_cast<uint32_t>(v);
-      }
-    });
+    // The first non-finite corner in the file is the error assimp's path reports.
+    for (const size_t bad : blockBad) {
+      if (bad != SIZE_MAX) Fail(path, "vertex with non-finite coordinates " + Format3(Read3(corner(bad))));
+    }
     return true;
   };
 

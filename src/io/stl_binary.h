@@ -23,7 +23,7 @@ namespace fastshade::detail {
 // (`triangles`, non-zero and within options.max_triangles); throws Error ("PATH:
 // problem"). With computed normals, the same mesh, bit for bit, as LoadModelWithAssimp
 // gives for the file; with facet normals, the same corners (every corner's position and
-// normal bits), though fewer of them share a vertex.
+// normal bits), each corner a vertex of its own.
 Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOptions& options);
 
 // LoadModel without the direct readers (binary STL here, plain OBJ in io/obj_reader.h):
