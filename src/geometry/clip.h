@@ -17,7 +17,7 @@ inline constexpr int kMaxClipVerts = 9;
 
 struct ClipVertex {
   Vec4 clip;
-  float attr[kMaxClipAttrs];
+  float attr[kMaxClipAttrs] = {};  // unused slots stay 0 (ToScreen copies all six)
 };
 
 // Guard band in NDC units: |x| <= guardX * w and |y| <= guardY * w.
