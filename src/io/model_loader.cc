@@ -33,6 +33,7 @@
 #include "fastshade/error.h"
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "io/ai_vector.h"
 #include "io/obj_reader.h"
 #include "io/stl_binary.h"
 
@@ -624,15 +625,8 @@ void PrecheckGltf(const std::string& path) {
 // ---------------------------------------------------------------------------------------
 // Scene checks and merging.
 
-bool Finite(const aiVector3D& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-std::string Format3(const aiVector3D& v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v.x, v.y, v.z);
-  return buf;
-}
+using detail::Finite;
+using detail::Format3;
 
 // One mesh reference of a node, with the node's accumulated transform.
 struct Instance {

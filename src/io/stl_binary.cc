@@ -12,6 +12,7 @@
 // to that, so the image does not depend on the reader.
 
 #include "io/stl_binary.h"
+#include "io/ai_vector.h"
 #include "parallel/parallel.h"
 
 #include <assimp/types.h>
@@ -100,16 +101,6 @@ aiVector3D Read3(const unsigned char* p) {
   float f[3];
   std::memcpy(f, p, sizeof f);
   return {f[0], f[1], f[2]};
-}
-
-bool Finite(const aiVector3D& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-std::string Format3(const aiVector3D& v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v.x, v.y, v.z);
-  return buf;
 }
 
 // What the assimp path does to a position: the root node's identity transform, under
