@@ -207,25 +207,23 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   };
 
   if (LoadFacetNormals(mesh)) return mesh;
-  {
-    // Computed normals: weld by position, then smooth (ComputeSmoothNormals' own steps).
-    const std::vector<uint32_t> first = WeldCorners<3>(corners, positionKey, mesh.indices.data());
-    ResizeFresh(mesh.positions, first.size());
-    parallel::ForRanges(0, first.size(), 16384, [&](size_t lo, size_t hi) {
-      for (size_t v = lo; v < hi; ++v) {
-        const Vec3 p = Position(corner(first[v]));
-        mesh.positions[v] = p;
-        if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
-          noteBad(v);
-          break;
-        }
-      }
-    });
-    failIfBad(first);
-    SmoothNormalsOfWelded(mesh, options.crease_angle_deg);
-    return mesh;
-  }
 
+  // Computed normals: weld by position, then smooth (ComputeSmoothNormals' own steps).
+  const std::vector<uint32_t> first = WeldCorners<3>(corners, positionKey, mesh.indices.data());
+  ResizeFresh(mesh.positions, first.size());
+  parallel::ForRanges(0, first.size(), 16384, [&](size_t lo, size_t hi) {
+    for (size_t v = lo; v < hi; ++v) {
+      const Vec3 p = Position(corner(first[v]));
+      mesh.positions[v] = p;
+      if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+        noteBad(v);
+        break;
+      }
+    }
+  });
+  failIfBad(first);
+  SmoothNormalsOfWelded(mesh, options.crease_angle_deg);
+  return mesh;
 }
 
 }  // namespace fastshade::detail

@@ -18,17 +18,16 @@ using geometry::ClipVertex;
 using raster::ScreenVertex;
 
 // Viewport transform (OpenGL's, with row 0 at the top): NDC -> pixels, depth -> [0, 1].
-ScreenVertex ToScreen(const ClipVertex& v, int numAttrs, float width, float height) {
+ScreenVertex ToScreen(const ClipVertex& v, float width, float height) {
   ScreenVertex s;
   s.invW = 1.0f / v.clip.w;
   s.x = (v.clip.x * s.invW * 0.5f + 0.5f) * width;
   s.y = (0.5f - v.clip.y * s.invW * 0.5f) * height;
   s.z = v.clip.z * s.invW * 0.5f + 0.5f;
-  // All six attribute slots, not numAttrs of them: a fixed copy is a few vector moves,
+  // All six attribute slots, not only the used ones: a fixed copy is a few vector moves,
   // while the variable-length loop became a memcpy call per vertex, a third of this loop's
   // time in a Gouraud frame of small triangles. The unused slots are never read.
   static_assert(sizeof(s.attr) <= sizeof(v.attr));
-  (void)numAttrs;
   std::memcpy(s.attr, v.attr, sizeof(s.attr));
   return s;
 }
@@ -175,8 +174,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
           if (flat) {
             world[i] = vs.world[k];
           } else if (shading.model == ShadingModel::kGouraud) {
-            cv[i].attr[0] = vs.colorFront[k].x, cv[i].attr[1] = vs.colorFront[k].y, cv[i].attr[2] = vs.colorFront[k].z;
-            if (twoSided) cv[i].attr[3] = vs.colorBack[k].x, cv[i].attr[4] = vs.colorBack[k].y, cv[i].attr[5] = vs.colorBack[k].z;
+            attributes(i, vs.colorFront[k], twoSided ? vs.colorBack[k] : Vec3(), Vec3());
             if (needNormals) {
               normal[i] = vs.normal[k];
               if (!vs.fullModel.empty()) fullModel[i] = vs.fullModel[k];
@@ -220,7 +218,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
 
       ScreenVertex sv[geometry::kMaxClipVerts];
       if ((c0 | c1 | c2) == 0) {
-        for (int i = 0; i < 3; ++i) sv[i] = ToScreen(cv[i], layout.numAttrs, fw, fh);
+        for (int i = 0; i < 3; ++i) sv[i] = ToScreen(cv[i], fw, fh);
         if (highlight)
           setupCounts[c] += EmitHighlightTriangle(sv, adaptive.normal, width, height, layout.setup, model.material,
                                                   shading, &chunk, &highlightCounts[c]);
@@ -233,7 +231,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       // A clipped triangle is shaded unsplit by the highlight method (docs/HIGHLIGHTS.md).
       ClipVertex poly[geometry::kMaxClipVerts];
       const int n = geometry::ClipPolygon(cv, layout.numAttrs, c0 | c1 | c2, volume, poly);
-      for (int i = 0; i < n; ++i) sv[i] = ToScreen(poly[i], layout.numAttrs, fw, fh);
+      for (int i = 0; i < n; ++i) sv[i] = ToScreen(poly[i], fw, fh);
       for (int i = 1; i + 1 < n; ++i) {
         const ScreenVertex fan[3] = {sv[0], sv[i], sv[i + 1]};
         setupCounts[c] += EmitTriangle(fan, width, height, layout.setup, model.material, frontColor, backColor, &chunk);
