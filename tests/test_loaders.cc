@@ -882,6 +882,41 @@ TEST(ValidateMesh, Messages) {
   EXPECT_EQ(message(m), "model.obj: vertex 2 has a non-finite normal (inf, 0, 0)");
 }
 
+// ValidateMesh checks big meshes in parallel blocks; the error it reports is still the
+// first bad item in order, whichever block finds one first, at any thread count.
+TEST(ValidateMesh, ReportsTheFirstBadItemOfABigMesh) {
+  auto message = [](const Mesh& m, int threads) -> std::string {
+    std::string what = "(no error)";
+    parallel::WithThreads(threads, [&] {
+      try {
+        ValidateMesh(m, "big.stl");
+      } catch (const Error& e) {
+        what = e.what();
+      }
+    });
+    return what;
+  };
+  Mesh m;
+  m.positions.assign(300000, Vec3(1, 2, 3));
+  m.normals.assign(300000, Vec3(0, 0, 1));
+  for (uint32_t i = 0; i < 900000; ++i) m.indices.push_back(i % 300000);
+  for (int threads : {1, 2, 4}) {
+    EXPECT_EQ(message(m, threads), "(no error)");
+    Mesh bad = m;
+    bad.indices[800000] = 300000;
+    bad.indices[500001] = 400000;
+    EXPECT_EQ(message(bad, threads), "big.stl: triangle 166667 has vertex index 400000 out of range (300000 vertices)");
+    bad = m;
+    bad.positions[290000].z = INFINITY;
+    bad.positions[123456].x = -NAN;
+    EXPECT_EQ(message(bad, threads), "big.stl: vertex 123456 has a non-finite position (-nan, 2, 3)");
+    bad = m;
+    bad.normals[299999].y = NAN;
+    bad.normals[16384].x = -INFINITY;
+    EXPECT_EQ(message(bad, threads), "big.stl: vertex 16384 has a non-finite normal (-inf, 0, 1)");
+  }
+}
+
 // --- bad files ------------------------------------------------------------------------
 
 std::string LoadError(const std::string& path) {

@@ -2,7 +2,10 @@
 // own setup, binning and tile workers (render::CoverageCounts).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -158,6 +161,69 @@ TEST(Watertight, SubPixelTrianglesAndThreads) {
   const auto tris = JitteredGrid(400, 330, -1.0f, -1.0f, w + 1.0f, h + 1.0f, 0.24f, 11);
   ExpectCoveredOnce(tris, w, h, 1);
   EXPECT_EQ(render::CoverageCounts(tris, w, h, 1), render::CoverageCounts(tris, w, h, 2));
+}
+
+// SetupTriangle drops a small triangle (box of at most 2x2 pixel centres) that covers no
+// centre, and only such a one. Checked against an independent test: the signs of the
+// three edge cross products at each centre, on the snapped integer coordinates, either
+// winding; triangles with a centre exactly on an edge (where the fill rule decides) are
+// left to the watertightness tests above.
+TEST(Raster, SmallTrianglesThatCoverNoCentreAreDropped) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> corner(1.0f, 60.0f), step(-2.5f, 2.5f);
+  int dropped = 0, kept = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const float x = corner(rng), y = corner(rng);
+    const ScreenVertex v[3] = {V(x, y), V(x + step(rng), y + step(rng)), V(x + step(rng), y + step(rng))};
+    int64_t X[3], Y[3];
+    for (int i = 0; i < 3; ++i) {
+      X[i] = std::lrint(double(v[i].x) * raster::kSubpixel);
+      Y[i] = std::lrint(double(v[i].y) * raster::kSubpixel);
+    }
+    raster::TriangleSetup tri;
+    const raster::SetupResult result = raster::SetupTriangle(v, 64, 64, raster::SetupOptions{}, &tri);
+    if (result == raster::SetupResult::kDegenerate) continue;
+    int inside = 0;
+    bool onEdge = false;
+    int64_t lo[2] = {INT64_MAX, INT64_MAX}, hi[2] = {INT64_MIN, INT64_MIN};
+    for (int i = 0; i < 3; ++i) {
+      lo[0] = std::min(lo[0], X[i]), hi[0] = std::max(hi[0], X[i]);
+      lo[1] = std::min(lo[1], Y[i]), hi[1] = std::max(hi[1], Y[i]);
+    }
+    // The centres inside the snapped box, each tested.
+    int centresX = 0, centresY = 0;
+    for (int64_t p = 0; p < 64; ++p) {
+      const int64_t c = p * raster::kSubpixel + raster::kSubpixel / 2;
+      centresX += c >= lo[0] && c <= hi[0];
+      centresY += c >= lo[1] && c <= hi[1];
+    }
+    for (int64_t py = 0; py < 64; ++py) {
+      const int64_t cy = py * raster::kSubpixel + raster::kSubpixel / 2;
+      for (int64_t px = 0; px < 64; ++px) {
+        const int64_t cx = px * raster::kSubpixel + raster::kSubpixel / 2;
+        if (cx < lo[0] || cx > hi[0] || cy < lo[1] || cy > hi[1]) continue;
+        int positive = 0, negative = 0;
+        for (int i = 0; i < 3; ++i) {
+          const int a = i, b = (i + 1) % 3;
+          const int64_t cross = (X[b] - X[a]) * (cy - Y[a]) - (Y[b] - Y[a]) * (cx - X[a]);
+          positive += cross > 0, negative += cross < 0;
+          onEdge |= cross == 0;
+        }
+        inside += positive == 3 || negative == 3;
+      }
+    }
+    if (onEdge || centresX == 0 || centresY == 0 || centresX > 2 || centresY > 2) continue;
+    if (inside == 0) {
+      EXPECT_EQ(result, raster::SetupResult::kNoPixels) << "triangle " << n;
+      ++dropped;
+    } else {
+      EXPECT_EQ(result, raster::SetupResult::kOk) << "triangle " << n;
+      ++kept;
+    }
+  }
+  // Both kinds occur often enough for the test to mean something.
+  EXPECT_GT(dropped, 10000);
+  EXPECT_GT(kept, 10000);
 }
 
 TEST(Raster, TilesAndImageEdges) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -35,8 +36,6 @@ struct Key3 {
 };
 
 Key3 KeyOf(Vec3 v) { return {FloatKey(v.x), FloatKey(v.y), FloatKey(v.z)}; }
-
-bool IsFinite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 std::string Format3(Vec3 v) {
   char buf[96];
@@ -296,6 +295,39 @@ void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees) {
 
 }  // namespace detail
 
+namespace {
+
+// The first i in [0, n) with bad(i), or n: blocks in parallel, each first tested by a
+// branch-free pass (which the compiler vectorizes) and searched only when it has one.
+// ValidateMesh ran ~2.7 ms per 1M-triangle mesh on one thread, once in the loader and
+// once in the renderer; every mesh it passes has no bad item, so the fast pass is all.
+template <class Bad>
+size_t FirstBad(size_t n, const Bad& bad) {
+  constexpr size_t kBlock = 16384;
+  std::atomic<size_t> first{n};
+  parallel::ForRanges(0, n, kBlock, [&](size_t lo, size_t hi) {
+    bool any = false;
+    for (size_t i = lo; i < hi; ++i) any |= bad(i);
+    if (!any) return;
+    size_t i = lo;
+    while (!bad(i)) ++i;
+    size_t seen = first.load();
+    while (i < seen && !first.compare_exchange_weak(seen, i)) {
+    }
+  });
+  return first.load();
+}
+
+// Not inf or NaN, from the bits (all exponent bits set), so that the test vectorizes.
+bool NonFiniteBits(Vec3 v) {
+  uint32_t b[3];
+  std::memcpy(b, &v, sizeof b);
+  constexpr uint32_t kExp = 0x7f800000u;
+  return ((b[0] & kExp) == kExp) | ((b[1] & kExp) == kExp) | ((b[2] & kExp) == kExp);
+}
+
+}  // namespace
+
 void ValidateMesh(const Mesh& mesh, const std::string& source) {
   const std::string prefix = source + ": ";
   if (mesh.indices.size() % 3 != 0) {
@@ -303,28 +335,28 @@ void ValidateMesh(const Mesh& mesh, const std::string& source) {
                 " is not a multiple of 3");
   }
   const size_t vertexCount = mesh.positions.size();
-  for (size_t i = 0; i < mesh.indices.size(); ++i) {
-    if (mesh.indices[i] >= vertexCount) {
-      throw Error(prefix + "triangle " + std::to_string(i / 3) + " has vertex index " +
-                  std::to_string(mesh.indices[i]) + " out of range (" +
-                  std::to_string(vertexCount) + " vertices)");
-    }
+  const uint32_t* indices = mesh.indices.data();
+  const size_t i = FirstBad(mesh.indices.size(), [&](size_t k) { return indices[k] >= vertexCount; });
+  if (i < mesh.indices.size()) {
+    throw Error(prefix + "triangle " + std::to_string(i / 3) + " has vertex index " +
+                std::to_string(mesh.indices[i]) + " out of range (" +
+                std::to_string(vertexCount) + " vertices)");
   }
-  for (size_t i = 0; i < vertexCount; ++i) {
-    if (!IsFinite(mesh.positions[i])) {
-      throw Error(prefix + "vertex " + std::to_string(i) + " has a non-finite position " +
-                  Format3(mesh.positions[i]));
-    }
+  const Vec3* positions = mesh.positions.data();
+  const size_t p = FirstBad(vertexCount, [&](size_t k) { return NonFiniteBits(positions[k]); });
+  if (p < vertexCount) {
+    throw Error(prefix + "vertex " + std::to_string(p) + " has a non-finite position " +
+                Format3(mesh.positions[p]));
   }
   if (mesh.normals.size() != vertexCount) {
     throw Error(prefix + std::to_string(mesh.normals.size()) + " normals for " +
                 std::to_string(vertexCount) + " vertices");
   }
-  for (size_t i = 0; i < vertexCount; ++i) {
-    if (!IsFinite(mesh.normals[i])) {
-      throw Error(prefix + "vertex " + std::to_string(i) + " has a non-finite normal " +
-                  Format3(mesh.normals[i]));
-    }
+  const Vec3* normals = mesh.normals.data();
+  const size_t n = FirstBad(vertexCount, [&](size_t k) { return NonFiniteBits(normals[k]); });
+  if (n < vertexCount) {
+    throw Error(prefix + "vertex " + std::to_string(n) + " has a non-finite normal " +
+                Format3(mesh.normals[n]));
   }
 }
 

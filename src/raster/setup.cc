@@ -93,6 +93,23 @@ SetupResult SetupTriangle(const ScreenVertex vIn[3], int width, int height,
     out->edges.stepY[i] = B * kSubpixel;
   }
 
+  // A triangle whose box holds at most 2x2 pixel centres is tested at them now, with the
+  // rasterizer's inside test (every edge >= 0): one that covers none is dropped before its
+  // planes are computed, stored and binned. Most triangles of a big model at thumbnail
+  // size are such: at 800x600 a 1M-triangle sphere has ~0.5 pixels per front triangle.
+  if (bx1 - bx0 <= 2 && by1 - by0 <= 2) {
+    bool covers = false;
+    for (int64_t py = by0; py < by1; ++py) {
+      for (int64_t px = bx0; px < bx1; ++px) {
+        bool inside = true;
+        for (int i = 0; i < 3; ++i)
+          inside &= out->edges.e00[i] + out->edges.stepX[i] * px + out->edges.stepY[i] * py >= 0;
+        covers |= inside;
+      }
+    }
+    if (!covers) return SetupResult::kNoPixels;
+  }
+
   // Planes from the snapped positions, so they agree with the pixels actually covered.
   double px[3], py[3];
   for (int i = 0; i < 3; ++i) {

@@ -70,8 +70,9 @@ struct SetupOptions {
   bool negateBack = false;
 };
 
-// Result of SetupTriangle.
-enum class SetupResult { kOk, kCulled, kDegenerate, kOffscreen };
+// Result of SetupTriangle. kOffscreen: no pixel centre in its box inside the image;
+// kNoPixels: a small triangle (box of at most 2x2 centres) that covers none of them.
+enum class SetupResult { kOk, kCulled, kDegenerate, kOffscreen, kNoPixels };
 
 // Snaps the vertices, culls, orients the edges, computes the bounding box inside
 // [0, width) x [0, height) and the attribute planes (with perspectiveCorrect the
