@@ -2,9 +2,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "fastshade/render.h"
 #include "fastshade/scene.h"
+#include "parallel/parallel.h"
 
 namespace fastshade {
 
@@ -13,13 +15,37 @@ Mat4 Transform::WorldFromObject() const {
          Mat4::RotateX(rotate_deg.x) * Mat4::Scale({scale, scale, scale});
 }
 
+namespace {
+
+// f(block, lo, hi) for the fixed blocks [lo, hi) of kBlock positions of [0, n), in
+// parallel; the blocks, not the threads, decide what is combined, so results merged in
+// block order are the same at any thread count.
+constexpr size_t kBoundsBlock = 65536;
+template <class F>
+void ForPositionBlocks(size_t n, const F& f) {
+  parallel::For(size_t{0}, (n + kBoundsBlock - 1) / kBoundsBlock, [&](size_t b) {
+    f(b, b * kBoundsBlock, std::min(n, (b + 1) * kBoundsBlock));
+  });
+}
+
+}  // namespace
+
 Camera AutoCamera(const Scene& scene) {
   // Bounding sphere of all models in world space: centre of the world-space box, radius
   // the largest distance of a vertex from it (tight enough to frame, cheap to compute).
+  // Both passes run over blocks of positions in parallel (a 1M-triangle STL with facet
+  // normals has 3M: ~12 ms on one thread), each block's box or radius merged in order.
   Bounds box;
   for (const Model& model : scene.models) {
     const Mat4 worldFromObject = model.transform.WorldFromObject();
-    for (const Vec3& p : model.mesh.positions) box.Extend(worldFromObject.TransformPoint(p));
+    const std::vector<Vec3>& positions = model.mesh.positions;
+    std::vector<Bounds> blocks((positions.size() + kBoundsBlock - 1) / kBoundsBlock);
+    ForPositionBlocks(positions.size(), [&](size_t b, size_t lo, size_t hi) {
+      for (size_t i = lo; i < hi; ++i) blocks[b].Extend(worldFromObject.TransformPoint(positions[i]));
+    });
+    for (const Bounds& block : blocks) {
+      if (!block.Empty()) box.Extend(block.lo), box.Extend(block.hi);
+    }
   }
   Camera camera;
   if (box.Empty()) return camera;
@@ -27,10 +53,17 @@ Camera AutoCamera(const Scene& scene) {
   float radius2 = 0;
   for (const Model& model : scene.models) {
     const Mat4 worldFromObject = model.transform.WorldFromObject();
-    for (const Vec3& p : model.mesh.positions) {
-      const Vec3 d = worldFromObject.TransformPoint(p) - centre;
-      radius2 = std::max(radius2, Dot(d, d));
-    }
+    const std::vector<Vec3>& positions = model.mesh.positions;
+    std::vector<float> blocks((positions.size() + kBoundsBlock - 1) / kBoundsBlock, 0.0f);
+    ForPositionBlocks(positions.size(), [&](size_t b, size_t lo, size_t hi) {
+      float r2 = 0;
+      for (size_t i = lo; i < hi; ++i) {
+        const Vec3 d = worldFromObject.TransformPoint(positions[i]) - centre;
+        r2 = std::max(r2, Dot(d, d));
+      }
+      blocks[b] = r2;
+    });
+    for (const float r2 : blocks) radius2 = std::max(radius2, r2);
   }
   const float radius = std::max(std::sqrt(radius2), 1e-6f);
   // Distance at which the sphere fits the narrower of the two fields of view, with 5% margin.

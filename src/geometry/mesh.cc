@@ -242,11 +242,6 @@ void SmoothWithCrease(Mesh& mesh, float creaseAngleDegrees) {
 
 }  // namespace
 
-void Bounds::Extend(Vec3 p) {
-  lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-  hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-}
-
 Bounds ComputeBounds(const Mesh& mesh) {
   Bounds b;
   for (const Vec3& p : mesh.positions) b.Extend(p);
