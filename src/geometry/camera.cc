@@ -1,6 +1,7 @@
 // Cameras: the scene's own, or the automatic three-quarter view that frames the models.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <vector>
 
@@ -35,13 +36,27 @@ Camera AutoCamera(const Scene& scene) {
   // the largest distance of a vertex from it (tight enough to frame, cheap to compute).
   // Both passes run over blocks of positions in parallel (a 1M-triangle STL with facet
   // normals has 3M: ~12 ms on one thread), each block's box or radius merged in order.
+  // A model without a transform (every model file rendered on its own) skips the matrix:
+  // the identity's TransformPoint(p) is p + 0 bit for bit (1 * x is x, the products with
+  // 0 are zeros, and the last term added is +0, which only turns -0 into +0), so the box
+  // and the radius are the same bits at a third of the cost.
+  auto isIdentity = [](const Mat4& m) {
+    const Mat4 identity = Mat4::Identity();
+    return std::memcmp(&m, &identity, sizeof m) == 0;
+  };
   Bounds box;
   for (const Model& model : scene.models) {
     const Mat4 worldFromObject = model.transform.WorldFromObject();
+    const bool identity = isIdentity(worldFromObject);
     const std::vector<Vec3>& positions = model.mesh.positions;
     std::vector<Bounds> blocks((positions.size() + kBoundsBlock - 1) / kBoundsBlock);
     ForPositionBlocks(positions.size(), [&](size_t b, size_t lo, size_t hi) {
-      for (size_t i = lo; i < hi; ++i) blocks[b].Extend(worldFromObject.TransformPoint(positions[i]));
+      Bounds& block = blocks[b];
+      if (identity) {
+        for (size_t i = lo; i < hi; ++i) block.Extend(positions[i] + Vec3(0, 0, 0));
+      } else {
+        for (size_t i = lo; i < hi; ++i) block.Extend(worldFromObject.TransformPoint(positions[i]));
+      }
     });
     for (const Bounds& block : blocks) {
       if (!block.Empty()) box.Extend(block.lo), box.Extend(block.hi);
@@ -53,12 +68,14 @@ Camera AutoCamera(const Scene& scene) {
   float radius2 = 0;
   for (const Model& model : scene.models) {
     const Mat4 worldFromObject = model.transform.WorldFromObject();
+    const bool identity = isIdentity(worldFromObject);
     const std::vector<Vec3>& positions = model.mesh.positions;
     std::vector<float> blocks((positions.size() + kBoundsBlock - 1) / kBoundsBlock, 0.0f);
     ForPositionBlocks(positions.size(), [&](size_t b, size_t lo, size_t hi) {
       float r2 = 0;
       for (size_t i = lo; i < hi; ++i) {
-        const Vec3 d = worldFromObject.TransformPoint(positions[i]) - centre;
+        // (p + 0) - centre and p - centre differ at most in the sign of a zero.
+        const Vec3 d = (identity ? positions[i] : worldFromObject.TransformPoint(positions[i])) - centre;
         r2 = std::max(r2, Dot(d, d));
       }
       blocks[b] = r2;
