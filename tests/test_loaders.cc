@@ -343,6 +343,8 @@ TEST(BinaryStl, DirectReaderMatchesAssimp) {
       const Mesh direct = LoadModel(path, options);
       const Mesh viaAssimp = detail::LoadModelWithAssimp(path, options);
       EXPECT_EQ(direct.TriangleCount(), 2401u);
+      // The loader does not validate the direct reader's mesh (valid by construction).
+      EXPECT_NO_THROW(ValidateMesh(direct, path));
       if (normals) {
         ExpectSameCorners(direct, viaAssimp);
         EXPECT_EQ(direct.positions.size(), direct.indices.size());
@@ -374,6 +376,7 @@ TEST(BinaryStl, FacetNormalsOneVertexPerCornerAtAnyThreadCount) {
     reference = LoadModel(path);
   }
   ExpectSameCorners(reference, viaAssimp);
+  EXPECT_NO_THROW(ValidateMesh(reference, path));
   ASSERT_EQ(reference.positions.size(), reference.indices.size());
   for (size_t c = 0; c < reference.indices.size(); ++c) ASSERT_EQ(reference.indices[c], c);
   for (size_t threads : {2, 3, 8}) {
