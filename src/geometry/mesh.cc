@@ -22,12 +22,7 @@ namespace {
 
 // Bit pattern of a float with -0 folded into +0, so that positions that compare equal
 // also weld (and sort) together.
-uint32_t FloatKey(float f) {
-  if (f == 0.0f) f = 0.0f;
-  uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
+uint32_t FloatKey(float f) { return detail::FoldedBits(f); }
 
 struct Key3 {
   uint32_t x, y, z;

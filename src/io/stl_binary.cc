@@ -149,9 +149,14 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
     if (firstBad.load() == SIZE_MAX) return;
     Fail(path, "vertex with non-finite coordinates " + Format3(Read3(corner(first[firstBad.load()]))));
   };
+  // The bits of the position as is: Position's + 0 already turned -0 into +0, so
+  // FoldedBits would change nothing.
+  static_assert(sizeof(Vec3) == sizeof(WeldKey<3>));
   auto positionKey = [&](size_t c) {
     const Vec3 p = Position(corner(c));
-    return WeldKey<3>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z)};
+    WeldKey<3> key;
+    std::memcpy(key.data(), &p, sizeof key);
+    return key;
   };
   // File normals, when every facet has a usable one (finite and non-zero; otherwise,
   // e.g. the all-zero normals many writers emit, the mesh gets computed normals). Every

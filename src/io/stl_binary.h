@@ -35,12 +35,13 @@ Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options = {
 // the index stream. Defined in src/geometry/mesh.cc. Indices must be in range.
 void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees);
 
-// Bit pattern of a float with -0 folded into +0.
+// Bit pattern of a float with -0 folded into +0. On the bits, so that it compiles to a
+// conditional move: a float compare with zero was a compare and two branches per word,
+// a fifth of the weld's first step.
 inline uint32_t FoldedBits(float f) {
-  if (f == 0.0f) f = 0.0f;
   uint32_t u;
   std::memcpy(&u, &f, sizeof u);
-  return u;
+  return (u << 1) == 0 ? 0u : u;  // scalar meaning: f == 0.0f ? bits(+0) : bits(f)
 }
 
 inline uint64_t MixBits(uint64_t h) {
