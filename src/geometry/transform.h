@@ -53,10 +53,13 @@ struct VertexTransform {
         lighting(lighting_) {}
 };
 
-// One vertex: object position (and normal, unless flat) to what TransformVerts stores.
-inline TransformedVertex TransformVertex(const VertexTransform& t, Vec3 p, Vec3 objectNormal) {
+// A vertex's clip-space position.
+inline Vec4 ClipPosition(const VertexTransform& t, Vec3 p) { return t.clipFromObject * Vec4{p.x, p.y, p.z, 1.0f}; }
+
+// Everything of TransformVertex but the clip position: the triangle stage computes that
+// first, to cull before it pays for normals and lighting.
+inline TransformedVertex ShadeVertex(const VertexTransform& t, Vec3 p, Vec3 objectNormal) {
   TransformedVertex v;
-  v.clip = t.clipFromObject * Vec4{p.x, p.y, p.z, 1.0f};
   const VertexLighting& lighting = t.lighting;
   if (lighting.model == ShadingModel::kFlat) {
     v.world = t.worldFromObject.TransformPoint(p);
@@ -75,6 +78,13 @@ inline TransformedVertex TransformVertex(const VertexTransform& t, Vec3 p, Vec3 
     v.fullModel = uint8_t(shade::SpecularKept(v.normal, lighting.lights, lighting.numLights, cut) |
                           (lighting.twoSided && shade::SpecularKept(-v.normal, lighting.lights, lighting.numLights, cut))
                               << 1);
+  return v;
+}
+
+// One vertex: object position (and normal, unless flat) to what TransformVerts stores.
+inline TransformedVertex TransformVertex(const VertexTransform& t, Vec3 p, Vec3 objectNormal) {
+  TransformedVertex v = ShadeVertex(t, p, objectNormal);
+  v.clip = ClipPosition(t, p);
   return v;
 }
 

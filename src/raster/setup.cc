@@ -47,8 +47,8 @@ SetupResult SetupTriangle(const ScreenVertex vIn[3], int width, int height,
   }
   int64_t X[3], Y[3];
   for (int i = 0; i < 3; ++i) {
-    X[i] = std::lrint(double(vIn[i].x) * kSubpixel);
-    Y[i] = std::lrint(double(vIn[i].y) * kSubpixel);
+    X[i] = SnapToSubpixel(vIn[i].x);
+    Y[i] = SnapToSubpixel(vIn[i].y);
   }
   // Twice the signed area in screen space (y down). Counter-clockwise in OpenGL's y-up
   // window space, the front face, is negative here.

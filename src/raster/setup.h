@@ -2,6 +2,7 @@
 // METHODS.md §1, computed once per triangle from its snapped screen vertices.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace fastshade::raster {
@@ -74,6 +75,27 @@ struct SetupOptions {
 // kNoPixels: a small triangle (box of at most 2x2 centres) that covers none of them.
 enum class SetupResult { kOk, kCulled, kDegenerate, kOffscreen, kNoPixels };
 
+// Largest screen coordinate magnitude setup accepts; clipping keeps vertices inside it.
+inline constexpr float kGuardBandPixels = 65536.0f;
+
+// A vertex's position snapped to the fixed-point grid (kSubpixelBits fraction bits), as
+// SetupTriangle snaps it.
+inline int64_t SnapToSubpixel(float v) { return std::lrint(double(v) * kSubpixel); }
+
+// What SetupTriangle's first tests decide from the positions alone: the triangle is
+// dropped as degenerate or, with cullBack, culled as back-facing. Lets the triangle stage
+// skip a culled triangle's normals, lighting and attributes (it tells the same triangles
+// as SetupTriangle: the same guard band, the same snapped area).
+inline bool SetupDropsByArea(const ScreenVertex v[3], bool cullBack) {
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(v[i].x) <= 2 * kGuardBandPixels && std::abs(v[i].y) <= 2 * kGuardBandPixels)) return false;
+  }
+  int64_t X[3], Y[3];
+  for (int i = 0; i < 3; ++i) X[i] = SnapToSubpixel(v[i].x), Y[i] = SnapToSubpixel(v[i].y);
+  const int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  return area2 == 0 || (cullBack && area2 > 0);
+}
+
 // Snaps the vertices, culls, orients the edges, computes the bounding box inside
 // [0, width) x [0, height) and the attribute planes (with perspectiveCorrect the
 // attributes are interpolated as attr/w and plane numPlanes holds 1/w). Vertices must lie
@@ -82,7 +104,5 @@ enum class SetupResult { kOk, kCulled, kDegenerate, kOffscreen, kNoPixels };
 SetupResult SetupTriangle(const ScreenVertex v[3], int width, int height,
                           const SetupOptions& options, TriangleSetup* out);
 
-// Largest screen coordinate magnitude setup accepts; clipping keeps vertices inside it.
-inline constexpr float kGuardBandPixels = 65536.0f;
 
 }  // namespace fastshade::raster

@@ -159,18 +159,32 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
           cv[i].attr[0] = n.x, cv[i].attr[1] = n.y, cv[i].attr[2] = n.z;
         }
       };
+      // Positions first: a triangle that setup would cull or drop as degenerate is
+      // skipped before its corners' normals, lighting and attributes (about half of a
+      // closed mesh; with a vertex per corner that is most of this loop's work).
       bool finite = true;
+      for (int i = 0; i < 3; ++i) {
+        cv[i].clip = model.verts == nullptr ? geometry::ClipPosition(*model.transform, model.mesh->positions[idx[i]])
+                                            : model.verts->clip[idx[i]];
+        finite = finite && Finite(cv[i].clip);
+      }
+      if (!finite) continue;
+      const uint32_t c0 = geometry::OutCode(cv[0].clip, volume), c1 = geometry::OutCode(cv[1].clip, volume),
+                     c2 = geometry::OutCode(cv[2].clip, volume);
+      if (c0 & c1 & c2) continue;  // wholly outside one plane
+      if ((c0 | c1 | c2) == 0) {
+        const ScreenVertex at[3] = {ToScreen(cv[0], fw, fh), ToScreen(cv[1], fw, fh), ToScreen(cv[2], fw, fh)};
+        if (raster::SetupDropsByArea(at, layout.setup.cullBack)) continue;
+      }
       for (int i = 0; i < 3; ++i) {
         const uint32_t k = idx[i];
         if (model.verts == nullptr) {
-          const geometry::TransformedVertex v = geometry::TransformVertex(
+          const geometry::TransformedVertex v = geometry::ShadeVertex(
               *model.transform, model.mesh->positions[k], flat ? Vec3() : model.mesh->normals[k]);
-          cv[i].clip = v.clip;
           world[i] = v.world, normal[i] = v.normal, fullModel[i] = v.fullModel;
           attributes(i, v.colorFront, v.colorBack, v.normal);
         } else {
           const geometry::VertexStream& vs = *model.verts;
-          cv[i].clip = vs.clip[k];
           if (flat) {
             world[i] = vs.world[k];
           } else if (shading.model == ShadingModel::kGouraud) {
@@ -184,12 +198,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
             attributes(i, Vec3(), Vec3(), normal[i]);
           }
         }
-        finite = finite && Finite(cv[i].clip);
       }
-      if (!finite) continue;
-      const uint32_t c0 = geometry::OutCode(cv[0].clip, volume), c1 = geometry::OutCode(cv[1].clip, volume),
-                     c2 = geometry::OutCode(cv[2].clip, volume);
-      if (c0 & c1 & c2) continue;  // wholly outside one plane
 
       // Flat: lit once per input triangle with its world-space face normal (CCW front),
       // before clipping, so every clipped piece gets the same colour.
