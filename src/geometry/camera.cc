@@ -18,7 +18,7 @@ Mat4 Transform::WorldFromObject() const {
 
 namespace {
 
-// f(block, lo, hi) for the fixed blocks [lo, hi) of kBlock positions of [0, n), in
+// f(block, lo, hi) for the fixed blocks [lo, hi) of kBoundsBlock positions of [0, n), in
 // parallel; the blocks, not the threads, decide what is combined, so results merged in
 // block order are the same at any thread count.
 constexpr size_t kBoundsBlock = 65536;
