@@ -332,22 +332,19 @@ void ValidateMesh(const Mesh& mesh, const std::string& source) {
                 std::to_string(mesh.indices[i]) + " out of range (" +
                 std::to_string(vertexCount) + " vertices)");
   }
-  const Vec3* positions = mesh.positions.data();
-  const size_t p = FirstBad(vertexCount, [&](size_t k) { return NonFiniteBits(positions[k]); });
-  if (p < vertexCount) {
-    throw Error(prefix + "vertex " + std::to_string(p) + " has a non-finite position " +
-                Format3(mesh.positions[p]));
-  }
+  auto requireFinite = [&](const std::vector<Vec3>& values, const char* what) {
+    const Vec3* v = values.data();
+    const size_t bad = FirstBad(values.size(), [&](size_t k) { return NonFiniteBits(v[k]); });
+    if (bad < values.size()) {
+      throw Error(prefix + "vertex " + std::to_string(bad) + " has a non-finite " + what + " " + Format3(v[bad]));
+    }
+  };
+  requireFinite(mesh.positions, "position");
   if (mesh.normals.size() != vertexCount) {
     throw Error(prefix + std::to_string(mesh.normals.size()) + " normals for " +
                 std::to_string(vertexCount) + " vertices");
   }
-  const Vec3* normals = mesh.normals.data();
-  const size_t n = FirstBad(vertexCount, [&](size_t k) { return NonFiniteBits(normals[k]); });
-  if (n < vertexCount) {
-    throw Error(prefix + "vertex " + std::to_string(n) + " has a non-finite normal " +
-                Format3(mesh.normals[n]));
-  }
+  requireFinite(mesh.normals, "normal");
 }
 
 }  // namespace fastshade

@@ -110,6 +110,8 @@ Vec3 Position(const unsigned char* p) {
   return Vec3(v.x + 0.0f, v.y + 0.0f, v.z + 0.0f);
 }
 
+bool FinitePosition(Vec3 p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
 // What the assimp path does to a file normal: the identity normal matrix, then unit length
 // (model_loader.cc, MergeInstances), with the same aiVector3D arithmetic.
 Vec3 UnitNormal(const unsigned char* p) {
@@ -190,7 +192,7 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
         const Vec3 n = UnitNormal(facet(t));
         for (size_t c = 3 * t; c < 3 * t + 3; ++c) {
           const Vec3 p = Position(corner(c));
-          if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+          if (!FinitePosition(p)) {
             blockBad[b] = std::min(blockBad[b], c);
           }
           out.positions[c] = p;
@@ -220,7 +222,7 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
     for (size_t v = lo; v < hi; ++v) {
       const Vec3 p = Position(corner(first[v]));
       mesh.positions[v] = p;
-      if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+      if (!FinitePosition(p)) {
         noteBad(v);
         break;
       }

@@ -41,18 +41,11 @@ SetupResult SetupTriangle(const ScreenVertex vIn[3], int width, int height,
   // NaN (found by fuzzing: tests/test_robustness.cc, FuzzRegressions). Such a triangle is
   // dropped: its fixed-point edges would overflow.
   for (int i = 0; i < 3; ++i) {
-    if (!(std::abs(vIn[i].x) <= 2 * kGuardBandPixels && std::abs(vIn[i].y) <= 2 * kGuardBandPixels &&
-          std::isfinite(vIn[i].z) && std::isfinite(vIn[i].invW)))
+    if (!(InSetupRange(vIn[i]) && std::isfinite(vIn[i].z) && std::isfinite(vIn[i].invW)))
       return SetupResult::kDegenerate;
   }
   int64_t X[3], Y[3];
-  for (int i = 0; i < 3; ++i) {
-    X[i] = SnapToSubpixel(vIn[i].x);
-    Y[i] = SnapToSubpixel(vIn[i].y);
-  }
-  // Twice the signed area in screen space (y down). Counter-clockwise in OpenGL's y-up
-  // window space, the front face, is negative here.
-  const int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  const int64_t area2 = SnappedArea2(vIn, X, Y);
   if (area2 == 0) return SetupResult::kDegenerate;
   const bool backFacing = area2 > 0;
   if (options.cullBack && backFacing) return SetupResult::kCulled;

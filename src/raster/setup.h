@@ -82,17 +82,27 @@ inline constexpr float kGuardBandPixels = 65536.0f;
 // SetupTriangle snaps it.
 inline int64_t SnapToSubpixel(float v) { return std::lrint(double(v) * kSubpixel); }
 
+// Whether x and y are within what setup accepts (twice the guard band: clipping keeps
+// vertices inside it, float overflow while clipping may not).
+inline bool InSetupRange(const ScreenVertex& v) {
+  return std::abs(v.x) <= 2 * kGuardBandPixels && std::abs(v.y) <= 2 * kGuardBandPixels;
+}
+
+// Snaps the three positions (X, Y) and returns twice the signed area in screen space (y
+// down): counter-clockwise in OpenGL's y-up window space, the front face, is negative.
+inline int64_t SnappedArea2(const ScreenVertex v[3], int64_t X[3], int64_t Y[3]) {
+  for (int i = 0; i < 3; ++i) X[i] = SnapToSubpixel(v[i].x), Y[i] = SnapToSubpixel(v[i].y);
+  return (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+}
+
 // What SetupTriangle's first tests decide from the positions alone: the triangle is
 // dropped as degenerate or, with cullBack, culled as back-facing. Lets the triangle stage
-// skip a culled triangle's normals, lighting and attributes (it tells the same triangles
-// as SetupTriangle: the same guard band, the same snapped area).
+// skip a culled triangle's normals, lighting and attributes (the same range test and the
+// same snapped area as SetupTriangle, so the same triangles).
 inline bool SetupDropsByArea(const ScreenVertex v[3], bool cullBack) {
-  for (int i = 0; i < 3; ++i) {
-    if (!(std::abs(v[i].x) <= 2 * kGuardBandPixels && std::abs(v[i].y) <= 2 * kGuardBandPixels)) return false;
-  }
+  if (!(InSetupRange(v[0]) && InSetupRange(v[1]) && InSetupRange(v[2]))) return false;
   int64_t X[3], Y[3];
-  for (int i = 0; i < 3; ++i) X[i] = SnapToSubpixel(v[i].x), Y[i] = SnapToSubpixel(v[i].y);
-  const int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  const int64_t area2 = SnappedArea2(v, X, Y);
   return area2 == 0 || (cullBack && area2 > 0);
 }
 

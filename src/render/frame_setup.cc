@@ -17,6 +17,15 @@ namespace {
 using geometry::ClipVertex;
 using raster::ScreenVertex;
 
+// A clip vertex's attributes into its screen vertex: all six slots, not only the used
+// ones: a fixed copy is a few vector moves, while the variable-length loop became a
+// memcpy call per vertex, a third of this loop's time in a Gouraud frame of small
+// triangles. The unused slots are never read.
+void CopyAttributes(const ClipVertex& v, ScreenVertex* s) {
+  static_assert(sizeof(s->attr) <= sizeof(v.attr));
+  std::memcpy(s->attr, v.attr, sizeof(s->attr));
+}
+
 // Viewport transform (OpenGL's, with row 0 at the top): NDC -> pixels, depth -> [0, 1].
 ScreenVertex ToScreen(const ClipVertex& v, float width, float height) {
   ScreenVertex s;
@@ -24,11 +33,7 @@ ScreenVertex ToScreen(const ClipVertex& v, float width, float height) {
   s.x = (v.clip.x * s.invW * 0.5f + 0.5f) * width;
   s.y = (0.5f - v.clip.y * s.invW * 0.5f) * height;
   s.z = v.clip.z * s.invW * 0.5f + 0.5f;
-  // All six attribute slots, not only the used ones: a fixed copy is a few vector moves,
-  // while the variable-length loop became a memcpy call per vertex, a third of this loop's
-  // time in a Gouraud frame of small triangles. The unused slots are never read.
-  static_assert(sizeof(s.attr) <= sizeof(v.attr));
-  std::memcpy(s.attr, v.attr, sizeof(s.attr));
+  CopyAttributes(v, &s);
   return s;
 }
 
@@ -172,9 +177,11 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       const uint32_t c0 = geometry::OutCode(cv[0].clip, volume), c1 = geometry::OutCode(cv[1].clip, volume),
                      c2 = geometry::OutCode(cv[2].clip, volume);
       if (c0 & c1 & c2) continue;  // wholly outside one plane
+      // Unclipped: the screen positions now (their attributes are copied in below).
+      ScreenVertex sv[geometry::kMaxClipVerts];
       if ((c0 | c1 | c2) == 0) {
-        const ScreenVertex at[3] = {ToScreen(cv[0], fw, fh), ToScreen(cv[1], fw, fh), ToScreen(cv[2], fw, fh)};
-        if (raster::SetupDropsByArea(at, layout.setup.cullBack)) continue;
+        for (int i = 0; i < 3; ++i) sv[i] = ToScreen(cv[i], fw, fh);
+        if (raster::SetupDropsByArea(sv, layout.setup.cullBack)) continue;
       }
       for (int i = 0; i < 3; ++i) {
         const uint32_t k = idx[i];
@@ -225,9 +232,8 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       }
       const size_t firstPiece = chunk.tris.size();
 
-      ScreenVertex sv[geometry::kMaxClipVerts];
       if ((c0 | c1 | c2) == 0) {
-        for (int i = 0; i < 3; ++i) sv[i] = ToScreen(cv[i], fw, fh);
+        for (int i = 0; i < 3; ++i) CopyAttributes(cv[i], &sv[i]);
         if (highlight)
           setupCounts[c] += EmitHighlightTriangle(sv, adaptive.normal, width, height, layout.setup, model.material,
                                                   shading, &chunk, &highlightCounts[c]);
