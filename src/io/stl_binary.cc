@@ -4,8 +4,8 @@
 // whole LoadModel took ~1.3 s of CPU when the machine was quiet, of which assimp's read
 // (copying the file, a vertex and a normal array per corner, face arrays) and our
 // copies of its output were most; a third of it was page faults on fresh memory. This
-// reader maps the file and welds straight from it, so the only large allocations are
-// the output mesh. Everything else (ASCII STL, every other format) still goes through
+// reader streams the file in small blocks (StlFile) and welds straight from them, so the
+// only large allocations are the output mesh and the weld's tables. Everything else (ASCII STL, every other format) still goes through
 // assimp. For a file whose normals are computed, LoadModelWithAssimp gives the same mesh,
 // bit for bit; for one with facet normals, the same corners (each corner's position and
 // normal, bit for bit), each corner a vertex of its own (below). The tests hold the two
@@ -17,7 +17,6 @@
 
 #include <assimp/types.h>
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -28,6 +27,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 #include <vector>
@@ -42,59 +43,62 @@ namespace {
   throw Error(path + ": " + problem);
 }
 
-// The file's bytes: mapped read-only (no copy, no fresh memory), or read when mapping is
-// not possible.
-class FileBytes {
- public:
-  explicit FileBytes(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) Fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
-    struct stat st {};
-    if (::fstat(fd, &st) != 0) {
-      const int err = errno;
-      ::close(fd);
-      Fail(path, std::string("cannot open (") + std::strerror(err) + ")");
-    }
-    size_ = static_cast<size_t>(st.st_size);
-    if (size_ > 0) {
-      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-      if (p != MAP_FAILED) {
-        mapped_ = true;
-        data_ = static_cast<const unsigned char*>(p);
-      } else {
-        copy_.resize(size_);
-        size_t done = 0;
-        while (done < size_) {
-          const ssize_t got = ::read(fd, copy_.data() + done, size_ - done);
-          if (got < 0 && errno == EINTR) continue;
-          if (got <= 0) {
-            ::close(fd);
-            Fail(path, "read error");
-          }
-          done += static_cast<size_t>(got);
-        }
-        data_ = copy_.data();
-      }
-    }
-    ::close(fd);
-  }
-  ~FileBytes() {
-    if (mapped_) ::munmap(const_cast<unsigned char*>(data_), size_);
-  }
-  FileBytes(const FileBytes&) = delete;
-  FileBytes& operator=(const FileBytes&) = delete;
+constexpr size_t kHeader = 84, kFacet = 50;
 
-  const unsigned char* data() const { return data_; }
-  size_t size() const { return size_; }
+// The file, read by pread in blocks that stay in the cache, never mapped. On the dev VMs
+// a page of a mapped file costs ~2.3 us the first time the process touches it, even when
+// it is in the page cache and mapped up front (MAP_POPULATE): for a 1M-triangle file
+// (50 MB, 12.8K pages) that was ~29 ms of CPU in the weld's first step, more than the step
+// itself. Reading the whole file into fresh memory instead costs its page faults, which
+// on these VMs can be slower still. pread copies through the kernel's own mapping into a
+// block that is reused, so neither cost arises.
+class StlFile {
+ public:
+  StlFile(const std::string& path, uint32_t triangles) : path_(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) Fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || static_cast<uint64_t>(st.st_size) != kHeader + kFacet * uint64_t{triangles}) {
+      ::close(fd_);
+      Fail(path, "the file changed while it was read");
+    }
+  }
+  ~StlFile() { ::close(fd_); }
+  StlFile(const StlFile&) = delete;
+  StlFile& operator=(const StlFile&) = delete;
+
+  // Facets [first, first + count) into out (kFacet bytes each).
+  void ReadFacets(size_t first, size_t count, unsigned char* out) const {
+    const size_t bytes = kFacet * count;
+    size_t done = 0;
+    while (done < bytes) {
+      const ssize_t got = ::pread(fd_, out + done, bytes - done,
+                                  static_cast<off_t>(kHeader + kFacet * first + done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got < 0) Fail(path_, std::string("read error (") + std::strerror(errno) + ")");
+      if (got == 0) Fail(path_, "the file changed while it was read");
+      done += static_cast<size_t>(got);
+    }
+  }
+
+  // visit(facets, t, count) for consecutive blocks of facets t.. that cover [t0, t1), in
+  // order; `facets` points at facet t, kFacet bytes a facet. 1024 facets (51 KB) a block:
+  // one system call per ~3K corners, and the block stays in L2 while it is used.
+  template <class Visit>
+  void StreamFacets(size_t t0, size_t t1, const Visit& visit) const {
+    constexpr size_t kStream = 1024;
+    const std::unique_ptr<unsigned char[]> block(new unsigned char[kStream * kFacet]);
+    for (size_t t = t0; t < t1; t += kStream) {
+      const size_t count = std::min(kStream, t1 - t);
+      ReadFacets(t, count, block.get());
+      visit(block.get(), t, count);
+    }
+  }
 
  private:
-  const unsigned char* data_ = nullptr;
-  size_t size_ = 0;
-  bool mapped_ = false;
-  std::vector<unsigned char> copy_;
+  std::string path_;
+  int fd_ = -1;
 };
-
-constexpr size_t kHeader = 84, kFacet = 50;
 
 
 aiVector3D Read3(const unsigned char* p) {
@@ -125,41 +129,18 @@ Vec3 UnitNormal(const unsigned char* p) {
 }  // namespace
 
 Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOptions& options) {
-  const FileBytes file(path);
-  if (file.size() != kHeader + kFacet * uint64_t{triangles}) {
-    Fail(path, "the file changed while it was read");
-  }
-  const unsigned char* facets = file.data() + kHeader;
-  auto facet = [&](size_t t) { return facets + kFacet * t; };
+  const StlFile file(path, triangles);
   const size_t corners = 3 * size_t{triangles};
+  // The first non-finite corner is the error assimp's path reports (CheckRawScene); its
+  // raw bits are read again for the message.
+  auto failAtCorner = [&](size_t c) {
+    unsigned char facet[kFacet];
+    file.ReadFacets(c / 3, 1, facet);
+    Fail(path, "vertex with non-finite coordinates " + Format3(Read3(facet + 12 + 12 * (c % 3))));
+  };
 
   Mesh mesh;
   ResizeFresh(mesh.indices, corners);
-  auto corner = [&](size_t c) { return facet(c / 3) + 12 + 12 * (c % 3); };
-  // The first non-finite corner is the error assimp's path reports (CheckRawScene). It is
-  // found among the welded positions rather than in a pass over every corner: a corner has
-  // the bits of its vertex's first corner, and vertices are numbered in order of first
-  // corner, so it is the first corner of the lowest-numbered non-finite vertex. The weld
-  // itself compares bits only, so non-finite keys do it no harm.
-  std::atomic<size_t> firstBad{SIZE_MAX};
-  auto noteBad = [&](size_t v) {
-    size_t seen = firstBad.load();
-    while (v < seen && !firstBad.compare_exchange_weak(seen, v)) {
-    }
-  };
-  auto failIfBad = [&](const std::vector<uint32_t>& first) {
-    if (firstBad.load() == SIZE_MAX) return;
-    Fail(path, "vertex with non-finite coordinates " + Format3(Read3(corner(first[firstBad.load()]))));
-  };
-  // The bits of the position as is: Position's + 0 already turned -0 into +0, so
-  // FoldedBits would change nothing.
-  static_assert(sizeof(Vec3) == sizeof(WeldKey<3>));
-  auto positionKey = [&](size_t c) {
-    const Vec3 p = Position(corner(c));
-    WeldKey<3> key;
-    std::memcpy(key.data(), &p, sizeof key);
-    return key;
-  };
   // File normals, when every facet has a usable one (finite and non-zero; otherwise,
   // e.g. the all-zero normals many writers emit, the mesh gets computed normals). Every
   // facet is flat, so a corner could share a vertex only with corners of the same
@@ -172,11 +153,15 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   // the tests hold every corner to the assimp path's bits. A file whose first normal is
   // unusable (a file of zero normals) is not read here at all.
   auto LoadFacetNormals = [&](Mesh& out) {
-    auto usableNormal = [&](size_t t) {
-      const aiVector3D raw = Read3(facet(t));
+    auto usableNormal = [](const unsigned char* facet) {
+      const aiVector3D raw = Read3(facet);
       return Finite(raw) && raw.SquareLength() > 1e-24f;
     };
-    if (!usableNormal(0)) return false;
+    {
+      unsigned char facet[kFacet];
+      file.ReadFacets(0, 1, facet);
+      if (!usableNormal(facet)) return false;
+    }
     // Two fresh arrays of 36 MB for 1M facets: each is faulted in (and zeroed by the
     // kernel) on a thread of its own, which halved this step on two cores.
     parallel::For(0, 2, [&](int i) { ResizeFresh(i == 0 ? out.positions : out.normals, corners); });
@@ -186,20 +171,22 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
     std::atomic<bool> usable{true};
     parallel::For(size_t{0}, blockCount, [&](size_t b) {
       const size_t t0 = b * kBlockFacets, t1 = std::min<size_t>(triangles, t0 + kBlockFacets);
-      for (size_t t = t0; t < t1; ++t) {
-        if (!usableNormal(t)) usable.store(false, std::memory_order_relaxed);
-        if (!usable.load(std::memory_order_relaxed)) return;
-        const Vec3 n = UnitNormal(facet(t));
-        for (size_t c = 3 * t; c < 3 * t + 3; ++c) {
-          const Vec3 p = Position(corner(c));
-          if (!FinitePosition(p)) {
-            blockBad[b] = std::min(blockBad[b], c);
+      file.StreamFacets(t0, t1, [&](const unsigned char* facets, size_t first, size_t count) {
+        for (size_t t = first; t < first + count; ++t) {
+          const unsigned char* facet = facets + kFacet * (t - first);
+          if (!usableNormal(facet)) usable.store(false, std::memory_order_relaxed);
+          if (!usable.load(std::memory_order_relaxed)) return;
+          const Vec3 n = UnitNormal(facet);
+          for (size_t k = 0; k < 3; ++k) {
+            const size_t c = 3 * t + k;
+            const Vec3 p = Position(facet + 12 + 12 * k);
+            if (!FinitePosition(p)) blockBad[b] = std::min(blockBad[b], c);
+            out.positions[c] = p;
+            out.normals[c] = n;
+            out.indices[c] = static_cast<uint32_t>(c);
           }
-          out.positions[c] = p;
-          out.normals[c] = n;
-          out.indices[c] = static_cast<uint32_t>(c);
         }
-      }
+      });
     });
     if (!usable.load()) {
       out.positions = {};
@@ -208,7 +195,7 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
     }
     // The first non-finite corner in the file is the error assimp's path reports.
     for (const size_t bad : blockBad) {
-      if (bad != SIZE_MAX) Fail(path, "vertex with non-finite coordinates " + Format3(Read3(corner(bad))));
+      if (bad != SIZE_MAX) failAtCorner(bad);
     }
     return true;
   };
@@ -216,19 +203,45 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   if (LoadFacetNormals(mesh)) return mesh;
 
   // Computed normals: weld by position, then smooth (ComputeSmoothNormals' own steps).
-  const std::vector<uint32_t> first = WeldCorners<3>(corners, positionKey, mesh.indices.data());
-  ResizeFresh(mesh.positions, first.size());
-  parallel::ForRanges(0, first.size(), 16384, [&](size_t lo, size_t hi) {
-    for (size_t v = lo; v < hi; ++v) {
-      const Vec3 p = Position(corner(first[v]));
-      mesh.positions[v] = p;
+  // A corner's key is the bits of its position as the assimp path has it: Position's + 0
+  // already turned -0 into +0, so FoldedBits would change nothing. The weld reads each
+  // chunk's facets once, in order; it hands out the key of every vertex, which is its
+  // position.
+  static_assert(sizeof(Vec3) == sizeof(WeldKey<3>));
+  auto keysOf = [&](size_t begin, size_t end, const auto& emit) {
+    file.StreamFacets(begin / 3, (end + 2) / 3, [&](const unsigned char* facets, size_t first, size_t count) {
+      const size_t lo = std::max(begin, 3 * first), hi = std::min(end, 3 * (first + count));
+      for (size_t c = lo; c < hi; ++c) {
+        const Vec3 p = Position(facets + kFacet * (c / 3 - first) + 12 + 12 * (c % 3));
+        WeldKey<3> key;
+        std::memcpy(key.data(), &p, sizeof key);
+        emit(key);
+      }
+    });
+  };
+  // Positions, and the first corner of the lowest-numbered non-finite vertex: a corner
+  // has the bits of its vertex's first corner, and vertices are numbered in order of
+  // first corner, so that is the first non-finite corner of the file. The weld itself
+  // compares bits only, so non-finite keys do it no harm.
+  struct Positions {
+    explicit Positions(std::vector<Vec3>& out) : positions(out) {}
+    std::vector<Vec3>& positions;
+    std::mutex badMutex;
+    uint32_t badVertex = UINT32_MAX, badCorner = 0;
+    void Resize(size_t count) { ResizeFresh(positions, count); }
+    void Set(uint32_t v, uint32_t firstCorner, const WeldKey<3>& key) {
+      float xyz[3];
+      std::memcpy(xyz, key.data(), sizeof xyz);
+      const Vec3 p(xyz[0], xyz[1], xyz[2]);
+      positions[v] = p;
       if (!FinitePosition(p)) {
-        noteBad(v);
-        break;
+        const std::lock_guard<std::mutex> lock(badMutex);
+        if (v < badVertex) badVertex = v, badCorner = firstCorner;
       }
     }
-  });
-  failIfBad(first);
+  } vertices(mesh.positions);
+  WeldCornerStream<3>(corners, keysOf, mesh.indices.data(), vertices);
+  if (vertices.badVertex != UINT32_MAX) failAtCorner(vertices.badCorner);
   SmoothNormalsOfWelded(mesh, options.crease_angle_deg);
   return mesh;
 }

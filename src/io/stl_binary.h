@@ -93,23 +93,27 @@ uint32_t RecentHash(const WeldKey<W>& k) {
   return static_cast<uint32_t>((h ^ (h >> 29)) >> 32);
 }
 
-// Welds n corners by an exact key: keyOf(c) gives corner c's WeldKey<W> (bit patterns, so
-// equality is exact; it is called several times per corner, so keep it cheap and pure).
-// Writes index[c], the output vertex of corner c, vertices numbered in order of first
-// occurrence, and returns firstCorner[v], the first corner of vertex v (increasing).
-// The result is the sequential one whatever `chunks` is: each chunk of consecutive
-// corners is welded with its own open-addressing table in parallel, then each chunk's
-// keys are looked up in the earlier chunks' tables, and the vertices seen first in a
-// chunk are numbered chunk by chunk. A small direct-mapped cache of recent keys in front
-// of each table catches most repeats (meshes reuse a vertex within a few hundred
-// triangles), so the big table is touched about once per vertex, not once per corner.
-// Every step after the first is parallel over vertices or corners, not over chunks: with
-// one chunk per thread, a loop over chunks 1.. would leave each step to fewer threads
-// than there are (to one, on two cores).
+// Welds n corners by an exact key. keysOf(begin, end, emit) calls emit(key) with the
+// WeldKey<W> of each corner in [begin, end), in corner order (bit patterns, so equality is
+// exact); it is called once per chunk, concurrently for different chunks, and is the only
+// place the weld reads the corners: every key it needs again (to compare, to look up in
+// another chunk, to hand out) is one it kept. That is for the binary STL reader, whose
+// keys come from a file read once, in order, in blocks. Writes index[c], the output
+// vertex of corner c, vertices numbered in order of first occurrence; calls
+// vertices.Resize(count) once, then vertices.Set(v, firstCorner, key) once for every
+// output vertex v (concurrently for different v). The result is the sequential one
+// whatever `chunks` is: each chunk of consecutive corners is welded with its own
+// open-addressing table in parallel, then each chunk's keys are looked up in the earlier
+// chunks' tables, and the vertices seen first in a chunk are numbered chunk by chunk. A
+// small direct-mapped cache of recent keys in front of each table catches most repeats
+// (meshes reuse a vertex within a few hundred triangles), so the big table is touched
+// about once per vertex, not once per corner. Every step after the first is parallel over
+// vertices or corners, not over chunks: with one chunk per thread, a loop over chunks 1..
+// would leave each step to fewer threads than there are (to one, on two cores).
 // expectedVertices sizes the tables (they grow when it is exceeded).
-template <size_t W, class KeyOf>
-std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
-                                  size_t chunks = 0, size_t expectedVertices = 0) {
+template <size_t W, class KeysOf, class Vertices>
+void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices& vertices,
+                      size_t chunks = 0, size_t expectedVertices = 0) {
   using Key = WeldKey<W>;
   constexpr uint32_t kEmpty = UINT32_MAX;
   constexpr uint64_t kNoLink = UINT64_MAX;
@@ -124,12 +128,17 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
   struct Chunk {
     size_t begin = 0, end = 0;
     std::vector<Slot> table;
-    std::vector<uint32_t> first;   // local vertex -> first corner
-    std::vector<uint32_t> global;  // local vertex -> output vertex
+    // Candidates: the corners that missed the cache of recent keys, with their keys.
+    std::vector<uint32_t> candidateCorner;
+    std::vector<Key> candidateKey;
+    std::vector<uint32_t> vertexOf;  // candidate -> local vertex
+    std::vector<uint32_t> first;     // local vertex -> its first candidate
+    std::vector<uint32_t> global;    // local vertex -> output vertex
     // local vertex -> (earlier chunk << 32 | its local vertex) when first seen there,
     // else kNoLink
     std::vector<uint64_t> link;
     size_t linked = 0, offset = 0;
+    const Key& KeyOf(uint32_t u) const { return candidateKey[first[u]]; }
   };
   if (chunks == 0) chunks = DefaultWeldChunks(n);
   chunks = std::clamp<size_t>(chunks, 1, std::max<size_t>(n, 1));
@@ -140,13 +149,13 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     parts[j].end = n * (j + 1) / chunks;
   }
 
-  auto find = [&](const Chunk& part, const Key& k, uint64_t h) -> uint32_t {
+  auto find = [](const Chunk& part, const Key& k, uint64_t h) -> uint32_t {
     const size_t mask = part.table.size() - 1;
     const auto tag = static_cast<uint32_t>(h >> 32);
     for (size_t s = h & mask;; s = (s + 1) & mask) {
       const Slot slot = part.table[s];
       if (slot.id == kEmpty) return kEmpty;
-      if (slot.tag == tag && SameKey<W>(keyOf(part.first[slot.id]), k)) return slot.id;
+      if (slot.tag == tag && SameKey<W>(part.KeyOf(slot.id), k)) return slot.id;
     }
   };
   auto place = [](std::vector<Slot>& table, uint32_t id, uint64_t h) {
@@ -156,79 +165,77 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     table[s] = {static_cast<uint32_t>(h >> 32), id};
   };
 
-  // 1. Each chunk on its own, in three steps. (a) The cache of recent keys, in corner
+  // 1. Each chunk on its own, in two steps. (a) The cache of recent keys, in corner
   // order: a corner that hits it takes the cached key's candidate, a corner that misses
-  // it becomes a candidate (the first corner of every key is one, since its key cannot
-  // be cached yet). (b) Each candidate looks up or inserts its key in the chunk's table,
-  // in candidate order, which is corner order, so local vertices are still numbered in
-  // order of first corner. (c) Each corner takes its candidate's vertex. Splitting (a)
-  // from (b) is for speed: a table slot is a cache miss (the table is megabytes), and in
-  // one loop each of the ~20% of corners that missed the recent cache waited for it;
-  // (b) knows its keys ahead, so it prefetches their slots kAhead candidates early.
+  // it becomes a candidate and keeps its key (the first corner of every key is one, since
+  // its key cannot be cached yet). (b) Each candidate looks up or inserts its key in the
+  // chunk's table, in candidate order, which is corner order, so local vertices are still
+  // numbered in order of first corner. Splitting (a) from (b) is for speed: a table slot
+  // is a cache miss (the table is megabytes), and in one loop each of the ~20% of corners
+  // that missed the recent cache waited for it; (b) knows its keys ahead, so it prefetches
+  // their slots kAhead candidates early. index[c] holds corner c's candidate until step 4.
   parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     const size_t count = part.end - part.begin;
     const size_t expected = std::min(count, expectedVertices * count / std::max<size_t>(n, 1) + 16);
     constexpr int kRecentBits = 14;
-    std::vector<uint32_t> candidates;  // candidate -> its corner
-    candidates.reserve(expected + expected / 4);
+    ReserveFresh(part.candidateCorner, expected + expected / 4);
+    ReserveFresh(part.candidateKey, expected + expected / 4);
     {
       std::vector<Recent> recent(size_t{1} << kRecentBits, Recent{Key{}, kEmpty});
-      for (size_t c = part.begin; c < part.end; ++c) {
-        const Key k = keyOf(c);
+      size_t c = part.begin;
+      keysOf(part.begin, part.end, [&](const Key& k) {
         Recent& r = recent[RecentHash<W>(k) >> (32 - kRecentBits)];
-        if (r.id != kEmpty && SameKey<W>(r.key, k)) {
-          index[c] = r.id;
-          continue;
+        if (r.id == kEmpty || !SameKey<W>(r.key, k)) {
+          r = {k, static_cast<uint32_t>(part.candidateCorner.size())};
+          part.candidateCorner.push_back(static_cast<uint32_t>(c));
+          part.candidateKey.push_back(k);
         }
-        r = {k, static_cast<uint32_t>(candidates.size())};
-        index[c] = r.id;
-        candidates.push_back(static_cast<uint32_t>(c));
-      }
+        index[c++] = r.id;
+      });
     }
+    const size_t candidates = part.candidateKey.size();
     // At most 0.7 full; doubled when more keys are distinct than expected.
     ResizeFresh(part.table, std::bit_ceil(std::max<size_t>(64, expected * 5 / 3)), Slot{0, kEmpty});
-    part.first.reserve(expected);
-    std::vector<uint32_t> vertexOf(candidates.size());  // candidate -> local vertex
+    ReserveFresh(part.first, expected);
+    ResizeFresh(part.vertexOf, candidates);
     size_t mask = part.table.size() - 1;
     constexpr size_t kAhead = 16;
     uint64_t ahead[kAhead];
     auto hashAhead = [&](size_t i) {
-      const uint64_t h = HashWeldKey<W>(keyOf(candidates[i]));
+      const uint64_t h = HashWeldKey<W>(part.candidateKey[i]);
       ahead[i % kAhead] = h;
       __builtin_prefetch(&part.table[h & mask]);
     };
-    for (size_t i = 0; i < std::min(kAhead, candidates.size()); ++i) hashAhead(i);
-    for (size_t i = 0; i < candidates.size(); ++i) {
-      const uint32_t c = candidates[i];
+    for (size_t i = 0; i < std::min(kAhead, candidates); ++i) hashAhead(i);
+    for (size_t i = 0; i < candidates; ++i) {
       const uint64_t h = ahead[i % kAhead];
-      if (i + kAhead < candidates.size()) hashAhead(i + kAhead);
-      const Key k = keyOf(c);
+      if (i + kAhead < candidates) hashAhead(i + kAhead);
+      const Key& k = part.candidateKey[i];
       const auto tag = static_cast<uint32_t>(h >> 32);
       for (size_t s = h & mask;; s = (s + 1) & mask) {
         const Slot slot = part.table[s];
         if (slot.id == kEmpty) {
           const auto id = static_cast<uint32_t>(part.first.size());
           part.table[s] = {tag, id};
-          part.first.push_back(c);
-          vertexOf[i] = id;
+          part.first.push_back(static_cast<uint32_t>(i));
+          part.vertexOf[i] = id;
           if (10 * part.first.size() > 7 * part.table.size()) {
             std::vector<Slot> bigger(2 * part.table.size(), Slot{0, kEmpty});
             for (uint32_t v = 0; v < part.first.size(); ++v) {
-              place(bigger, v, HashWeldKey<W>(keyOf(part.first[v])));
+              place(bigger, v, HashWeldKey<W>(part.KeyOf(v)));
             }
             part.table = std::move(bigger);
             mask = part.table.size() - 1;
           }
           break;
         }
-        if (slot.tag == tag && SameKey<W>(keyOf(part.first[slot.id]), k)) {
-          vertexOf[i] = slot.id;
+        if (slot.tag == tag && SameKey<W>(part.KeyOf(slot.id), k)) {
+          part.vertexOf[i] = slot.id;
           break;
         }
       }
     }
-    for (size_t c = part.begin; c < part.end; ++c) index[c] = vertexOf[index[c]];
   });
 
   // 2. Keys a chunk shares with an earlier one belong to the earliest such chunk. The
@@ -246,7 +253,7 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     uint64_t ahead[kAhead];
     auto look = [&](size_t f, size_t j) {
       while (f >= flat[j + 1]) ++j;
-      const uint64_t h = HashWeldKey<W>(keyOf(parts[j].first[f - flat[j]]));
+      const uint64_t h = HashWeldKey<W>(parts[j].KeyOf(static_cast<uint32_t>(f - flat[j])));
       ahead[f % kAhead] = h;
       for (size_t i = 0; i < j; ++i) __builtin_prefetch(&parts[i].table[h & (parts[i].table.size() - 1)]);
     };
@@ -255,8 +262,8 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     for (size_t j = j0, f = lo; f < hi; ++f) {
       while (f >= flat[j + 1]) ++j;
       Chunk& part = parts[j];
-      const size_t u = f - flat[j];
-      const Key k = keyOf(part.first[u]);
+      const auto u = static_cast<uint32_t>(f - flat[j]);
+      const Key& k = part.KeyOf(u);
       const uint64_t h = ahead[f % kAhead];
       if (f + kAhead < hi) look(f + kAhead, j);
       uint64_t link = kNoLink;
@@ -281,9 +288,9 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     total += part.first.size() - part.linked;
   }
 
-  // 3. Number the vertices seen first in each chunk, then resolve the links.
-  std::vector<uint32_t> firstCorner;
-  ResizeFresh(firstCorner, total);
+  // 3. Number the vertices seen first in each chunk and hand them out, then resolve the
+  // links.
+  vertices.Resize(total);
   parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     part.table = {};
@@ -291,7 +298,8 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     auto next = static_cast<uint32_t>(part.offset);
     for (size_t u = 0; u < part.first.size(); ++u) {
       if (j == 0 || part.link[u] == kNoLink) {
-        firstCorner[next] = part.first[u];
+        const uint32_t i = part.first[u];
+        vertices.Set(next, part.candidateCorner[i], part.candidateKey[i]);
         part.global[u] = next++;
       }
     }
@@ -306,17 +314,34 @@ std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
     }
   });
 
-  // 4. Local vertex numbers to output ones (chunk 0's are already).
+  // 4. Candidates to output vertices, in one pass over the corners.
   std::vector<size_t> begins(chunks + 1);
   for (size_t j = 0; j < chunks; ++j) begins[j] = parts[j].begin;
   begins[chunks] = n;
-  parallel::ForRanges(parts[0].end, n, 16384, [&](size_t lo, size_t hi) {
+  parallel::ForRanges(0, n, 16384, [&](size_t lo, size_t hi) {
     for (size_t j = chunkOf(begins, lo), c = lo; c < hi; ++c) {
       while (c >= parts[j].end) ++j;
-      index[c] = parts[j].global[index[c]];
+      index[c] = parts[j].global[parts[j].vertexOf[index[c]]];
     }
   });
-  return firstCorner;
+}
+
+// WeldCornerStream for corners whose keys can be had in any order: keyOf(c) gives corner
+// c's WeldKey<W> (called once per corner, concurrently). Returns firstCorner[v], the
+// first corner of output vertex v (increasing).
+template <size_t W, class KeyOf>
+std::vector<uint32_t> WeldCorners(size_t n, const KeyOf& keyOf, uint32_t* index,
+                                  size_t chunks = 0, size_t expectedVertices = 0) {
+  struct FirstCorners {
+    std::vector<uint32_t> first;
+    void Resize(size_t count) { ResizeFresh(first, count); }
+    void Set(uint32_t v, uint32_t corner, const WeldKey<W>&) { first[v] = corner; }
+  } vertices;
+  auto keysOf = [&](size_t begin, size_t end, const auto& emit) {
+    for (size_t c = begin; c < end; ++c) emit(keyOf(c));
+  };
+  WeldCornerStream<W>(n, keysOf, index, vertices, chunks, expectedVertices);
+  return std::move(vertices.first);
 }
 
 }  // namespace fastshade::detail
