@@ -20,6 +20,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "fastshade/error.h"
@@ -652,6 +653,36 @@ TEST(WeldCorners, ManyDuplicatesAcrossChunksSameAtAnyThreadCount) {
   for (size_t threads : {1, 2, 3, 8}) {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
     for (size_t chunks : {size_t{0}, threads * 5}) {
+      std::vector<uint32_t> index(keys.size());
+      const auto first = detail::WeldCorners<3>(
+          keys.size(), [&](size_t c) { return keys[c]; }, index.data(), chunks);
+      EXPECT_EQ(first, expectFirst) << threads << " threads, " << chunks << " chunks";
+      EXPECT_EQ(index, expectIndex) << threads << " threads, " << chunks << " chunks";
+    }
+  }
+}
+
+TEST(WeldCorners, ChunksOfManyPiecesGiveTheSerialResult) {
+  // Over 2^18 corners a chunk: each chunk's first step runs in pieces (each with its own
+  // cache of recent keys, on whichever thread is free), and a key's candidates then come
+  // from several pieces. Keys repeat both nearby (as a mesh's do) and far apart.
+  std::mt19937 rng(23);
+  std::vector<std::array<uint32_t, 3>> keys((size_t{1} << 18) * 5 / 2 + 17);
+  for (size_t c = 0; c < keys.size(); ++c) {
+    const uint32_t v = rng() % 4 == 0 ? static_cast<uint32_t>(rng() % 40000)
+                                      : static_cast<uint32_t>(c / 6 + rng() % 64);
+    keys[c] = {v, v ^ 0x5bd1e995u, 1};
+  }
+  std::unordered_map<uint64_t, uint32_t> seen;
+  std::vector<uint32_t> expectIndex, expectFirst;
+  for (size_t c = 0; c < keys.size(); ++c) {
+    auto [it, fresh] = seen.emplace(keys[c][0], static_cast<uint32_t>(seen.size()));
+    if (fresh) expectFirst.push_back(static_cast<uint32_t>(c));
+    expectIndex.push_back(it->second);
+  }
+  for (size_t threads : {1, 2, 4}) {
+    tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+    for (size_t chunks : {1, 2, 3}) {
       std::vector<uint32_t> index(keys.size());
       const auto first = detail::WeldCorners<3>(
           keys.size(), [&](size_t c) { return keys[c]; }, index.data(), chunks);

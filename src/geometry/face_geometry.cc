@@ -20,12 +20,11 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <class D, class V = hn::Vec<D>>
 V CornerAngleV(D d, V y, V x) {
   using namespace angle;
-  const V one = hn::Set(d, 1.0);
-  const V r = hn::Div(y, hn::Abs(x));
-  const auto big = hn::Gt(r, hn::Set(d, kTan3Pi8));
-  const auto mid = hn::Gt(r, hn::Set(d, 0.66));
-  const V num = hn::IfThenElse(big, hn::Set(d, -1.0), hn::IfThenElse(mid, hn::Sub(r, one), r));
-  const V den = hn::IfThenElse(big, r, hn::IfThenElse(mid, hn::Add(r, one), one));
+  const V ax = hn::Abs(x);
+  const auto big = hn::Gt(y, hn::Mul(hn::Set(d, kTan3Pi8), ax));
+  const auto mid = hn::Gt(y, hn::Mul(hn::Set(d, 0.66), ax));
+  const V num = hn::IfThenElse(big, hn::Neg(ax), hn::IfThenElse(mid, hn::Sub(y, ax), y));
+  const V den = hn::IfThenElse(big, y, hn::IfThenElse(mid, hn::Add(y, ax), ax));
   const V t = hn::Div(num, den);
   const V z = hn::Mul(t, t);
   V p = hn::Set(d, kP[0]);

@@ -37,14 +37,16 @@ constexpr double kPi = 3.14159265358979323846, kPi2 = 1.57079632679489661923,
                  kPi4 = 0.78539816339744830962;
 }  // namespace angle
 
-// atan2(y, x) for y > 0 and finite (x may be +-0).
+// atan2(y, x) for y > 0 and finite (x may be +-0). The reduction's argument is one
+// division of y and |x| (not r = y / |x| first, then (r - 1) / (r + 1) or -1 / r): a
+// third of the divisions, and one rounding instead of up to three.
 inline double CornerAngle(double y, double x) {
   using namespace angle;
-  const double r = y / std::fabs(x);  // +inf when x is +-0
-  const bool big = r > kTan3Pi8;      // atan(r) = pi/2 + atan(-1/r)
-  const bool mid = r > 0.66;          // atan(r) = pi/4 + atan((r-1)/(r+1))
-  const double num = big ? -1.0 : (mid ? r - 1.0 : r);
-  const double den = big ? r : (mid ? r + 1.0 : 1.0);
+  const double ax = std::fabs(x);
+  const bool big = y > kTan3Pi8 * ax;  // atan(y/ax) = pi/2 + atan(-ax/y)
+  const bool mid = y > 0.66 * ax;      // atan(y/ax) = pi/4 + atan((y-ax)/(y+ax))
+  const double num = big ? -ax : (mid ? y - ax : y);
+  const double den = big ? y : (mid ? y + ax : ax);
   const double t = num / den;  // |t| <= 0.66
   const double z = t * t;
   const double p = (((kP[0] * z + kP[1]) * z + kP[2]) * z + kP[3]) * z + kP[4];

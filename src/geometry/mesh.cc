@@ -69,9 +69,11 @@ void SmoothFully(Mesh& mesh) {
     FaceGeometry faces[kBlock];
     for (size_t t0 = 0; t0 < triangleCount; t0 += kBlock) {
       const size_t count = std::min(kBlock, triangleCount - t0);
-      bool any = false;
-      for (size_t i = 3 * t0; i < 3 * (t0 + count); ++i) any |= idx[i] - lo < hi - lo;
-      if (!any) continue;
+      // Whether the block has an owned corner, as a count so that the loop vectorizes
+      // (with a bool it was one compare and branch a corner: ~1 ms a worker).
+      uint32_t owned = 0;
+      for (size_t i = 3 * t0; i < 3 * (t0 + count); ++i) owned += idx[i] - lo < hi - lo;
+      if (owned == 0) continue;
       geometry::ComputeFaceGeometry(mesh.positions.data(), idx + 3 * t0, count, faces);
       for (size_t t = t0; t < t0 + count; ++t) {
         const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];

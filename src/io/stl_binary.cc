@@ -208,15 +208,26 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   // chunk's facets once, in order; it hands out the key of every vertex, which is its
   // position.
   static_assert(sizeof(Vec3) == sizeof(WeldKey<3>));
+  auto keyAt = [](const unsigned char* p) {
+    const Vec3 position = Position(p);
+    WeldKey<3> key;
+    std::memcpy(key.data(), &position, sizeof key);
+    return key;
+  };
   auto keysOf = [&](size_t begin, size_t end, const auto& emit) {
     file.StreamFacets(begin / 3, (end + 2) / 3, [&](const unsigned char* facets, size_t first, size_t count) {
-      const size_t lo = std::max(begin, 3 * first), hi = std::min(end, 3 * (first + count));
-      for (size_t c = lo; c < hi; ++c) {
-        const Vec3 p = Position(facets + kFacet * (c / 3 - first) + 12 + 12 * (c % 3));
-        WeldKey<3> key;
-        std::memcpy(key.data(), &p, sizeof key);
-        emit(key);
+      size_t c = std::max(begin, 3 * first);
+      const size_t hi = std::min(end, 3 * (first + count));
+      auto corner = [&](size_t i) { return facets + kFacet * (i / 3 - first) + 12 + 12 * (i % 3); };
+      // Whole facets in a loop of their own, a corner's address without a division by 3
+      // (a quarter of this step); a piece may begin or end inside a facet.
+      for (; c < hi && c % 3 != 0; ++c) emit(keyAt(corner(c)));
+      for (const unsigned char* p = c < hi ? corner(c) : nullptr; c + 3 <= hi; c += 3, p += kFacet) {
+        emit(keyAt(p));
+        emit(keyAt(p + 12));
+        emit(keyAt(p + 24));
       }
+      for (; c < hi; ++c) emit(keyAt(corner(c)));
     });
   };
   // Positions, and the first corner of the lowest-numbered non-finite vertex: a corner

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -81,16 +82,21 @@ bool SameKey(const WeldKey<W>& a, const WeldKey<W>& b) {
   return same;
 }
 
-// A cheap hash (one multiply per word, no mixing rounds) for WeldCorners' cache of recent
-// keys: most corners hit that cache, and HashWeldKey's two mixing rounds per corner were a
-// quarter of the weld. Only the top bits are used, which every bit of the key reaches.
+// A cheap hash for WeldCorners' cache of recent keys: one multiply per pair of words, no
+// mixing rounds. Most corners hit that cache, so this runs once per corner; HashWeldKey's
+// two mixing rounds per corner were a quarter of the weld, and a multiply per word a
+// third of the cache step. Only the top bits are used: a product's top bits depend on
+// every bit of both factors, so every bit of the key reaches them.
 template <size_t W>
 uint32_t RecentHash(const WeldKey<W>& k) {
   constexpr uint64_t kOdd[4] = {0x9e3779b97f4a7c15ull, 0xc2b2ae3d27d4eb4full,
                                 0x165667b19e3779f9ull, 0xd6e8feb86659fd93ull};
   uint64_t h = 0;
-  for (size_t i = 0; i < W; ++i) h += (k[i] + uint64_t{1}) * kOdd[i % 4];
-  return static_cast<uint32_t>((h ^ (h >> 29)) >> 32);
+  for (size_t i = 0; i < W; i += 2) {
+    const uint64_t pair = i + 1 < W ? (uint64_t{k[i]} << 32 | k[i + 1]) : uint64_t{k[i]};
+    h ^= pair * kOdd[(i / 2) % 4];
+  }
+  return static_cast<uint32_t>(h >> 32);
 }
 
 // Welds n corners by an exact key. keysOf(begin, end, emit) calls emit(key) with the
@@ -125,37 +131,73 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     Key key;
     uint32_t id;
   };
-  struct Chunk {
-    size_t begin = 0, end = 0;
-    std::vector<Slot> table;
-    // Candidates: the corners that missed the cache of recent keys, with their keys.
+  // A piece: up to kPieceCorners consecutive corners of a chunk, through the cache of
+  // recent keys on its own. The corners that miss the cache are its candidates; it keeps
+  // their keys, in the arrays of the thread that ran it (one set of arrays a thread, so
+  // that the pieces' fresh memory is as dense as one array's).
+  constexpr int kPieceBits = 18;
+  constexpr size_t kPieceCorners = size_t{1} << kPieceBits;
+  struct Worker {
     std::vector<uint32_t> candidateCorner;
     std::vector<Key> candidateKey;
-    std::vector<uint32_t> vertexOf;  // candidate -> local vertex
-    std::vector<uint32_t> first;     // local vertex -> its first candidate
-    std::vector<uint32_t> global;    // local vertex -> output vertex
+    std::vector<uint32_t> vertexOf;  // candidate -> local vertex of its chunk
+  };
+  struct Piece {
+    size_t begin = 0, end = 0;
+    size_t worker = 0, offset = 0;  // its candidates: worker's [offset, offset + count)
+    size_t count = 0;
+    const uint32_t* candidateCorner = nullptr;
+    const Key* candidateKey = nullptr;
+    uint32_t* vertexOf = nullptr;
+  };
+  struct Chunk {
+    size_t begin = 0, end = 0;
+    size_t pieceSize = 1, firstPiece = 0;  // its pieces: firstPiece.., pieceSize corners each
+    std::vector<Slot> table;
+    // local vertex -> its first candidate: piece (counted from the chunk's first) <<
+    // kPieceBits | the candidate's number in that piece
+    std::vector<uint32_t> first;
+    std::vector<uint32_t> global;  // local vertex -> output vertex
     // local vertex -> (earlier chunk << 32 | its local vertex) when first seen there,
     // else kNoLink
     std::vector<uint64_t> link;
     size_t linked = 0, offset = 0;
-    const Key& KeyOf(uint32_t u) const { return candidateKey[first[u]]; }
   };
   if (chunks == 0) chunks = DefaultWeldChunks(n);
   chunks = std::clamp<size_t>(chunks, 1, std::max<size_t>(n, 1));
   if (expectedVertices == 0) expectedVertices = n / 6;
   std::vector<Chunk> parts(chunks);
+  std::vector<Piece> pieces;
   for (size_t j = 0; j < chunks; ++j) {
-    parts[j].begin = n * j / chunks;
-    parts[j].end = n * (j + 1) / chunks;
+    Chunk& part = parts[j];
+    part.begin = n * j / chunks;
+    part.end = n * (j + 1) / chunks;
+    const size_t count = part.end - part.begin;
+    const size_t pieceCount = std::max<size_t>(1, (count + kPieceCorners - 1) / kPieceCorners);
+    part.pieceSize = std::max<size_t>(1, (count + pieceCount - 1) / pieceCount);
+    part.firstPiece = pieces.size();
+    for (size_t b = part.begin; b < part.end; b += part.pieceSize) {
+      Piece piece;
+      piece.begin = b;
+      piece.end = std::min(part.end, b + part.pieceSize);
+      pieces.push_back(piece);
+    }
   }
+  auto candidate = [&](const Chunk& part, uint32_t code) -> const Piece& {
+    return pieces[part.firstPiece + (code >> kPieceBits)];
+  };
+  auto keyOf = [&](const Chunk& part, uint32_t u) -> const Key& {
+    const uint32_t code = part.first[u];
+    return candidate(part, code).candidateKey[code & (kPieceCorners - 1)];
+  };
 
-  auto find = [](const Chunk& part, const Key& k, uint64_t h) -> uint32_t {
+  auto find = [&](const Chunk& part, const Key& k, uint64_t h) -> uint32_t {
     const size_t mask = part.table.size() - 1;
     const auto tag = static_cast<uint32_t>(h >> 32);
     for (size_t s = h & mask;; s = (s + 1) & mask) {
       const Slot slot = part.table[s];
       if (slot.id == kEmpty) return kEmpty;
-      if (slot.tag == tag && SameKey<W>(part.KeyOf(slot.id), k)) return slot.id;
+      if (slot.tag == tag && SameKey<W>(keyOf(part, slot.id), k)) return slot.id;
     }
   };
   auto place = [](std::vector<Slot>& table, uint32_t id, uint64_t h) {
@@ -165,79 +207,104 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     table[s] = {static_cast<uint32_t>(h >> 32), id};
   };
 
-  // 1. Each chunk on its own, in two steps. (a) The cache of recent keys, in corner
-  // order: a corner that hits it takes the cached key's candidate, a corner that misses
-  // it becomes a candidate and keeps its key (the first corner of every key is one, since
-  // its key cannot be cached yet). (b) Each candidate looks up or inserts its key in the
-  // chunk's table, in candidate order, which is corner order, so local vertices are still
-  // numbered in order of first corner. Splitting (a) from (b) is for speed: a table slot
-  // is a cache miss (the table is megabytes), and in one loop each of the ~20% of corners
-  // that missed the recent cache waited for it; (b) knows its keys ahead, so it prefetches
-  // their slots kAhead candidates early. index[c] holds corner c's candidate until step 4.
+  // 1. (a) Every piece through the cache of recent keys, in corner order: a corner that
+  // hits it takes the cached key's candidate, a corner that misses it becomes a candidate
+  // and keeps its key (the first corner of every key is one, since its key cannot be
+  // cached yet). index[c] holds corner c's candidate until step 4. The pieces go to the
+  // threads as they come free, each thread with one cache, cleared for every piece: a
+  // thread per chunk was as slow as the slower core, and on the dev VMs one core ran this
+  // step (file reads and all) ~25-50% slower than the other.
+  std::atomic<size_t> nextPiece{0};
+  std::vector<Worker> workers(std::min(pieces.size(), static_cast<size_t>(std::max(1, parallel::MaxConcurrency()))));
+  parallel::For(size_t{0}, workers.size(), [&](size_t w) {
+    Worker& worker = workers[w];
+    // Room for every candidate there may be: only what is written is faulted in.
+    const size_t expected = std::min(n, expectedVertices + 16);
+    ReserveFresh(worker.candidateCorner, expected + expected / 4);
+    ReserveFresh(worker.candidateKey, expected + expected / 4);
+    constexpr int kRecentBits = 14;
+    std::vector<Recent> recent(size_t{1} << kRecentBits);
+    for (size_t p; (p = nextPiece.fetch_add(1)) < pieces.size();) {
+      Piece& piece = pieces[p];
+      std::fill(recent.begin(), recent.end(), Recent{Key{}, kEmpty});
+      piece.worker = w;
+      piece.offset = worker.candidateKey.size();
+      size_t c = piece.begin;
+      keysOf(piece.begin, piece.end, [&](const Key& k) {
+        Recent& r = recent[RecentHash<W>(k) >> (32 - kRecentBits)];
+        if (r.id == kEmpty || !SameKey<W>(r.key, k)) {
+          r = {k, static_cast<uint32_t>(worker.candidateKey.size() - piece.offset)};
+          worker.candidateCorner.push_back(static_cast<uint32_t>(c));
+          worker.candidateKey.push_back(k);
+        }
+        index[c++] = r.id;
+      });
+      piece.count = worker.candidateKey.size() - piece.offset;
+    }
+    ResizeFresh(worker.vertexOf, worker.candidateKey.size());
+  });
+  for (Piece& piece : pieces) {
+    Worker& worker = workers[piece.worker];
+    piece.candidateCorner = worker.candidateCorner.data() + piece.offset;
+    piece.candidateKey = worker.candidateKey.data() + piece.offset;
+    piece.vertexOf = worker.vertexOf.data() + piece.offset;
+  }
+  // (b) Each chunk's candidates look up or insert their keys in the chunk's table, in
+  // candidate order, which is corner order, so local vertices are numbered in order of
+  // first corner. Splitting (a) from (b) is for speed: a table slot is a cache miss (the
+  // table is megabytes), and in one loop each of the ~10% of corners that missed the
+  // recent cache waited for it; (b) knows its keys ahead, so it prefetches their slots
+  // kAhead candidates early.
   parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     const size_t count = part.end - part.begin;
     const size_t expected = std::min(count, expectedVertices * count / std::max<size_t>(n, 1) + 16);
-    constexpr int kRecentBits = 14;
-    ReserveFresh(part.candidateCorner, expected + expected / 4);
-    ReserveFresh(part.candidateKey, expected + expected / 4);
-    {
-      std::vector<Recent> recent(size_t{1} << kRecentBits, Recent{Key{}, kEmpty});
-      size_t c = part.begin;
-      keysOf(part.begin, part.end, [&](const Key& k) {
-        Recent& r = recent[RecentHash<W>(k) >> (32 - kRecentBits)];
-        if (r.id == kEmpty || !SameKey<W>(r.key, k)) {
-          r = {k, static_cast<uint32_t>(part.candidateCorner.size())};
-          part.candidateCorner.push_back(static_cast<uint32_t>(c));
-          part.candidateKey.push_back(k);
-        }
-        index[c++] = r.id;
-      });
-    }
-    const size_t candidates = part.candidateKey.size();
     // At most 0.7 full; doubled when more keys are distinct than expected.
     ResizeFresh(part.table, std::bit_ceil(std::max<size_t>(64, expected * 5 / 3)), Slot{0, kEmpty});
     ReserveFresh(part.first, expected);
-    ResizeFresh(part.vertexOf, candidates);
     size_t mask = part.table.size() - 1;
     constexpr size_t kAhead = 16;
     uint64_t ahead[kAhead];
-    auto hashAhead = [&](size_t i) {
-      const uint64_t h = HashWeldKey<W>(part.candidateKey[i]);
-      ahead[i % kAhead] = h;
-      __builtin_prefetch(&part.table[h & mask]);
-    };
-    for (size_t i = 0; i < std::min(kAhead, candidates); ++i) hashAhead(i);
-    for (size_t i = 0; i < candidates; ++i) {
-      const uint64_t h = ahead[i % kAhead];
-      if (i + kAhead < candidates) hashAhead(i + kAhead);
-      const Key& k = part.candidateKey[i];
-      const auto tag = static_cast<uint32_t>(h >> 32);
-      for (size_t s = h & mask;; s = (s + 1) & mask) {
-        const Slot slot = part.table[s];
-        if (slot.id == kEmpty) {
-          const auto id = static_cast<uint32_t>(part.first.size());
-          part.table[s] = {tag, id};
-          part.first.push_back(static_cast<uint32_t>(i));
-          part.vertexOf[i] = id;
-          if (10 * part.first.size() > 7 * part.table.size()) {
-            std::vector<Slot> bigger(2 * part.table.size(), Slot{0, kEmpty});
-            for (uint32_t v = 0; v < part.first.size(); ++v) {
-              place(bigger, v, HashWeldKey<W>(part.KeyOf(v)));
+    for (size_t q = part.firstPiece; q < pieces.size() && pieces[q].begin < part.end; ++q) {
+      Piece& piece = pieces[q];
+      const auto pieceCode = static_cast<uint32_t>((q - part.firstPiece) << kPieceBits);
+      const size_t candidates = piece.count;
+      auto hashAhead = [&](size_t i) {
+        const uint64_t h = HashWeldKey<W>(piece.candidateKey[i]);
+        ahead[i % kAhead] = h;
+        __builtin_prefetch(&part.table[h & mask]);
+      };
+      for (size_t i = 0; i < std::min(kAhead, candidates); ++i) hashAhead(i);
+      for (size_t i = 0; i < candidates; ++i) {
+        const uint64_t h = ahead[i % kAhead];
+        if (i + kAhead < candidates) hashAhead(i + kAhead);
+        const Key& k = piece.candidateKey[i];
+        const auto tag = static_cast<uint32_t>(h >> 32);
+        for (size_t s = h & mask;; s = (s + 1) & mask) {
+          const Slot slot = part.table[s];
+          if (slot.id == kEmpty) {
+            const auto id = static_cast<uint32_t>(part.first.size());
+            part.table[s] = {tag, id};
+            part.first.push_back(pieceCode | static_cast<uint32_t>(i));
+            piece.vertexOf[i] = id;
+            if (10 * part.first.size() > 7 * part.table.size()) {
+              std::vector<Slot> bigger(2 * part.table.size(), Slot{0, kEmpty});
+              for (uint32_t v = 0; v < part.first.size(); ++v) {
+                place(bigger, v, HashWeldKey<W>(keyOf(part, v)));
+              }
+              part.table = std::move(bigger);
+              mask = part.table.size() - 1;
             }
-            part.table = std::move(bigger);
-            mask = part.table.size() - 1;
+            break;
           }
-          break;
-        }
-        if (slot.tag == tag && SameKey<W>(part.KeyOf(slot.id), k)) {
-          part.vertexOf[i] = slot.id;
-          break;
+          if (slot.tag == tag && SameKey<W>(keyOf(part, slot.id), k)) {
+            piece.vertexOf[i] = slot.id;
+            break;
+          }
         }
       }
     }
   });
-
   // 2. Keys a chunk shares with an earlier one belong to the earliest such chunk. The
   // local vertices of chunks 1.. are numbered flat: chunk j's are [flat[j], flat[j + 1]).
   std::vector<size_t> flat(chunks + 1, 0);
@@ -253,7 +320,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     uint64_t ahead[kAhead];
     auto look = [&](size_t f, size_t j) {
       while (f >= flat[j + 1]) ++j;
-      const uint64_t h = HashWeldKey<W>(parts[j].KeyOf(static_cast<uint32_t>(f - flat[j])));
+      const uint64_t h = HashWeldKey<W>(keyOf(parts[j], static_cast<uint32_t>(f - flat[j])));
       ahead[f % kAhead] = h;
       for (size_t i = 0; i < j; ++i) __builtin_prefetch(&parts[i].table[h & (parts[i].table.size() - 1)]);
     };
@@ -263,7 +330,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
       while (f >= flat[j + 1]) ++j;
       Chunk& part = parts[j];
       const auto u = static_cast<uint32_t>(f - flat[j]);
-      const Key& k = part.KeyOf(u);
+      const Key& k = keyOf(part, u);
       const uint64_t h = ahead[f % kAhead];
       if (f + kAhead < hi) look(f + kAhead, j);
       uint64_t link = kNoLink;
@@ -287,7 +354,6 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     part.offset = total;
     total += part.first.size() - part.linked;
   }
-
   // 3. Number the vertices seen first in each chunk and hand them out, then resolve the
   // links.
   vertices.Resize(total);
@@ -298,8 +364,10 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     auto next = static_cast<uint32_t>(part.offset);
     for (size_t u = 0; u < part.first.size(); ++u) {
       if (j == 0 || part.link[u] == kNoLink) {
-        const uint32_t i = part.first[u];
-        vertices.Set(next, part.candidateCorner[i], part.candidateKey[i]);
+        const uint32_t code = part.first[u];
+        const Piece& piece = candidate(part, code);
+        const uint32_t i = code & (kPieceCorners - 1);
+        vertices.Set(next, piece.candidateCorner[i], piece.candidateKey[i]);
         part.global[u] = next++;
       }
     }
@@ -313,15 +381,21 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
       if (link != kNoLink) part.global[u] = parts[link >> 32].global[static_cast<uint32_t>(link)];
     }
   });
-
-  // 4. Candidates to output vertices, in one pass over the corners.
-  std::vector<size_t> begins(chunks + 1);
-  for (size_t j = 0; j < chunks; ++j) begins[j] = parts[j].begin;
-  begins[chunks] = n;
+  // 4. Candidates to output vertices, in one pass over the corners, piece by piece.
+  std::vector<size_t> pieceBegins(pieces.size() + 1, n);
+  std::vector<const uint32_t*> pieceGlobal(pieces.size());
+  for (size_t j = 0; j < chunks; ++j) {
+    for (size_t q = parts[j].firstPiece; q < pieces.size() && pieces[q].begin < parts[j].end; ++q) {
+      pieceBegins[q] = pieces[q].begin;
+      pieceGlobal[q] = parts[j].global.data();
+    }
+  }
   parallel::ForRanges(0, n, 16384, [&](size_t lo, size_t hi) {
-    for (size_t j = chunkOf(begins, lo), c = lo; c < hi; ++c) {
-      while (c >= parts[j].end) ++j;
-      index[c] = parts[j].global[parts[j].vertexOf[index[c]]];
+    for (size_t q = chunkOf(pieceBegins, lo), c = lo; c < hi;) {
+      while (c >= pieces[q].end) ++q;
+      const uint32_t* vertexOf = pieces[q].vertexOf;
+      const uint32_t* global = pieceGlobal[q];
+      for (const size_t end = std::min(hi, pieces[q].end); c < end; ++c) index[c] = global[vertexOf[index[c]]];
     }
   });
 }
