@@ -28,7 +28,6 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <mutex>
 #include <new>
 #include <string>
 #include <vector>
@@ -230,29 +229,32 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
       for (; c < hi; ++c) emit(keyAt(corner(c)));
     });
   };
-  // Positions, and the first corner of the lowest-numbered non-finite vertex: a corner
-  // has the bits of its vertex's first corner, and vertices are numbered in order of
-  // first corner, so that is the first non-finite corner of the file. The weld itself
-  // compares bits only, so non-finite keys do it no harm.
+  // Positions, and the lowest-numbered non-finite vertex: a corner has the bits of its
+  // vertex's first corner, and vertices are numbered in order of first corner, so that
+  // vertex's first corner is the first non-finite corner of the file (found from the
+  // indices, on the error path only). The weld itself compares bits only, so non-finite
+  // keys do it no harm.
   struct Positions {
     explicit Positions(std::vector<Vec3>& out) : positions(out) {}
     std::vector<Vec3>& positions;
-    std::mutex badMutex;
-    uint32_t badVertex = UINT32_MAX, badCorner = 0;
+    std::atomic<uint32_t> badVertex{UINT32_MAX};
     void Resize(size_t count) { ResizeFresh(positions, count); }
-    void Set(uint32_t v, uint32_t firstCorner, const WeldKey<3>& key) {
+    void Set(uint32_t v, uint32_t, const WeldKey<3>& key) {
       float xyz[3];
       std::memcpy(xyz, key.data(), sizeof xyz);
       const Vec3 p(xyz[0], xyz[1], xyz[2]);
       positions[v] = p;
       if (!FinitePosition(p)) {
-        const std::lock_guard<std::mutex> lock(badMutex);
-        if (v < badVertex) badVertex = v, badCorner = firstCorner;
+        uint32_t seen = badVertex.load();
+        while (v < seen && !badVertex.compare_exchange_weak(seen, v)) {
+        }
       }
     }
   } vertices(mesh.positions);
-  WeldCornerStream<3>(corners, keysOf, mesh.indices.data(), vertices);
-  if (vertices.badVertex != UINT32_MAX) failAtCorner(vertices.badCorner);
+  WeldCornerStream<3, false>(corners, keysOf, mesh.indices.data(), vertices);
+  if (const uint32_t bad = vertices.badVertex.load(); bad != UINT32_MAX) {
+    failAtCorner(static_cast<size_t>(std::find(mesh.indices.begin(), mesh.indices.end(), bad) - mesh.indices.begin()));
+  }
   SmoothNormalsOfWelded(mesh, options.crease_angle_deg);
   return mesh;
 }

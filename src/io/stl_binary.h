@@ -99,15 +99,49 @@ uint32_t RecentHash(const WeldKey<W>& k) {
   return static_cast<uint32_t>(h >> 32);
 }
 
+// The weld's open-addressing table of a chunk's local vertices, 4 bytes a slot: id + 1 in
+// the low idBits (0: free), the hash's top bits above them as a tag that settles most
+// mismatches without fetching the key. Sized to be at most 0.7 full and not rounded up
+// to a power of two (the home slot is the hash's low half scaled to the size): for a
+// 1M-triangle STL the two chunks' tables were 4 MB each with 8-byte slots, and fresh
+// memory on the dev VMs at times costs ~1.5 ms a MB. The caller compares keys.
+struct WeldTable {
+  std::vector<uint32_t> slots;
+  uint32_t idMask = UINT32_MAX;  // the id field
+
+  // maxIds: an upper bound on the ids ever stored (the chunk's corners).
+  void Init(size_t slotCount, size_t maxIds) {
+    const int idBits = std::bit_width(maxIds + 1);
+    idMask = idBits >= 32 ? UINT32_MAX : (uint32_t{1} << idBits) - 1;
+    ResizeFresh(slots, std::max<size_t>(slotCount, 64), 0u);
+  }
+  size_t Home(uint64_t h) const {
+    return static_cast<size_t>((uint64_t{static_cast<uint32_t>(h)} * slots.size()) >> 32);
+  }
+  size_t Next(size_t s) const { return s + 1 == slots.size() ? 0 : s + 1; }
+  uint32_t Tag(uint64_t h) const { return static_cast<uint32_t>(h >> 32) & ~idMask; }
+  // The slot's id if its tag is h's, else UINT32_MAX; free slots have no id.
+  static constexpr uint32_t kNone = UINT32_MAX;
+  uint32_t IdIfTag(uint32_t slot, uint32_t tag) const {
+    return (slot & ~idMask) == tag ? (slot & idMask) - 1 : kNone;
+  }
+  bool Free(uint32_t slot) const { return (slot & idMask) == 0; }
+  uint32_t Make(uint32_t id, uint32_t tag) const { return tag | (id + 1); }
+  // Full enough to grow at `ids` entries.
+  bool Crowded(size_t ids) const { return 10 * ids > 7 * slots.size(); }
+  const uint32_t* SlotAddress(uint64_t h) const { return slots.data() + Home(h); }
+};
+
 // Welds n corners by an exact key. keysOf(begin, end, emit) calls emit(key) with the
 // WeldKey<W> of each corner in [begin, end), in corner order (bit patterns, so equality is
-// exact); it is called once per chunk, concurrently for different chunks, and is the only
-// place the weld reads the corners: every key it needs again (to compare, to look up in
+// exact); it is called once per piece of up to 2^18 corners, concurrently for different
+// pieces, and is the only place the weld reads the corners: every key it needs again (to compare, to look up in
 // another chunk, to hand out) is one it kept. That is for the binary STL reader, whose
 // keys come from a file read once, in order, in blocks. Writes index[c], the output
 // vertex of corner c, vertices numbered in order of first occurrence; calls
 // vertices.Resize(count) once, then vertices.Set(v, firstCorner, key) once for every
-// output vertex v (concurrently for different v). The result is the sequential one
+// output vertex v (concurrently for different v). With kFirstCorner false, firstCorner
+// is 0 and the weld keeps 4 bytes less per candidate. The result is the sequential one
 // whatever `chunks` is: each chunk of consecutive corners is welded with its own
 // open-addressing table in parallel, then each chunk's keys are looked up in the earlier
 // chunks' tables, and the vertices seen first in a chunk are numbered chunk by chunk. A
@@ -117,16 +151,12 @@ uint32_t RecentHash(const WeldKey<W>& k) {
 // vertices or corners, not over chunks: with one chunk per thread, a loop over chunks 1..
 // would leave each step to fewer threads than there are (to one, on two cores).
 // expectedVertices sizes the tables (they grow when it is exceeded).
-template <size_t W, class KeysOf, class Vertices>
+template <size_t W, bool kFirstCorner = true, class KeysOf, class Vertices>
 void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices& vertices,
                       size_t chunks = 0, size_t expectedVertices = 0) {
   using Key = WeldKey<W>;
   constexpr uint32_t kEmpty = UINT32_MAX;
   constexpr uint64_t kNoLink = UINT64_MAX;
-  struct Slot {
-    uint32_t tag;  // high half of the hash
-    uint32_t id;   // local vertex, kEmpty when free
-  };
   struct Recent {
     Key key;
     uint32_t id;
@@ -153,7 +183,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   struct Chunk {
     size_t begin = 0, end = 0;
     size_t pieceSize = 1, firstPiece = 0;  // its pieces: firstPiece.., pieceSize corners each
-    std::vector<Slot> table;
+    WeldTable table;
     // local vertex -> its first candidate: piece (counted from the chunk's first) <<
     // kPieceBits | the candidate's number in that piece
     std::vector<uint32_t> first;
@@ -192,19 +222,19 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   };
 
   auto find = [&](const Chunk& part, const Key& k, uint64_t h) -> uint32_t {
-    const size_t mask = part.table.size() - 1;
-    const auto tag = static_cast<uint32_t>(h >> 32);
-    for (size_t s = h & mask;; s = (s + 1) & mask) {
-      const Slot slot = part.table[s];
-      if (slot.id == kEmpty) return kEmpty;
-      if (slot.tag == tag && SameKey<W>(keyOf(part, slot.id), k)) return slot.id;
+    const WeldTable& table = part.table;
+    const uint32_t tag = table.Tag(h);
+    for (size_t s = table.Home(h);; s = table.Next(s)) {
+      const uint32_t slot = table.slots[s];
+      if (table.Free(slot)) return kEmpty;
+      const uint32_t id = table.IdIfTag(slot, tag);
+      if (id != WeldTable::kNone && SameKey<W>(keyOf(part, id), k)) return id;
     }
   };
-  auto place = [](std::vector<Slot>& table, uint32_t id, uint64_t h) {
-    const size_t mask = table.size() - 1;
-    size_t s = h & mask;
-    while (table[s].id != kEmpty) s = (s + 1) & mask;
-    table[s] = {static_cast<uint32_t>(h >> 32), id};
+  auto place = [](WeldTable& table, uint32_t id, uint64_t h) {
+    size_t s = table.Home(h);
+    while (!table.Free(table.slots[s])) s = table.Next(s);
+    table.slots[s] = table.Make(id, table.Tag(h));
   };
 
   // 1. (a) Every piece through the cache of recent keys, in corner order: a corner that
@@ -220,7 +250,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     Worker& worker = workers[w];
     // Room for every candidate there may be: only what is written is faulted in.
     const size_t expected = std::min(n, expectedVertices + 16);
-    ReserveFresh(worker.candidateCorner, expected + expected / 4);
+    if constexpr (kFirstCorner) ReserveFresh(worker.candidateCorner, expected + expected / 4);
     ReserveFresh(worker.candidateKey, expected + expected / 4);
     constexpr int kRecentBits = 14;
     std::vector<Recent> recent(size_t{1} << kRecentBits);
@@ -234,7 +264,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
         Recent& r = recent[RecentHash<W>(k) >> (32 - kRecentBits)];
         if (r.id == kEmpty || !SameKey<W>(r.key, k)) {
           r = {k, static_cast<uint32_t>(worker.candidateKey.size() - piece.offset)};
-          worker.candidateCorner.push_back(static_cast<uint32_t>(c));
+          if constexpr (kFirstCorner) worker.candidateCorner.push_back(static_cast<uint32_t>(c));
           worker.candidateKey.push_back(k);
         }
         index[c++] = r.id;
@@ -259,10 +289,10 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     Chunk& part = parts[j];
     const size_t count = part.end - part.begin;
     const size_t expected = std::min(count, expectedVertices * count / std::max<size_t>(n, 1) + 16);
-    // At most 0.7 full; doubled when more keys are distinct than expected.
-    ResizeFresh(part.table, std::bit_ceil(std::max<size_t>(64, expected * 5 / 3)), Slot{0, kEmpty});
+    // At most 0.7 full (0.6 when the guess is right); doubled when more keys are
+    // distinct than expected.
+    part.table.Init(expected * 5 / 3, count);
     ReserveFresh(part.first, expected);
-    size_t mask = part.table.size() - 1;
     constexpr size_t kAhead = 16;
     uint64_t ahead[kAhead];
     for (size_t q = part.firstPiece; q < pieces.size() && pieces[q].begin < part.end; ++q) {
@@ -272,39 +302,42 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
       auto hashAhead = [&](size_t i) {
         const uint64_t h = HashWeldKey<W>(piece.candidateKey[i]);
         ahead[i % kAhead] = h;
-        __builtin_prefetch(&part.table[h & mask]);
+        __builtin_prefetch(part.table.SlotAddress(h));
       };
       for (size_t i = 0; i < std::min(kAhead, candidates); ++i) hashAhead(i);
       for (size_t i = 0; i < candidates; ++i) {
         const uint64_t h = ahead[i % kAhead];
         if (i + kAhead < candidates) hashAhead(i + kAhead);
         const Key& k = piece.candidateKey[i];
-        const auto tag = static_cast<uint32_t>(h >> 32);
-        for (size_t s = h & mask;; s = (s + 1) & mask) {
-          const Slot slot = part.table[s];
-          if (slot.id == kEmpty) {
+        WeldTable& table = part.table;
+        const uint32_t tag = table.Tag(h);
+        for (size_t s = table.Home(h);; s = table.Next(s)) {
+          const uint32_t slot = table.slots[s];
+          if (table.Free(slot)) {
             const auto id = static_cast<uint32_t>(part.first.size());
-            part.table[s] = {tag, id};
+            table.slots[s] = table.Make(id, tag);
             part.first.push_back(pieceCode | static_cast<uint32_t>(i));
             piece.vertexOf[i] = id;
-            if (10 * part.first.size() > 7 * part.table.size()) {
-              std::vector<Slot> bigger(2 * part.table.size(), Slot{0, kEmpty});
+            if (table.Crowded(part.first.size())) {
+              WeldTable bigger;
+              bigger.Init(2 * table.slots.size(), count);
               for (uint32_t v = 0; v < part.first.size(); ++v) {
                 place(bigger, v, HashWeldKey<W>(keyOf(part, v)));
               }
-              part.table = std::move(bigger);
-              mask = part.table.size() - 1;
+              table = std::move(bigger);
             }
             break;
           }
-          if (slot.tag == tag && SameKey<W>(keyOf(part, slot.id), k)) {
-            piece.vertexOf[i] = slot.id;
+          const uint32_t id = table.IdIfTag(slot, tag);
+          if (id != WeldTable::kNone && SameKey<W>(keyOf(part, id), k)) {
+            piece.vertexOf[i] = id;
             break;
           }
         }
       }
     }
   });
+
   // 2. Keys a chunk shares with an earlier one belong to the earliest such chunk. The
   // local vertices of chunks 1.. are numbered flat: chunk j's are [flat[j], flat[j + 1]).
   std::vector<size_t> flat(chunks + 1, 0);
@@ -322,7 +355,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
       while (f >= flat[j + 1]) ++j;
       const uint64_t h = HashWeldKey<W>(keyOf(parts[j], static_cast<uint32_t>(f - flat[j])));
       ahead[f % kAhead] = h;
-      for (size_t i = 0; i < j; ++i) __builtin_prefetch(&parts[i].table[h & (parts[i].table.size() - 1)]);
+      for (size_t i = 0; i < j; ++i) __builtin_prefetch(parts[i].table.SlotAddress(h));
     };
     const size_t j0 = chunkOf(flat, lo);
     for (size_t f = lo; f < std::min(lo + kAhead, hi); ++f) look(f, j0);
@@ -355,11 +388,13 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     total += part.first.size() - part.linked;
   }
   // 3. Number the vertices seen first in each chunk and hand them out, then resolve the
-  // links.
+  // links. The tables go first, so that the caller's vertex arrays can take their memory
+  // (memory a process frees and takes again is already faulted in; fresh memory on the
+  // dev VMs at times costs ~3 ms a 2 MiB page).
+  for (Chunk& part : parts) part.table = {};
   vertices.Resize(total);
   parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
-    part.table = {};
     ResizeFresh(part.global, part.first.size());
     auto next = static_cast<uint32_t>(part.offset);
     for (size_t u = 0; u < part.first.size(); ++u) {
@@ -367,7 +402,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
         const uint32_t code = part.first[u];
         const Piece& piece = candidate(part, code);
         const uint32_t i = code & (kPieceCorners - 1);
-        vertices.Set(next, piece.candidateCorner[i], piece.candidateKey[i]);
+        vertices.Set(next, kFirstCorner ? piece.candidateCorner[i] : 0u, piece.candidateKey[i]);
         part.global[u] = next++;
       }
     }
