@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <thread>
 
 #include "fastshade/fastshade.h"
 #include "hwy/targets.h"
@@ -200,6 +201,21 @@ Scene FlatTestScene() {
   s.background = {0, 0, 0};
   s.shading.model = ShadingModel::kFlat;
   return s;
+}
+
+// fastshade render starts the worker threads on a thread of its own while it loads: the
+// pool's start may run beside a render (and beside other starts), and the image is the
+// same bytes as without it.
+TEST(StartWorkerThreads, MayRunBesideARender) {
+  const Scene s = SphereOnPlane(203, 151, ShadingModel::kPhong);
+  const Image reference = Render(s, {.threads = 1});
+  std::thread first(StartWorkerThreads), second(StartWorkerThreads);
+  const Image image = Render(s);
+  first.join();
+  second.join();
+  EXPECT_EQ(image.rgb, reference.rgb);
+  StartWorkerThreads();  // once more, with the threads running: returns
+  EXPECT_EQ(Render(s).rgb, reference.rgb);
 }
 
 TEST(Conventions, CounterClockwiseIsFrontAndBackFacesAreCulled) {

@@ -49,6 +49,13 @@ struct FrameCamera {
 };
 FrameCamera ComputeFrameCamera(const Scene& scene);
 
+// Starts the worker threads LoadModel and Render share, and returns when they are
+// started. Optional: the first parallel step of a process starts them otherwise, and
+// waits ~2 ms for that (on the dev VM). A program that loads or renders soon after it
+// starts can call this on a thread of its own first, so that the start overlaps its
+// other work; `fastshade render` does.
+void StartWorkerThreads();
+
 // Name of the SIMD target the dispatcher picks on this machine (e.g. "AVX2").
 std::string ActiveSimdTarget();
 

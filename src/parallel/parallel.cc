@@ -85,3 +85,15 @@ void StdForRanges(size_t begin, size_t end, size_t grain, RangeFn fn) {
 }
 
 }  // namespace fastshade::parallel::detail
+
+namespace fastshade::parallel {
+
+void StartPool() {
+#if !FASTSHADE_STD_THREADS
+  // A loop with an iteration for every thread the pool may have: entering it initializes
+  // the scheduler and requests the workers.
+  For(0, MaxConcurrency(), [](int) {});
+#endif
+}
+
+}  // namespace fastshade::parallel

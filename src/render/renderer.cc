@@ -137,6 +137,8 @@ void ValidateScene(const Scene& scene) {
   }
 }
 
+void StartWorkerThreads() { parallel::StartPool(); }
+
 Image Render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
   Image image;
   RenderInto(scene, &image, options, stats);

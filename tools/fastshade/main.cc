@@ -12,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <system_error>
+#include <thread>
 
 #include "cli.h"
 #include "shade/specular.h"
@@ -258,6 +260,21 @@ int main(int argc, char** argv) {
       if (!benchAll.plot.empty()) cli::CheckOutputPath(benchAll.plot);
       return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
     }
+    // The worker threads start on a thread of their own while this one checks the output
+    // path and begins the load (the load's first parallel step waited ~2 ms for them).
+    // (Where no thread can be started, the load starts them as before.)
+    struct Starter {
+      std::thread thread;
+      Starter() {
+        try {
+          thread = std::thread(StartWorkerThreads);
+        } catch (const std::system_error&) {
+        }
+      }
+      ~Starter() {
+        if (thread.joinable()) thread.join();
+      }
+    } startThreads;
     const auto t0 = std::chrono::steady_clock::now();
     cli::CheckOutputPath(output);  // before any work: a big model is not rendered in vain
     const Scene scene = cli::LoadSceneWithOverrides(renderOpts);
