@@ -10,6 +10,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,33 @@ uint32_t RecentHash(const WeldKey<W>& k) {
   return static_cast<uint32_t>(h >> 32);
 }
 
+// An array filled by appending, of trivially copyable T: like a reserved std::vector
+// without the vector's bookkeeping in the loop that appends (its push_back was ~8% of the
+// weld's cache step) and without value-initializing what it reserves, so that only what
+// is written is faulted in.
+template <class T>
+class AppendBuffer {
+ public:
+  void Reserve(size_t n) {
+    if (n <= capacity_) return;
+    std::unique_ptr<T[]> bigger(new T[n]);  // default-initialized: not touched
+    AdviseHugePages(bigger.get(), n * sizeof(T));
+    if (size_ > 0) std::memcpy(bigger.get(), data_.get(), size_ * sizeof(T));
+    data_ = std::move(bigger);
+    capacity_ = n;
+  }
+  void Push(const T& value) {
+    if (size_ == capacity_) Reserve(std::max<size_t>(64, 2 * capacity_));
+    data_[size_++] = value;
+  }
+  size_t size() const { return size_; }
+  const T* data() const { return data_.get(); }
+
+ private:
+  std::unique_ptr<T[]> data_;
+  size_t size_ = 0, capacity_ = 0;
+};
+
 // The weld's open-addressing table of a chunk's local vertices, 4 bytes a slot: id + 1 in
 // the low idBits (0: free), the hash's top bits above them as a tag that settles most
 // mismatches without fetching the key. Sized to be at most 0.7 full and not rounded up
@@ -168,8 +196,8 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   constexpr int kPieceBits = 18;
   constexpr size_t kPieceCorners = size_t{1} << kPieceBits;
   struct Worker {
-    std::vector<uint32_t> candidateCorner;
-    std::vector<Key> candidateKey;
+    AppendBuffer<uint32_t> candidateCorner;
+    AppendBuffer<Key> candidateKey;
     std::vector<uint32_t> vertexOf;  // candidate -> local vertex of its chunk
   };
   struct Piece {
@@ -250,8 +278,8 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
     Worker& worker = workers[w];
     // Room for every candidate there may be: only what is written is faulted in.
     const size_t expected = std::min(n, expectedVertices + 16);
-    if constexpr (kFirstCorner) ReserveFresh(worker.candidateCorner, expected + expected / 4);
-    ReserveFresh(worker.candidateKey, expected + expected / 4);
+    if constexpr (kFirstCorner) worker.candidateCorner.Reserve(expected + expected / 4);
+    worker.candidateKey.Reserve(expected + expected / 4);
     constexpr int kRecentBits = 14;
     std::vector<Recent> recent(size_t{1} << kRecentBits);
     for (size_t p; (p = nextPiece.fetch_add(1)) < pieces.size();) {
@@ -264,8 +292,8 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
         Recent& r = recent[RecentHash<W>(k) >> (32 - kRecentBits)];
         if (r.id == kEmpty || !SameKey<W>(r.key, k)) {
           r = {k, static_cast<uint32_t>(worker.candidateKey.size() - piece.offset)};
-          if constexpr (kFirstCorner) worker.candidateCorner.push_back(static_cast<uint32_t>(c));
-          worker.candidateKey.push_back(k);
+          if constexpr (kFirstCorner) worker.candidateCorner.Push(static_cast<uint32_t>(c));
+          worker.candidateKey.Push(k);
         }
         index[c++] = r.id;
       });
@@ -275,7 +303,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   });
   for (Piece& piece : pieces) {
     Worker& worker = workers[piece.worker];
-    piece.candidateCorner = worker.candidateCorner.data() + piece.offset;
+    if constexpr (kFirstCorner) piece.candidateCorner = worker.candidateCorner.data() + piece.offset;
     piece.candidateKey = worker.candidateKey.data() + piece.offset;
     piece.vertexOf = worker.vertexOf.data() + piece.offset;
   }
@@ -393,9 +421,11 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   // dev VMs at times costs ~3 ms a 2 MiB page).
   for (Chunk& part : parts) part.table = {};
   vertices.Resize(total);
+  // Chunk 0's local vertices are output vertices 0.. as they are (it has no links and
+  // the offset 0), so it has no global array.
   parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
-    ResizeFresh(part.global, part.first.size());
+    if (j > 0) ResizeFresh(part.global, part.first.size());
     auto next = static_cast<uint32_t>(part.offset);
     for (size_t u = 0; u < part.first.size(); ++u) {
       if (j == 0 || part.link[u] == kNoLink) {
@@ -403,7 +433,8 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
         const Piece& piece = candidate(part, code);
         const uint32_t i = code & (kPieceCorners - 1);
         vertices.Set(next, kFirstCorner ? piece.candidateCorner[i] : 0u, piece.candidateKey[i]);
-        part.global[u] = next++;
+        if (j > 0) part.global[u] = next;
+        ++next;
       }
     }
   });
@@ -413,7 +444,10 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
       Chunk& part = parts[j];
       const size_t u = f - flat[j];
       const uint64_t link = part.link[u];
-      if (link != kNoLink) part.global[u] = parts[link >> 32].global[static_cast<uint32_t>(link)];
+      if (link == kNoLink) continue;
+      const size_t earlier = link >> 32;
+      const auto local = static_cast<uint32_t>(link);
+      part.global[u] = earlier == 0 ? local : parts[earlier].global[local];
     }
   });
   // 4. Candidates to output vertices, in one pass over the corners, piece by piece.
@@ -422,7 +456,7 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   for (size_t j = 0; j < chunks; ++j) {
     for (size_t q = parts[j].firstPiece; q < pieces.size() && pieces[q].begin < parts[j].end; ++q) {
       pieceBegins[q] = pieces[q].begin;
-      pieceGlobal[q] = parts[j].global.data();
+      pieceGlobal[q] = j == 0 ? nullptr : parts[j].global.data();
     }
   }
   parallel::ForRanges(0, n, 16384, [&](size_t lo, size_t hi) {
@@ -430,7 +464,12 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
       while (c >= pieces[q].end) ++q;
       const uint32_t* vertexOf = pieces[q].vertexOf;
       const uint32_t* global = pieceGlobal[q];
-      for (const size_t end = std::min(hi, pieces[q].end); c < end; ++c) index[c] = global[vertexOf[index[c]]];
+      const size_t end = std::min(hi, pieces[q].end);
+      if (global == nullptr) {
+        for (; c < end; ++c) index[c] = vertexOf[index[c]];  // chunk 0: global[u] = u
+      } else {
+        for (; c < end; ++c) index[c] = global[vertexOf[index[c]]];
+      }
     }
   });
 }
