@@ -5,11 +5,12 @@
 // (copying the file, a vertex and a normal array per corner, face arrays) and our
 // copies of its output were most; a third of it was page faults on fresh memory. This
 // reader streams the file in small blocks (StlFile) and welds straight from them, so the
-// only large allocations are the output mesh and the weld's tables. Everything else (ASCII STL, every other format) still goes through
-// assimp. For a file whose normals are computed, LoadModelWithAssimp gives the same mesh,
-// bit for bit; for one with facet normals, the same corners (each corner's position and
-// normal, bit for bit), each corner a vertex of its own (below). The tests hold the two
-// to that, so the image does not depend on the reader.
+// only large allocations are the output mesh and the weld's tables. Everything else
+// (ASCII STL, every other format) still goes through assimp. For a file whose normals are
+// computed, LoadModelWithAssimp gives the same mesh, bit for bit; for one with facet
+// normals, the same corners (each corner's position and normal, bit for bit), each corner
+// a vertex of its own (below). The tests hold the two to that, so the image does not
+// depend on the reader.
 
 #include "io/stl_binary.h"
 #include "io/ai_vector.h"
@@ -57,7 +58,8 @@ class StlFile {
     fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) Fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
     struct stat st {};
-    if (::fstat(fd_, &st) != 0 || static_cast<uint64_t>(st.st_size) != kHeader + kFacet * uint64_t{triangles}) {
+    if (::fstat(fd_, &st) != 0 ||
+        static_cast<uint64_t>(st.st_size) != kHeader + kFacet * uint64_t{triangles}) {
       ::close(fd_);
       Fail(path, "the file changed while it was read");
     }
@@ -214,20 +216,22 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
     return key;
   };
   auto keysOf = [&](size_t begin, size_t end, const auto& emit) {
-    file.StreamFacets(begin / 3, (end + 2) / 3, [&](const unsigned char* facets, size_t first, size_t count) {
+    auto block = [&](const unsigned char* facets, size_t first, size_t count) {
       size_t c = std::max(begin, 3 * first);
       const size_t hi = std::min(end, 3 * (first + count));
       auto corner = [&](size_t i) { return facets + kFacet * (i / 3 - first) + 12 + 12 * (i % 3); };
       // Whole facets in a loop of their own, a corner's address without a division by 3
       // (a quarter of this step); a piece may begin or end inside a facet.
       for (; c < hi && c % 3 != 0; ++c) emit(keyAt(corner(c)));
-      for (const unsigned char* p = c < hi ? corner(c) : nullptr; c + 3 <= hi; c += 3, p += kFacet) {
+      const unsigned char* p = c < hi ? corner(c) : nullptr;
+      for (; c + 3 <= hi; c += 3, p += kFacet) {
         emit(keyAt(p));
         emit(keyAt(p + 12));
         emit(keyAt(p + 24));
       }
       for (; c < hi; ++c) emit(keyAt(corner(c)));
-    });
+    };
+    file.StreamFacets(begin / 3, (end + 2) / 3, block);
   };
   // Positions, and the lowest-numbered non-finite vertex: a corner has the bits of its
   // vertex's first corner, and vertices are numbered in order of first corner, so that
@@ -253,7 +257,8 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   } vertices(mesh.positions);
   WeldCornerStream<3, false>(corners, keysOf, mesh.indices.data(), vertices);
   if (const uint32_t bad = vertices.badVertex.load(); bad != UINT32_MAX) {
-    failAtCorner(static_cast<size_t>(std::find(mesh.indices.begin(), mesh.indices.end(), bad) - mesh.indices.begin()));
+    const auto corner = std::find(mesh.indices.begin(), mesh.indices.end(), bad);
+    failAtCorner(static_cast<size_t>(corner - mesh.indices.begin()));
   }
   SmoothNormalsOfWelded(mesh, options.crease_angle_deg);
   return mesh;

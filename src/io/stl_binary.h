@@ -148,7 +148,7 @@ struct WeldTable {
   }
   size_t Next(size_t s) const { return s + 1 == slots.size() ? 0 : s + 1; }
   uint32_t Tag(uint64_t h) const { return static_cast<uint32_t>(h >> 32) & ~idMask; }
-  // The slot's id if its tag is h's, else UINT32_MAX; free slots have no id.
+  // The slot's id if the slot holds `tag`, else kNone (never called on a free slot).
   static constexpr uint32_t kNone = UINT32_MAX;
   uint32_t IdIfTag(uint32_t slot, uint32_t tag) const {
     return (slot & ~idMask) == tag ? (slot & idMask) - 1 : kNone;
@@ -163,14 +163,14 @@ struct WeldTable {
 // Welds n corners by an exact key. keysOf(begin, end, emit) calls emit(key) with the
 // WeldKey<W> of each corner in [begin, end), in corner order (bit patterns, so equality is
 // exact); it is called once per piece of up to 2^18 corners, concurrently for different
-// pieces, and is the only place the weld reads the corners: every key it needs again (to compare, to look up in
-// another chunk, to hand out) is one it kept. That is for the binary STL reader, whose
-// keys come from a file read once, in order, in blocks. Writes index[c], the output
-// vertex of corner c, vertices numbered in order of first occurrence; calls
-// vertices.Resize(count) once, then vertices.Set(v, firstCorner, key) once for every
-// output vertex v (concurrently for different v). With kFirstCorner false, firstCorner
-// is 0 and the weld keeps 4 bytes less per candidate. The result is the sequential one
-// whatever `chunks` is: each chunk of consecutive corners is welded with its own
+// pieces, and is the only place the weld reads the corners: every key it needs again (to
+// compare, to look up in another chunk, to hand out) is one it kept. That is for the
+// binary STL reader, whose keys come from a file read once, in order, in blocks. Writes
+// index[c], the output vertex of corner c, vertices numbered in order of first
+// occurrence; calls vertices.Resize(count) once, then vertices.Set(v, firstCorner, key)
+// once for every output vertex v (concurrently for different v). With kFirstCorner
+// false, firstCorner is 0 and the weld keeps 4 bytes less per candidate. The result is
+// the sequential one whatever `chunks` is: each chunk of consecutive corners is welded with its own
 // open-addressing table in parallel, then each chunk's keys are looked up in the earlier
 // chunks' tables, and the vertices seen first in a chunk are numbered chunk by chunk. A
 // small direct-mapped cache of recent keys in front of each table catches most repeats
@@ -273,7 +273,8 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   // thread per chunk was as slow as the slower core, and on the dev VMs one core ran this
   // step (file reads and all) ~25-50% slower than the other.
   std::atomic<size_t> nextPiece{0};
-  std::vector<Worker> workers(std::min(pieces.size(), static_cast<size_t>(std::max(1, parallel::MaxConcurrency()))));
+  std::vector<Worker> workers(
+      std::min(pieces.size(), static_cast<size_t>(std::max(1, parallel::MaxConcurrency()))));
   parallel::For(size_t{0}, workers.size(), [&](size_t w) {
     Worker& worker = workers[w];
     // Room for every candidate there may be: only what is written is faulted in.
@@ -303,7 +304,9 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   });
   for (Piece& piece : pieces) {
     Worker& worker = workers[piece.worker];
-    if constexpr (kFirstCorner) piece.candidateCorner = worker.candidateCorner.data() + piece.offset;
+    if constexpr (kFirstCorner) {
+      piece.candidateCorner = worker.candidateCorner.data() + piece.offset;
+    }
     piece.candidateKey = worker.candidateKey.data() + piece.offset;
     piece.vertexOf = worker.vertexOf.data() + piece.offset;
   }
