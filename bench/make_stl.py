@@ -5,6 +5,10 @@
 bit-exactly between facets; facet normals all zero (readers compute smooth normals) or
 the facets' unit normals (as most CAD exporters write them)."""
 import math, struct, sys
+if len(sys.argv) != 5 or sys.argv[4] not in ('zero', 'normals') or not (
+        sys.argv[1].isdigit() and sys.argv[2].isdigit() and int(sys.argv[1]) >= 2 and int(sys.argv[2]) >= 3):
+    sys.exit('usage: python3 bench/make_stl.py RINGS SEGMENTS OUT.stl zero|normals  '
+             '(RINGS >= 2, SEGMENTS >= 3; 501 1000: 1,000,000 triangles)')
 rings, segs, out, mode = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3], sys.argv[4]
 pts = []
 for i in range(rings + 1):

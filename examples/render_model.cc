@@ -1,6 +1,6 @@
 // The smallest complete use of the library: load a model (or build the teapot scene),
 // render it with exact Phong shading and write a PNG.
-//   fastshade_example [MODEL] [OUT.png]
+//   render_model [MODEL] [OUT.png]   (examples/consumer builds it against an installed fastshade)
 #include <cstdio>
 
 #include <fastshade/fastshade.h>

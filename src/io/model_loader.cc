@@ -66,6 +66,19 @@ std::string OneLine(std::string_view text) {
   return out;
 }
 
+// assimp's number parser reports the rest of the file: 'Cannot parse string "<text, its
+// line breaks as ?>" as a real number: does not start with digit ...'. That is one line
+// naming what stood where a number was expected.
+std::string ExplainAssimpError(const std::string& why) {
+  constexpr std::string_view kHead = "Cannot parse string \"";
+  if (why.rfind(kHead, 0) != 0) return why;
+  std::string_view rest = std::string_view(why).substr(kHead.size());
+  while (!rest.empty() && (rest.front() == '?' || rest.front() == ' ')) rest.remove_prefix(1);
+  const size_t end = std::min(rest.find_first_of("?\""), size_t{40});
+  const std::string found(rest.substr(0, std::min(end, rest.size())));
+  return "malformed file: a number was expected where it has '" + found + "'";
+}
+
 enum class Format { kObj, kPly, kStl, kGltf, kGlb };
 
 std::optional<Format> FormatOf(const std::string& path) {
@@ -889,7 +902,7 @@ Mesh Load(const std::string& path, const LoadOptions& options, bool direct) {
     // steps that trust it run.
     scene = importer.ReadFile(path, 0);
     if (scene == nullptr) {
-      const std::string why = OneLine(importer.GetErrorString());
+      const std::string why = ExplainAssimpError(OneLine(importer.GetErrorString()));
       // assimp's wording when every importer's format sniffing refused the file.
       if (why.empty() || why.find("No suitable reader found") != std::string::npos) {
         Fail(path, "malformed file: assimp cannot read it as " +
