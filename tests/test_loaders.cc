@@ -988,9 +988,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"huge_claim.stl", "truncated binary STL: header claims 1000000000 triangles"},
         BadCase{"truncated_ascii.stl", "truncated ASCII STL: no 'endsolid' at the end"},
         BadCase{"garbage.stl", "contains no triangles"},
-        BadCase{"missing_number_ascii.stl",
-                "malformed file: a number was expected where it has 'vertex 0 1 0'"},
-        BadCase{"not_a_number_ascii.stl", "malformed file: a number was expected where it has 'abc'"},
+        BadCase{"missing_number_ascii.stl", "line 5: 'vertex' needs three numbers"},
+        BadCase{"not_a_number_ascii.stl", "line 5: 'vertex' needs three numbers, found 'abc'"},
+        BadCase{"not_a_number_ascii.ply", "malformed file: a number was expected where it has 'abc 0'"},
         BadCase{"truncated.ply",
                 "truncated PLY: header claims 6 'face' elements, the file "
                 "ends after 3"},

@@ -139,6 +139,104 @@ bool LooksLikeAsciiStl(std::string_view head, uint64_t fileSize) {
   return true;
 }
 
+// assimp's ASCII STL reader parses the three numbers after 'vertex' and 'facet normal'
+// with fast_atoreal_move, which throws on anything that does not begin like a number; the
+// reader then leaks the mesh it was building (assimp 5.2.5: LeakSanitizer in the ASan
+// run), and the message is the next 30 bytes of the file with its line breaks as '?'. So
+// every such line is read here first as assimp reads it: the keyword and one character,
+// then three numbers, each after spaces or tabs and beginning with an optional sign and
+// then a digit, a point and a digit, or nan or inf.
+// One line of an ASCII STL (no line break), number `line`.
+void CheckAsciiStlLine(const std::string& path, std::string_view text, size_t line) {
+  auto isBlank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  auto isDigit = [](char c) { return c >= '0' && c <= '9'; };
+  const size_t end = text.size();
+  size_t p = 0;
+  while (p < end && isBlank(text[p])) ++p;
+  if (p == end || (text[p] != 'v' && text[p] != 'f')) return;  // most lines
+  auto startsWith = [&](std::string_view word) { return text.substr(p, word.size()) == word; };
+  const char* keyword = nullptr;
+  // A keyword that ends its line is left to assimp (it would read the next line's numbers).
+  if (startsWith("vertex") && p + 6 < end && isBlank(text[p + 6])) {
+    keyword = "vertex";
+    p += 7;
+  } else if (startsWith("facet") && p + 5 < end && isBlank(text[p + 5])) {
+    p += 6;
+    while (p < end && isBlank(text[p])) ++p;
+    if (startsWith("normal") && p + 6 < end) {
+      keyword = "facet normal";
+      p += 7;
+    }
+  }
+  for (int k = 0; keyword != nullptr && k < 3; ++k) {
+    while (p < end && isBlank(text[p])) ++p;
+    size_t q = p + (p < end && (text[p] == '-' || text[p] == '+'));
+    auto word = [&](std::string_view w) {
+      return q + w.size() <= end &&
+             std::equal(w.begin(), w.end(), text.begin() + static_cast<std::ptrdiff_t>(q),
+                        [](char a, char b) {
+                          return a == std::tolower(static_cast<unsigned char>(b));
+                        });
+    };
+    const char first = q < end ? text[q] : '\0';
+    const bool named = (first == 'n' || first == 'N') ? word("nan")
+                                                      : (first == 'i' || first == 'I') && word("inf");
+    const bool number =
+        isDigit(first) || (first == '.' && q + 1 < end && isDigit(text[q + 1])) || named;
+    if (!number) {
+      const std::string found = OneLine(text.substr(p, 30));
+      Fail(path, "line " + Str(line) + ": '" + keyword + "' needs three numbers" +
+                     (found.empty() ? std::string() : ", found '" + found + "'"));
+    }
+    // Past the number as fast_atoreal_move reads it: digits, a point and digits, an
+    // exponent; or nan, or inf(inity).
+    p = q;
+    if (named) {
+      p += 3;
+      q = p;
+      if ((first == 'i' || first == 'I') && word("inity")) p += 5;
+    } else {
+      auto digits = [&] {
+        while (p < end && isDigit(text[p])) ++p;
+      };
+      digits();
+      if (p < end && text[p] == '.') ++p, digits();
+      if (p < end && (text[p] == 'e' || text[p] == 'E')) {
+        ++p;
+        if (p < end && (text[p] == '-' || text[p] == '+')) ++p;
+        digits();
+      }
+    }
+  }
+}
+
+// Every line of the file through CheckAsciiStlLine, read in 1 MiB blocks (a whole-file
+// copy was a fifth of a 24 MB ASCII STL's load).
+void CheckAsciiStlNumbers(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot read: " + std::string(std::strerror(errno)));
+  constexpr size_t kBlock = size_t{1} << 20;
+  std::string pending;
+  std::vector<char> block(kBlock);
+  size_t line = 1;
+  for (;;) {
+    in.read(block.data(), static_cast<std::streamsize>(kBlock));
+    const auto got = static_cast<size_t>(in.gcount());
+    pending.append(block.data(), got);
+    const bool last = got < kBlock;
+    size_t begin = 0;
+    for (;;) {
+      const size_t nl = pending.find('\n', begin);
+      if (nl == std::string::npos) break;
+      CheckAsciiStlLine(path, std::string_view(pending).substr(begin, nl - begin), line++);
+      begin = nl + 1;
+    }
+    pending.erase(0, begin);
+    if (last) break;
+  }
+  if (!pending.empty()) CheckAsciiStlLine(path, pending, line);
+}
+
 // Returns true for a binary STL (its size matches its count), which is then read by
 // detail::LoadBinaryStl instead of assimp; *triangles gets the count.
 bool PrecheckStl(const std::string& path, const LoadOptions& options, uint32_t* triangles) {
@@ -178,6 +276,7 @@ bool PrecheckStl(const std::string& path, const LoadOptions& options, uint32_t* 
       tail.find_first_not_of(" \t\r\n\f\v", lineEnd) != std::string::npos) {
     Fail(path, "truncated ASCII STL: no 'endsolid' at the end");
   }
+  CheckAsciiStlNumbers(path);
   return false;
 }
 
