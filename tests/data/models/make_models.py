@@ -288,6 +288,16 @@ def main():
     write(b("garbage.stl"), "solid junk\n" + text + "\nendsolid junk\n")
     stl = cube_ascii_stl()
     write(b("truncated_ascii.stl"), stl[:stl.index("facet", 600)])  # cut between facets
+    # A coordinate missing, and one that is no number: assimp's number parser threw (and
+    # its STL reader leaked); the loader's own check names the line (docs/ROBUSTNESS.md).
+    facet = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0{}\nvertex 0 1 0\n"
+    facet += "endloop\nendfacet\nendsolid t\n"
+    write(b("missing_number_ascii.stl"), facet.format(""))
+    write(b("not_a_number_ascii.stl"), facet.format(" abc"))
+    write(b("not_a_number_ascii.ply"),
+          "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+          "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+          "end_header\n0 0 0\n1 abc 0\n0 1 0\n3 0 1 2\n")
     ply = cube_ascii_ply()
     write(b("truncated_ascii.ply"), ply[:ply.index("4 ", ply.index("end_header")) + 5])
     doc, _ = gltf_scene()
