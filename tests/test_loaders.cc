@@ -990,7 +990,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"garbage.stl", "contains no triangles"},
         BadCase{"missing_number_ascii.stl", "line 5: 'vertex' needs three numbers"},
         BadCase{"not_a_number_ascii.stl", "line 5: 'vertex' needs three numbers, found 'abc'"},
-        BadCase{"not_a_number_ascii.ply", "malformed file: a number was expected where it has 'abc 0'"},
+        BadCase{"not_a_number_ascii.ply", "malformed PLY: 'abc' is not a number in 'vertex' element 1"},
         BadCase{"truncated.ply",
                 "truncated PLY: header claims 6 'face' elements, the file "
                 "ends after 3"},

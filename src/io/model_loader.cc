@@ -139,6 +139,24 @@ bool LooksLikeAsciiStl(std::string_view head, uint64_t fileSize) {
   return true;
 }
 
+// Whether an ASCII token begins as assimp's number parsers require (fast_atoreal_move
+// throws otherwise, and assimp's STL and PLY readers then leak what they were building):
+// an optional sign, then a digit, a point and a digit, or nan or inf.
+bool BeginsLikeNumber(std::string_view token) {
+  size_t q = !token.empty() && (token[0] == '-' || token[0] == '+');
+  auto isDigit = [](char c) { return c >= '0' && c <= '9'; };
+  auto named = [&](std::string_view w) {
+    if (token.size() < q + w.size()) return false;
+    for (size_t i = 0; i < w.size(); ++i) {
+      if (std::tolower(static_cast<unsigned char>(token[q + i])) != w[i]) return false;
+    }
+    return true;
+  };
+  return (q < token.size() && isDigit(token[q])) ||
+         (q + 1 < token.size() && token[q] == '.' && isDigit(token[q + 1])) || named("nan") ||
+         named("inf");
+}
+
 // assimp's ASCII STL reader parses the three numbers after 'vertex' and 'facet normal'
 // with fast_atoreal_move, which throws on anything that does not begin like a number; the
 // reader then leaks the mesh it was building (assimp 5.2.5: LeakSanitizer in the ASan
@@ -441,7 +459,16 @@ void PrecheckPly(const std::string& path, const LoadOptions& options) {
       for (uint64_t i = 0; i < e.count; ++i) {
         for (size_t k = 0; k < e.properties.size(); ++k) {
           if (!next(&token)) FailPlyShort(path, e, i);
-          if (!e.properties[k].isList) continue;
+          auto requireNumber = [&](std::string_view value) {
+            if (!BeginsLikeNumber(value)) {
+              Fail(path, "malformed PLY: '" + OneLine(value.substr(0, 30)) + "' is not a number in '" +
+                             e.name + "' element " + Str(i));
+            }
+          };
+          if (!e.properties[k].isList) {
+            requireNumber(token);
+            continue;
+          }
           uint64_t n;
           if (!ParseUint(token, &n)) {
             Fail(path, "malformed PLY: bad list length '" + OneLine(token) + "' in '" + e.name +
@@ -450,6 +477,7 @@ void PrecheckPly(const std::string& path, const LoadOptions& options) {
           countFace(e, k, n);
           for (uint64_t j = 0; j < n; ++j) {
             if (!next(&token)) FailPlyShort(path, e, i);
+            requireNumber(token);
           }
         }
       }
