@@ -188,31 +188,25 @@ void CheckAsciiStlLine(const std::string& path, std::string_view text, size_t li
   }
   for (int k = 0; keyword != nullptr && k < 3; ++k) {
     while (p < end && isBlank(text[p])) ++p;
-    size_t q = p + (p < end && (text[p] == '-' || text[p] == '+'));
-    auto word = [&](std::string_view w) {
-      return q + w.size() <= end &&
-             std::equal(w.begin(), w.end(), text.begin() + static_cast<std::ptrdiff_t>(q),
-                        [](char a, char b) {
-                          return a == std::tolower(static_cast<unsigned char>(b));
-                        });
-    };
-    const char first = q < end ? text[q] : '\0';
-    const bool named = (first == 'n' || first == 'N') ? word("nan")
-                                                      : (first == 'i' || first == 'I') && word("inf");
-    const bool number =
-        isDigit(first) || (first == '.' && q + 1 < end && isDigit(text[q + 1])) || named;
-    if (!number) {
+    if (!BeginsLikeNumber(text.substr(p))) {
       const std::string found = OneLine(text.substr(p, 30));
       Fail(path, "line " + Str(line) + ": '" + keyword + "' needs three numbers" +
                      (found.empty() ? std::string() : ", found '" + found + "'"));
     }
     // Past the number as fast_atoreal_move reads it: digits, a point and digits, an
     // exponent; or nan, or inf(inity).
-    p = q;
-    if (named) {
+    p += text[p] == '-' || text[p] == '+';
+    auto lower = [&](size_t at) {
+      return at < end ? std::tolower(static_cast<unsigned char>(text[at])) : 0;
+    };
+    if (lower(p) == 'n' || lower(p) == 'i') {
+      const bool inf = lower(p) == 'i';
       p += 3;
-      q = p;
-      if ((first == 'i' || first == 'I') && word("inity")) p += 5;
+      if (inf) {
+        bool inity = true;
+        for (size_t i = 0; i < 5; ++i) inity &= lower(p + i) == "inity"[i];
+        if (inity) p += 5;
+      }
     } else {
       auto digits = [&] {
         while (p < end && isDigit(text[p])) ++p;
