@@ -15,7 +15,7 @@ option(FASTSHADE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(FASTSHADE_SANITIZE "Build with ASan+UBSan" OFF)
 option(FASTSHADE_TSAN "Build with ThreadSanitizer" OFF)
 option(FASTSHADE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan+UBSan)" OFF)
-# The parallel loops on std::thread instead of oneTBB (src/parallel/parallel.h): the tsan
+# The parallel loops on std::thread instead of oneTBB (src/util/parallel.h): the tsan
 # preset turns it on, because TSan cannot see inside Debian's uninstrumented libtbb.
 option(FASTSHADE_STD_THREADS "Run the parallel loops on std::thread instead of oneTBB (for TSan)" OFF)
 
@@ -65,7 +65,7 @@ add_library(fastshade STATIC
   src/geometry/mesh.cc
   src/geometry/face_geometry.cc
   src/geometry/camera.cc
-  src/geometry/transform.cc
+  src/render/vertex_stage.cc
   src/geometry/clip.cc
   src/raster/setup.cc
   src/raster/bin.cc
@@ -88,7 +88,7 @@ add_library(fastshade STATIC
   src/io/read_file.cc
   src/io/teapot.cc
   src/io/builtin_scene.cc
-  src/parallel/parallel.cc
+  src/util/parallel.cc
 )
 add_library(fastshade::fastshade ALIAS fastshade)
 target_include_directories(fastshade
@@ -96,7 +96,7 @@ target_include_directories(fastshade
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade
   PRIVATE $<BUILD_INTERFACE:fastshade_flags> hwy::hwy hwy::hwy_contrib assimp::assimp tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::SPNG
-  PRIVATE Threads::Threads  # the std::thread backend of src/parallel/
+  PRIVATE Threads::Threads  # the std::thread backend of src/util/parallel.cc
   PUBLIC TBB::tbb)
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
 

@@ -13,7 +13,7 @@
 
 #include "fastshade/fastshade.h"
 #include "io/stl_binary.h"
-#include "parallel/parallel.h"
+#include "util/parallel.h"
 #include "raster/setup.h"
 #include "test_scenes.h"
 

@@ -1,4 +1,4 @@
-// The parallel loops (src/parallel/parallel.h): the layer in whatever backend this build
+// The parallel loops (src/util/parallel.h): the layer in whatever backend this build
 // uses, and the std::thread backend directly, so the release suite checks the backend
 // the TSan build renders with (docs/ROBUSTNESS.md).
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "parallel/parallel.h"
+#include "util/parallel.h"
 
 namespace fastshade::parallel {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "fastshade/render.h"
 #include "fastshade/scene.h"
-#include "parallel/parallel.h"
+#include "util/parallel.h"
 
 namespace fastshade {
 

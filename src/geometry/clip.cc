@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "raster/setup.h"
-
 namespace fastshade::geometry {
 namespace {
 
@@ -31,7 +29,7 @@ ClipVertex Lerp(const ClipVertex& a, const ClipVertex& b, float t, int numAttrs)
 
 ClipVolume MakeClipVolume(int width, int height) {
   // Pixel x = (ndc + 1) * width / 2 must stay below the range with room for rounding.
-  const float limit = raster::kGuardBandPixels * 0.9f;
+  const float limit = kGuardBandPixels * 0.9f;
   return {std::max(1.0f, 2.0f * limit / float(width) - 1.0f),
           std::max(1.0f, 2.0f * limit / float(height) - 1.0f)};
 }

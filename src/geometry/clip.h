@@ -20,13 +20,18 @@ struct ClipVertex {
   float attr[kMaxClipAttrs] = {};  // unused slots stay 0 (ToScreen copies all six)
 };
 
+// Largest screen coordinate magnitude (pixels) that clipping keeps vertices inside and
+// that triangle setup accepts (raster/setup.h): snapped to 1/256 pixel, |x| <= 2^16 keeps
+// every edge product far inside 64 bits.
+inline constexpr float kGuardBandPixels = 65536.0f;
+
 // Guard band in NDC units: |x| <= guardX * w and |y| <= guardY * w.
 struct ClipVolume {
   float guardX, guardY;
 };
 
 // For an image of width x height pixels: the widest band whose pixels still fit the
-// rasterizer's range (raster::kGuardBandPixels, with margin).
+// rasterizer's range (kGuardBandPixels, with margin).
 ClipVolume MakeClipVolume(int width, int height);
 
 // Bit i set: outside plane i (near, far, left, right, bottom, top).

@@ -13,8 +13,8 @@
 
 #include "fastshade/error.h"
 #include "geometry/face_geometry.h"
-#include "io/stl_binary.h"
-#include "parallel/parallel.h"
+#include "geometry/weld.h"
+#include "util/parallel.h"
 
 namespace fastshade {
 

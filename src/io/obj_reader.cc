@@ -23,7 +23,7 @@
 #include <streambuf>
 #include <vector>
 
-#include "io/stl_binary.h"
+#include "geometry/weld.h"
 
 namespace fastshade::detail {
 

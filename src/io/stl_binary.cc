@@ -14,7 +14,7 @@
 
 #include "io/stl_binary.h"
 #include "io/ai_vector.h"
-#include "parallel/parallel.h"
+#include "util/parallel.h"
 
 #include <assimp/types.h>
 #include <fcntl.h>
@@ -150,7 +150,7 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
   // left ~3 vertices per facet anyway. So every corner is a vertex of its own, written in
   // one parallel pass over the file, which also checks the normals. A vertex that another
   // reader would share only repeats that vertex's bits, so the image is the same (the
-  // triangle stage transforms such a mesh per corner anyway, geometry::TransformPerCorner);
+  // triangle stage transforms such a mesh per corner anyway, render::TransformPerCorner);
   // the tests hold every corner to the assimp path's bits. A file whose first normal is
   // unusable (a file of zero normals) is not read here at all.
   auto LoadFacetNormals = [&](Mesh& out) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "geometry/clip.h"
+
 namespace fastshade::raster {
 
 // Sub-pixel precision of snapped vertex positions: 1/256 pixel.
@@ -76,7 +78,7 @@ struct SetupOptions {
 enum class SetupResult { kOk, kCulled, kDegenerate, kOffscreen, kNoPixels };
 
 // Largest screen coordinate magnitude setup accepts; clipping keeps vertices inside it.
-inline constexpr float kGuardBandPixels = 65536.0f;
+using geometry::kGuardBandPixels;
 
 // A vertex's position snapped to the fixed-point grid (kSubpixelBits fraction bits), as
 // SetupTriangle snaps it.

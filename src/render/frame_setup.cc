@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "geometry/clip.h"
-#include "parallel/parallel.h"
+#include "util/parallel.h"
 #include "raster/setup.h"
 #include "render/highlight_split.h"
 #include "shade/lighting.h"
@@ -169,7 +169,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       // closed mesh; with a vertex per corner that is most of this loop's work).
       bool finite = true;
       for (int i = 0; i < 3; ++i) {
-        cv[i].clip = model.verts == nullptr ? geometry::ClipPosition(*model.transform, model.mesh->positions[idx[i]])
+        cv[i].clip = model.verts == nullptr ? ClipPosition(*model.transform, model.mesh->positions[idx[i]])
                                             : model.verts->clip[idx[i]];
         finite = finite && Finite(cv[i].clip);
       }
@@ -186,12 +186,12 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShad
       for (int i = 0; i < 3; ++i) {
         const uint32_t k = idx[i];
         if (model.verts == nullptr) {
-          const geometry::TransformedVertex v = geometry::ShadeVertex(
+          const TransformedVertex v = ShadeVertex(
               *model.transform, model.mesh->positions[k], flat ? Vec3() : model.mesh->normals[k]);
           world[i] = v.world, normal[i] = v.normal, fullModel[i] = v.fullModel;
           attributes(i, v.colorFront, v.colorBack, v.normal);
         } else {
-          const geometry::VertexStream& vs = *model.verts;
+          const VertexStream& vs = *model.verts;
           if (flat) {
             world[i] = vs.world[k];
           } else if (shading.model == ShadingModel::kGouraud) {

@@ -6,7 +6,7 @@
 #include <mutex>
 #include <vector>
 
-#include "geometry/transform.h"
+#include "render/vertex_stage.h"
 #include "render/frame.h"
 
 namespace fastshade::render {
@@ -14,9 +14,9 @@ namespace fastshade::render {
 struct ModelInput {
   const Mesh* mesh;
   // The model's vertex stage; its stream, or null when the triangle stage transforms
-  // each corner itself (geometry::TransformPerCorner).
-  const geometry::VertexTransform* transform;
-  const geometry::VertexStream* verts;
+  // each corner itself (TransformPerCorner).
+  const VertexTransform* transform;
+  const VertexStream* verts;
   uint16_t material;
 };
 

@@ -59,7 +59,7 @@ bool EmitHighlightTriangle(const raster::ScreenVertex v[3], const Vec3 normals[3
 // What adaptive shading knows of one input triangle.
 struct AdaptiveTriangle {
   Vec3 normal[3]{};                // phong: the vertices' unit world normals
-  uint8_t vertexFull[3]{};         // gouraud: geometry::VertexStream::fullModel of the vertices
+  uint8_t vertexFull[3]{};         // gouraud: VertexStream::fullModel of the vertices
   bool faceFull[2]{true, true};    // flat: the front and the back colour kept a specular term
 };
 

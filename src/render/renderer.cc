@@ -8,8 +8,8 @@
 
 #include "fastshade/error.h"
 #include "fastshade/render.h"
-#include "geometry/transform.h"
-#include "parallel/parallel.h"
+#include "render/vertex_stage.h"
+#include "util/parallel.h"
 #include "render/frame.h"
 #include "render/frame_setup.h"
 #include "shade/highlight.h"
@@ -36,7 +36,7 @@ int ThreadCount(int requested) {
 
 // What a frame allocates, kept per calling thread between frames.
 struct FrameScratch {
-  std::vector<geometry::VertexStream> streams;
+  std::vector<VertexStream> streams;
   std::vector<BinnedChunk> chunks;
   std::unique_ptr<SetupArenas> arenas = std::make_unique<SetupArenas>();
 
@@ -193,23 +193,23 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     // Per-frame arrays live on in the calling thread's scratch and keep their capacity,
     // so rendering frame after frame (bench, animation) allocates nothing once warm.
     FrameScratch& scratch = CallerScratch();
-    std::vector<geometry::VertexStream>& streams = scratch.streams;
+    std::vector<VertexStream>& streams = scratch.streams;
     streams.resize(scene.models.size());
     std::vector<ModelInput> inputs;
-    std::vector<geometry::VertexTransform> transforms;
+    std::vector<VertexTransform> transforms;
     transforms.reserve(scene.models.size());  // inputs point into it
     for (size_t m = 0; m < scene.models.size(); ++m) {
       const Model& model = scene.models[m];
       const Mat4 worldFromObject = model.transform.WorldFromObject();
-      const geometry::VertexLighting lighting{
+      const VertexLighting lighting{
           shading.model, scene.two_sided, &shading.materials[m], shading.lights.data(), int(shading.lights.size()),
           shading.adaptive ? shading.specularCutoff.data() + m * shading.lights.size() : nullptr};
       transforms.emplace_back(clipFromWorld * worldFromObject, worldFromObject, lighting);
-      const bool perCorner = geometry::TransformPerCorner(model.mesh);
+      const bool perCorner = TransformPerCorner(model.mesh);
       if (perCorner) {
-        streams[m] = geometry::VertexStream();
+        streams[m] = VertexStream();
       } else {
-        geometry::TransformVerts(model.mesh, transforms.back(), &streams[m]);
+        TransformVerts(model.mesh, transforms.back(), &streams[m]);
       }
       inputs.push_back({&model.mesh, &transforms.back(), perCorner ? nullptr : &streams[m], uint16_t(m)});
     }

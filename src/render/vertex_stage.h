@@ -8,7 +8,7 @@
 #include "fastshade/scene.h"
 #include "shade/lighting.h"
 
-namespace fastshade::geometry {
+namespace fastshade::render {
 
 struct VertexStream {
   std::vector<Vec4> clip;         // clip-space positions
@@ -98,4 +98,4 @@ inline bool TransformPerCorner(const Mesh& mesh) { return 2 * mesh.positions.siz
 // Fills `out` for every vertex of `mesh`, in parallel chunks (oneTBB).
 void TransformVerts(const Mesh& mesh, const VertexTransform& transform, VertexStream* out);
 
-}  // namespace fastshade::geometry
+}  // namespace fastshade::render

@@ -2,7 +2,7 @@
 // It favours being obviously correct over speed: a loop starts its helper threads and
 // joins them before it returns, so its only synchronization is pthread_create and
 // pthread_join (both seen by TSan), and the index counter is the only shared state.
-#include "parallel/parallel.h"
+#include "util/parallel.h"
 
 #include <sched.h>
 

@@ -1,9 +1,9 @@
-#include "geometry/transform.h"
+#include "render/vertex_stage.h"
 
-#include "parallel/parallel.h"
+#include "util/parallel.h"
 #include "util/fresh_memory.h"
 
-namespace fastshade::geometry {
+namespace fastshade::render {
 
 void TransformVerts(const Mesh& mesh, const VertexTransform& transform, VertexStream* out) {
   const size_t n = mesh.positions.size();
@@ -37,4 +37,4 @@ void TransformVerts(const Mesh& mesh, const VertexTransform& transform, VertexSt
   });
 }
 
-}  // namespace fastshade::geometry
+}  // namespace fastshade::render
