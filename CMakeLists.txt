@@ -69,19 +69,20 @@ add_library(fastshade STATIC
   src/geometry/clip.cc
   src/raster/setup.cc
   src/raster/bin.cc
+  src/shade/frame_shading.cc
   src/render/tile_worker.cc
   src/shade/reference/tile_reference.cc
-  src/shade/reference/gouraud_reference.cc
   src/shade/gouraud_span_kernels.cc
+  src/shade/methods.cc
   src/shade/specular.cc
   src/shade/highlight.cc
-  src/render/highlight_split.cc
-  src/shade/phong_method.cc
+  src/shade/highlight_split.cc
+  src/shade/adaptive.cc
+  src/shade/phong_blocks.cc
   src/shade/phong_span_kernels.cc
   src/shade/specular_simd.cc
-  src/render/frame_setup.cc
+  src/render/triangle_stage.cc
   src/render/renderer.cc
-  src/render/scene_enums.cc
   src/io/model_loader.cc src/io/stl_binary.cc src/io/obj_reader.cc
   src/io/scene_json.cc
   src/io/image_io.cc

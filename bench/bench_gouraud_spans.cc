@@ -1,20 +1,23 @@
 // The Gouraud span kernels alone (METHODS.md §1, §3; no setup, binning, clear or resolve):
 // one row of `length` pixels, depth test passing on every pixel, on the dispatched SIMD
-// target. Arguments: method (0 reference, 1 increments, 2 evenodd, 3 lanes), span length.
+// target, through the span shader each method's tile kernel runs. Arguments: the method's
+// id in the registry (shade/methods.h: reference, increments, evenodd, lanes), span length.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <string>
 
 #include "hwy/aligned_allocator.h"
 #include "raster/setup.h"
-#include "shade/gouraud_method.h"
+#include "shade/gouraud_fixed.h"
+#include "shade/methods.h"
 
 namespace {
 
-using fastshade::shade::GouraudMethod;
+using fastshade::shade::Method;
 
 void BM_GouraudSpan(benchmark::State& state) {
-  const GouraudMethod method = GouraudMethod(state.range(0));
+  const Method method = Method(state.range(0));
   const int length = int(state.range(1));
   auto color = hwy::AllocateAligned<uint32_t>(length + 64);
   auto depth = hwy::AllocateAligned<float>(length + 64);
@@ -27,11 +30,10 @@ void BM_GouraudSpan(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * length);
-  state.SetLabel(method == GouraudMethod::kReference    ? "reference"
-                 : method == GouraudMethod::kIncrements ? "increments"
-                 : method == GouraudMethod::kEvenOdd    ? "evenodd"
-                                                        : "lanes");
+  state.SetLabel(std::string(fastshade::shade::Info(method).name));
 }
-BENCHMARK(BM_GouraudSpan)->ArgsProduct({{0, 1, 2, 3}, {8, 64, 4096}});
+BENCHMARK(BM_GouraudSpan)
+    ->ArgsProduct({{int(Method::kGouraudReference), int(Method::kIncrements), int(Method::kEvenOdd), int(Method::kLanes)},
+                   {8, 64, 4096}});
 
 }  // namespace

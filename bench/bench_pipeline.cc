@@ -40,8 +40,8 @@ BENCHMARK(BM_SetupTriangle);
 
 // A 1920x1080 frame of the sphere-on-plane scene; arg 0: model, arg 1: scalar reference.
 void BM_Frame(benchmark::State& state) {
-  Scene scene = testing::SphereOnPlane(1920, 1080, ShadingModel(state.range(0)));
-  scene.models[0].mesh = testing::UvSphere(128, 256, 0.8f);
+  Scene scene = scenes::SphereOnPlane(1920, 1080, ShadingModel(state.range(0)));
+  scene.models[0].mesh = scenes::UvSphere(128, 256, 0.8f);
   RenderOptions options;
   options.scalar_reference = state.range(1) != 0;
   RenderStats stats;

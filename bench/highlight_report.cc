@@ -129,9 +129,9 @@ int Images(const std::string& dir, int threads, int frames) {
     std::string name, file;
     Scene scene;
   };
-  std::vector<Case> cases = {{"icosphere, 80 faces", "highlights_ico80", testing::IcosphereScene(1)},
-                             {"icosphere, 320 faces", "highlights_ico320", testing::IcosphereScene(2)},
-                             {"bunny, 3674 faces", "highlights_bunny", testing::BunnyScene()}};
+  std::vector<Case> cases = {{"icosphere, 80 faces", "highlights_ico80", scenes::IcosphereScene(1)},
+                             {"icosphere, 320 faces", "highlights_ico320", scenes::IcosphereScene(2)},
+                             {"bunny, 3674 faces", "highlights_bunny", scenes::BunnyScene()}};
   std::printf("| scene | region px | peak Phong | peak classic | peak highlight | RMS classic | RMS highlight | "
               "factor | max classic | max highlight | split / pieces | ms reference | ms highlight |\n"
               "|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
@@ -219,7 +219,7 @@ int Speed(int frames, int threads, int width, int height, const std::string& onl
                                                          {ShadingModel::kGouraud, "reference"},
                                                          {ShadingModel::kGouraud, "highlight"},
                                                          {ShadingModel::kFlat, "face"}};
-  for (const auto& [name, base] : testing::AdaptiveStandardScenes(width, height, false))
+  for (const auto& [name, base] : scenes::AdaptiveStandardScenes(width, height, false))
     for (const auto& [model, method] : models)
       for (float n : {8.0f, 64.0f, 512.0f}) {
         if (!only.empty() && only != ToString(model)) continue;
@@ -271,8 +271,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (!scenes.empty()) {
-      WriteScene(testing::IcosphereScene(1), "icosphere80", scenes);
-      WriteScene(testing::IcosphereScene(2), "icosphere320", scenes);
+      WriteScene(scenes::IcosphereScene(1), "icosphere80", scenes);
+      WriteScene(scenes::IcosphereScene(2), "icosphere320", scenes);
     }
     if (!images.empty()) Images(images, threads, frames);
     if (speed) Speed(frames, threads, width, height, only);

@@ -18,7 +18,7 @@
 #define FASTSHADE_SOURCE_DIR FASTSHADE_TEST_DATA "/../.."
 #endif
 
-namespace fastshade::testing {
+namespace fastshade::scenes {
 
 // Icosahedron subdivided `levels` times (20·4^levels faces: 80, 320), radius 1, normals =
 // positions, counter-clockwise outside, every vertex shared by its faces.
@@ -127,4 +127,4 @@ inline std::vector<std::pair<std::string, Scene>> AdaptiveStandardScenes(int wid
   return out;
 }
 
-}  // namespace fastshade::testing
+}  // namespace fastshade::scenes

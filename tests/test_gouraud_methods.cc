@@ -1,7 +1,8 @@
 // The Gouraud methods of METHODS.md §1–§3 (increments, evenodd, lanes, sierpinski) against
-// the per-pixel plane evaluation (reference): the same pixels, values within one 8-bit
-// step, watertight meshes, the same bytes on every SIMD target as their scalar references,
-// a 16384-pixel span, and the Sierpinski split's exactness on its own.
+// the per-pixel plane evaluation (reference) at the level of set-up triangles: the same
+// pixels, values within their bound, watertight meshes, the same bytes on every SIMD target
+// as their scalar references, a 16384-pixel span, and the Sierpinski split's exactness on
+// its own. Whole frames of every method: test_methods.cc.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,10 +15,12 @@
 #include "fastshade/fastshade.h"
 #include "hwy/aligned_allocator.h"
 #include "hwy/targets.h"
+#include "hwy/tests/hwy_gtest.h"
 #include "raster/setup.h"
 #include "raster/sierpinski.h"
 #include "render/frame.h"
-#include "shade/gouraud_method.h"
+#include "shade/gouraud_fixed.h"
+#include "shade/methods.h"
 #include "test_scenes.h"
 
 namespace fastshade {
@@ -25,15 +28,18 @@ namespace {
 
 using raster::ScreenVertex;
 using raster::TriangleSetup;
-using shade::GouraudMethod;
+using shade::Method;
 
-constexpr GouraudMethod kMethods[] = {GouraudMethod::kReference, GouraudMethod::kIncrements,
-                                      GouraudMethod::kEvenOdd, GouraudMethod::kLanes,
-                                      GouraudMethod::kSierpinski};
-const char* Name(GouraudMethod m) {
-  static const char* names[] = {"reference", "increments", "evenodd", "lanes", "sierpinski"};
-  return names[int(m)];
+// The Gouraud methods that shade set-up triangles as they are (the registry's; highlight
+// splits them first, in the triangle stage, and is tested in test_highlights.cc).
+std::vector<Method> SpanMethods() {
+  std::vector<Method> methods;
+  for (const shade::MethodInfo& m : shade::MethodsOf(ShadingModel::kGouraud))
+    if (m.triangleStage == shade::TriangleStage::kSetUp) methods.push_back(m.id);
+  return methods;
 }
+const std::vector<Method> kMethods = SpanMethods();
+std::string Name(Method m) { return std::string(shade::Info(m).name); }
 
 ScreenVertex V(double x, double y, float z, std::mt19937& rng) {
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -52,27 +58,25 @@ ScreenVertex V(double x, double y, float z, std::mt19937& rng) {
 class TileHarness {
  public:
   static constexpr int kW = 512, kH = 384;
-  TileHarness() : image_(size_t(kW) * kH), rgb_(size_t(kW) * kH * 3), buffer_(new render::TileBuffer) {
-    shading_.model = ShadingModel::kGouraud;
+  TileHarness() : image_(size_t(kW) * kH), rgb_(size_t(kW) * kH * 3), buffer_(new raster::TileBuffer) {
+    shading_.method = Method::kGouraudReference;
     shading_.background = 0;
-    grid_ = {(kW + render::kTileSize - 1) / render::kTileSize, (kH + render::kTileSize - 1) / render::kTileSize};
   }
 
   // Shades `tris` (in order, depth-tested) with `method`; returns the pixels shaded. The
   // image keeps the result over the union of the triangles' tiles (other pixels are stale).
-  uint64_t Shade(const std::vector<TriangleSetup>& tris, GouraudMethod method, bool scalar) {
-    shading_.gouraudMethod = method;
+  uint64_t Shade(const std::vector<TriangleSetup>& tris, Method method, bool scalar) {
+    shading_.method = method;
     chunk_.tris.Assign(tris);
-    render::BinTriangles(grid_, &chunk_);
-    const render::TileContext ctx{&shading_, &chunk_, 1, grid_, {kW, kH, rgb_.data(), nullptr}};
+    raster::BinTriangles(grid_, &chunk_);
+    const render::TileContext ctx{&shading_, &chunk_, 1, grid_, {rgb_.data(), nullptr}};
     uint64_t shaded = 0;
     for (int t = 0; t < grid_.Count(); ++t) {
       if (chunk_.offsets[t] == chunk_.offsets[t + 1]) continue;
       shaded += scalar ? render::ShadeTileReference(ctx, t, buffer_.get()) : render::ShadeTile(ctx, t, buffer_.get());
-      const int x0 = (t % grid_.tilesX) * render::kTileSize, y0 = (t / grid_.tilesX) * render::kTileSize;
-      for (int y = y0; y < std::min(kH, y0 + render::kTileSize); ++y)
-        for (int x = x0; x < std::min(kW, x0 + render::kTileSize); ++x)
-          image_[size_t(y) * kW + x] = buffer_->ColorRow(y)[x];
+      const raster::TileRect r = grid_.Bounds(t);
+      for (int y = r.y0; y < r.y1; ++y)
+        for (int x = r.x0; x < r.x1; ++x) image_[size_t(y) * kW + x] = buffer_->ColorRow(y)[x];
     }
     return shaded;
   }
@@ -80,12 +84,12 @@ class TileHarness {
   const std::vector<uint32_t>& image() const { return image_; }
 
  private:
-  render::FrameShading shading_;
-  render::TileGrid grid_;
-  render::BinnedChunk chunk_;
+  shade::FrameShading shading_;
+  raster::TileGrid grid_ = raster::TileGrid::ForImage(kW, kH);
+  raster::BinnedChunk chunk_;
   std::vector<uint32_t> image_;
   std::vector<uint8_t> rgb_;
-  std::unique_ptr<render::TileBuffer> buffer_;
+  std::unique_ptr<raster::TileBuffer> buffer_;
 };
 
 bool SetUpTriangle(const ScreenVertex v[3], TriangleSetup* tri) {
@@ -157,7 +161,7 @@ TEST(GouraudMethods, RandomTrianglesSamePixelsWithinOneStep) {
   shade::GetSierpinskiCounters().Reset();
   int done = 0, tries = 0;
   uint64_t pixels = 0;
-  int worst[5] = {0, 0, 0, 0, 0};
+  int worst[shade::kNumMethods] = {};
   while (done < kTriangles) {
     ASSERT_LT(++tries, 4 * kTriangles);
     ScreenVertex v[3];
@@ -166,10 +170,10 @@ TEST(GouraudMethods, RandomTrianglesSamePixelsWithinOneStep) {
     if (!SetUpTriangle(v, &tri)) continue;
     ++done;
     const std::vector<TriangleSetup> one{tri};
-    const uint64_t n = reference.Shade(one, GouraudMethod::kReference, false);
+    const uint64_t n = reference.Shade(one, Method::kGouraudReference, false);
     pixels += n;
-    for (GouraudMethod m : kMethods) {
-      if (m == GouraudMethod::kReference) continue;
+    for (Method m : kMethods) {
+      if (m == Method::kGouraudReference) continue;
       ASSERT_EQ(method.Shade(one, m, false), n) << Name(m) << " triangle " << done;
       for (int y = tri.minY; y < tri.maxY; ++y)
         for (int x = tri.minX; x < tri.maxX; ++x) {
@@ -179,13 +183,13 @@ TEST(GouraudMethods, RandomTrianglesSamePixelsWithinOneStep) {
                                       << (a >> 24 ? " missing" : " extra");
           const int d = ChannelDiff(a, b);
           worst[int(m)] = std::max(worst[int(m)], d);
-          ASSERT_LE(d, 1) << Name(m) << ": pixel (" << x << ", " << y << ") of triangle " << done;
+          ASSERT_LE(d, shade::Info(m).bound.levels) << Name(m) << ": pixel (" << x << ", " << y << ") of triangle " << done;
         }
     }
   }
   const shade::SierpinskiCounters& c = shade::GetSierpinskiCounters();
   std::printf("%d triangles, %llu pixels; worst difference in 8-bit steps:", done, (unsigned long long)pixels);
-  for (GouraudMethod m : kMethods) std::printf(" %s %d", Name(m), worst[int(m)]);
+  for (Method m : kMethods) std::printf(" %s %d", Name(m).c_str(), worst[int(m)]);
   std::printf("\nsierpinski: %llu triangles, %llu fallbacks, %llu replayed pixels, %llu leftover pixels\n",
               (unsigned long long)c.triangles.load(), (unsigned long long)c.fallbacks.load(),
               (unsigned long long)c.replayedPixels.load(), (unsigned long long)c.leftoverPixels.load());
@@ -194,8 +198,13 @@ TEST(GouraudMethods, RandomTrianglesSamePixelsWithinOneStep) {
   EXPECT_GT(c.replayedPixels.load(), 4 * c.leftoverPixels.load());
 }
 
-// Every method on every SIMD target writes the same bytes as its scalar reference.
-TEST(GouraudMethods, SimdTargetsMatchScalarReferenceAtTileLevel) {
+// Per compiled SIMD target (Highway's parametric tests: the target is set up and reset
+// around each test, whatever it asserts).
+class GouraudPerTarget : public hwy::TestWithParamTarget {};
+HWY_TARGET_INSTANTIATE_TEST_SUITE_P(GouraudPerTarget);
+
+// Every method writes the same bytes as its scalar reference.
+TEST_P(GouraudPerTarget, TileKernelsMatchScalarReference) {
   TileHarness simd, scalar;
   TriangleGenerator gen(7);
   std::vector<std::vector<TriangleSetup>> batches;
@@ -209,20 +218,12 @@ TEST(GouraudMethods, SimdTargetsMatchScalarReferenceAtTileLevel) {
     }
     batches.push_back(std::move(tris));
   }
-  int targets = 0;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    ++targets;
-    for (GouraudMethod m : kMethods)
-      for (const auto& tris : batches) {
-        ASSERT_EQ(simd.Shade(tris, m, false), scalar.Shade(tris, m, true)) << Name(m) << " " << hwy::TargetName(target);
-        // Shade() leaves both images valid over the same tiles.
-        for (size_t i = 0; i < simd.image().size(); ++i)
-          ASSERT_EQ(simd.image()[i], scalar.image()[i]) << Name(m) << " " << hwy::TargetName(target) << " pixel " << i;
-      }
-  }
-  hwy::SetSupportedTargetsForTest(0);
-  EXPECT_GE(targets, 1);
+  for (Method m : kMethods)
+    for (const auto& tris : batches) {
+      ASSERT_EQ(simd.Shade(tris, m, false), scalar.Shade(tris, m, true)) << Name(m);
+      // Shade() leaves both images valid over the same tiles.
+      for (size_t i = 0; i < simd.image().size(); ++i) ASSERT_EQ(simd.image()[i], scalar.image()[i]) << Name(m) << " pixel " << i;
+    }
 }
 
 // A grid of points, interior ones jittered, two triangles per cell: edges shared exactly.
@@ -258,7 +259,7 @@ void ExpectWatertight(std::vector<ScreenVertex> verts, const char* what) {
     if (SetUpTriangle(&verts[i], &tri)) tris.push_back(tri);
   }
   TileHarness h;
-  for (GouraudMethod m : kMethods) {
+  for (Method m : kMethods) {
     SCOPED_TRACE(std::string(what) + " " + Name(m));
     const uint64_t shaded = h.Shade(tris, m, false);
     int holes = 0;
@@ -337,104 +338,84 @@ TEST(Sierpinski, PiecesPartitionTheLatticeTriangle) {
   EXPECT_GT(checked, 500);
 }
 
-// §1: the error of the stepped fixed-point value does not grow along a span; a
-// 16384-pixel span stays within one 8-bit step of the per-pixel float evaluation, on the
-// span kernels themselves (not clipped to tiles), on every SIMD target and the scalar
-// reference, which give the same bytes.
-TEST(GouraudMethods, LongSpanStaysWithinOneStep) {
-  constexpr int kLen = 16384;
-  auto color = hwy::AllocateAligned<uint32_t>(kLen + 64);
-  auto depth = hwy::AllocateAligned<float>(kLen + 64);
-  auto expect = hwy::AllocateAligned<uint32_t>(kLen + 64);
-  auto expectDepth = hwy::AllocateAligned<float>(kLen + 64);
+// Spans of 16384 pixels (the largest image width) over six ramps, from two starts.
+struct LongSpan {
+  TriangleSetup tri;
+  int x0;
+  static constexpr int kLen = 16384;
+  static constexpr int kY = 7;  // the row value carries ΔI_v·7 into every pixel
+};
+std::vector<LongSpan> LongSpans() {
   struct Ramp {
     float a0, ax;
   };
   const Ramp ramps[] = {{0.0f, 1.0f / 16383}, {1.0f, -1.0f / 16383}, {0.25f, 0.5f / 16384},
                         {0.0f, 1.0f / 4096},  {0.123456f, 0.7654321f / 16384}, {0.9f, -0.000031f}};
+  std::vector<LongSpan> spans;
   for (const Ramp& ramp : ramps)
     for (int x0 : {0, 3}) {
-      TriangleSetup tri{};
-      tri.ox = 0, tri.oy = 0;
-      tri.depth = {0.5f, 0, 0};
-      for (int k = 0; k < 3; ++k) tri.planes[k] = {ramp.a0 + 0.01f * k, ramp.ax * (1 - 0.1f * k), 0.001f};
-      const int y = 7;  // the row value carries ΔI_v·7 into every pixel
-      auto run = [&](GouraudMethod m, bool scalar, uint32_t* c, float* d) {
-        std::fill_n(c, kLen + 64, 0u);
-        std::fill_n(d, kLen + 64, 1.0f);
-        return scalar ? shade::ShadeGouraudSpanReference(m, tri, y, x0, kLen, c, d)
-                      : shade::ShadeGouraudSpan(m, tri, y, x0, kLen, c, d);
-      };
-      run(GouraudMethod::kReference, true, expect.get(), expectDepth.get());
-      for (GouraudMethod m : kMethods) {
-        if (m == GouraudMethod::kSierpinski) continue;  // a triangle method; its spans are lanes'
-        run(m, true, color.get(), depth.get());
-        int worst = 0;
-        for (int x = x0; x < kLen; ++x) {
-          worst = std::max(worst, ChannelDiff(color[x], expect[x]));
-          // Against the exact plane of the same float coefficients (double).
-          for (int k = 0; k < 3; ++k) {
-            const double exact = 255.0 * (double(tri.planes[k].a0) + double(tri.planes[k].ay) * y +
-                                          double(tri.planes[k].ax) * x);
-            const int byte = int((color[x] >> (8 * k)) & 255);
-            ASSERT_LE(std::abs(byte - std::clamp(exact, 0.0, 255.0)), 0.5 + 0.02)
-                << Name(m) << " x " << x << " channel " << k;
-          }
-        }
-        EXPECT_LE(worst, 1) << Name(m) << " ramp " << ramp.a0 << " + " << ramp.ax << "·x";
-        std::vector<uint32_t> scalar(color.get(), color.get() + kLen);
-        for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-          hwy::SetSupportedTargetsForTest(target);
-          ASSERT_EQ(run(m, false, color.get(), depth.get()), uint64_t(kLen - x0));
-          for (int x = 0; x < kLen; ++x)
-            ASSERT_EQ(color[x], scalar[x]) << Name(m) << " " << hwy::TargetName(target) << " x " << x;
-        }
-        hwy::SetSupportedTargetsForTest(0);
-      }
+      LongSpan s{};
+      s.tri.ox = 0, s.tri.oy = 0;
+      s.tri.depth = {0.5f, 0, 0};
+      for (int k = 0; k < 3; ++k) s.tri.planes[k] = {ramp.a0 + 0.01f * k, ramp.ax * (1 - 0.1f * k), 0.001f};
+      s.x0 = x0;
+      spans.push_back(s);
     }
+  return spans;
 }
 
-int MaxDiff(const Image& a, const Image& b) {
-  int m = 0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) m = std::max(m, std::abs(int(a.rgb[i]) - int(b.rgb[i])));
-  return m;
+// Shades one long span with `method` (SIMD or the scalar reference) into cleared rows.
+uint64_t ShadeLongSpan(const LongSpan& s, Method method, bool scalar, uint32_t* color, float* depth) {
+  std::fill_n(color, LongSpan::kLen + 64, 0u);
+  std::fill_n(depth, LongSpan::kLen + 64, 1.0f);
+  return scalar ? shade::ShadeGouraudSpanReference(method, s.tri, LongSpan::kY, s.x0, LongSpan::kLen, color, depth)
+                : shade::ShadeGouraudSpan(method, s.tri, LongSpan::kY, s.x0, LongSpan::kLen, color, depth);
 }
 
-// Whole frames: every method within one step of reference on the standard scenes, the same
-// bytes on every target as its scalar reference and at any thread count.
-TEST(GouraudMethods, StandardScenesAllTargetsAllThreadCounts) {
-  std::vector<Scene> scenes{testing::SphereOnPlane(203, 151, ShadingModel::kGouraud), BuiltinScene()};
-  scenes[1].width = 480, scenes[1].height = 270;
-  scenes[1].shading.model = ShadingModel::kGouraud;
-  scenes.push_back(scenes[0]);
-  scenes.back().two_sided = true, scenes.back().cull = CullMode::kNone;
-  for (Scene& s : scenes) {
-    s.shading.method = "reference";
-    const Image reference = Render(s, {.threads = 2});
-    for (GouraudMethod m : kMethods) {
-      SCOPED_TRACE(Name(m));
-      s.shading.method = Name(m);
-      const Image scalar = Render(s, {.threads = 2, .scalar_reference = true});
-      EXPECT_LE(MaxDiff(scalar, reference), 1);
-      for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-        hwy::SetSupportedTargetsForTest(target);
-        EXPECT_EQ(Render(s, {.threads = 2}).rgb, scalar.rgb) << hwy::TargetName(target);
+// §1: the error of the stepped fixed-point value does not grow along a span; a
+// 16384-pixel span stays within the method's bound (one 8-bit step) of the per-pixel float
+// evaluation, on the span shaders themselves (not clipped to tiles).
+TEST(GouraudMethods, LongSpanStaysWithinOneStep) {
+  constexpr int kLen = LongSpan::kLen;
+  auto color = hwy::AllocateAligned<uint32_t>(kLen + 64);
+  auto depth = hwy::AllocateAligned<float>(kLen + 64);
+  auto expect = hwy::AllocateAligned<uint32_t>(kLen + 64);
+  auto expectDepth = hwy::AllocateAligned<float>(kLen + 64);
+  for (const LongSpan& span : LongSpans()) {
+    const TriangleSetup& tri = span.tri;
+    ShadeLongSpan(span, Method::kGouraudReference, true, expect.get(), expectDepth.get());
+    for (Method m : kMethods) {
+      if (m == Method::kSierpinski) continue;  // a triangle method; its spans are lanes'
+      ShadeLongSpan(span, m, true, color.get(), depth.get());
+      int worst = 0;
+      for (int x = span.x0; x < kLen; ++x) {
+        worst = std::max(worst, ChannelDiff(color[x], expect[x]));
+        // Against the exact plane of the same float coefficients (double).
+        for (int k = 0; k < 3; ++k) {
+          const double exact = 255.0 * (double(tri.planes[k].a0) + double(tri.planes[k].ay) * LongSpan::kY +
+                                        double(tri.planes[k].ax) * x);
+          const int byte = int((color[x] >> (8 * k)) & 255);
+          ASSERT_LE(std::abs(byte - std::clamp(exact, 0.0, 255.0)), 0.5 + 0.02) << Name(m) << " x " << x << " channel " << k;
+        }
       }
-      hwy::SetSupportedTargetsForTest(0);
-      for (int threads : {1, 3, 8}) EXPECT_EQ(Render(s, {.threads = threads}).rgb, scalar.rgb) << threads << " threads";
+      EXPECT_LE(worst, shade::Info(m).bound.levels) << Name(m) << " ramp " << tri.planes[0].a0 << " + " << tri.planes[0].ax << "·x";
     }
   }
 }
 
-TEST(GouraudMethods, PerspectiveCorrectFallsBackToReference) {
-  Scene s = testing::SphereOnPlane(160, 120, ShadingModel::kGouraud);
-  s.shading.perspective_correct = true;
-  s.shading.method = "reference";
-  const Image reference = Render(s);
-  for (GouraudMethod m : kMethods) {
-    s.shading.method = Name(m);
-    EXPECT_EQ(Render(s).rgb, reference.rgb) << Name(m);
-  }
+// ...and every SIMD target writes the scalar reference's bytes there.
+TEST_P(GouraudPerTarget, LongSpanMatchesScalarReference) {
+  constexpr int kLen = LongSpan::kLen;
+  auto color = hwy::AllocateAligned<uint32_t>(kLen + 64);
+  auto depth = hwy::AllocateAligned<float>(kLen + 64);
+  auto expect = hwy::AllocateAligned<uint32_t>(kLen + 64);
+  for (const LongSpan& span : LongSpans())
+    for (Method m : kMethods) {
+      if (m == Method::kSierpinski) continue;
+      ShadeLongSpan(span, m, true, expect.get(), depth.get());
+      ASSERT_EQ(ShadeLongSpan(span, m, false, color.get(), depth.get()), uint64_t(kLen - span.x0)) << Name(m);
+      for (int x = 0; x < kLen; ++x) ASSERT_EQ(color[x], expect[x]) << Name(m) << " x " << x;
+    }
 }
 
 }  // namespace

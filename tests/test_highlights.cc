@@ -17,8 +17,8 @@
 #include "hwy/targets.h"
 #include "raster/setup.h"
 #include "render/frame.h"
-#include "render/highlight_split.h"
 #include "render/renderer.h"
+#include "shade/highlight_split.h"
 #include "shade/highlight.h"
 #include "shade/specular.h"
 
@@ -155,7 +155,7 @@ TEST(HighlightAnalysis, CutoffsBoundTheSkippedTerm) {
       std::vector<shade::FrameMaterial> materials(2);
       materials[0].ks = {0.6f, 0.5f, 0.4f}, materials[0].shininess = n;
       materials[1].ks = {0, 0, 0}, materials[1].shininess = n;  // never visible
-      shade::ResolveSpecular(ev, 1.0f / 255.0f, ShadingModel::kPhong, "exact", &materials);
+      shade::ResolveSpecular(ev, 1.0f / 255.0f, shade::DefaultSpecular::kExactPow, &materials);
       const std::vector<float> cut = shade::AdaptiveCutoffs(materials, lights);
       ASSERT_EQ(cut.size(), 4u);
       EXPECT_GT(cut[2], 1.0f) << ev << " n " << n;
@@ -192,7 +192,7 @@ int MaxDiff(const Image& a, const Image& b) {
 
 // Every standard scene, every model and method, the scene's own exponents and 8, 64, 512.
 TEST(Adaptive, WithinOneLevelOfTheSameMethodOnEveryStandardScene) {
-  for (const auto& [name, base] : testing::AdaptiveStandardScenes()) {
+  for (const auto& [name, base] : scenes::AdaptiveStandardScenes()) {
     for (ShadingModel model : {ShadingModel::kFlat, ShadingModel::kGouraud, ShadingModel::kPhong})
       for (const std::string& method : SupportedMethods(model))
         for (float n : {0.0f, 8.0f, 64.0f, 512.0f}) {  // 0: the scene's own
@@ -223,7 +223,7 @@ TEST(Adaptive, WithinOneLevelOfTheSameMethodOnEveryStandardScene) {
 TEST(Adaptive, PhongLeavesOutSpecularPerTriangle) {
   // A sphere lit from the camera at n = 512: most triangles have no highlight, and the
   // adaptive image differs from the full one (the left-out terms are not all zero).
-  Scene s = testing::SphereOnPlane(320, 240, ShadingModel::kPhong);
+  Scene s = scenes::SphereOnPlane(320, 240, ShadingModel::kPhong);
   for (Model& m : s.models) m.material.shininess = 512;
   const Image a = Render(s, {.threads = 2});
   s.shading.adaptive = true;
@@ -288,9 +288,9 @@ struct QualityCase {
 TEST(HighlightMethod, KeepsThePeakAndCutsTheErrorAgainstPhong) {
   // Measured (docs/HIGHLIGHTS.md): classic misses the peaks by 71 and 44 levels, highlight
   // hits them exactly; the RMS error falls 21.8x, 15.0x and 10.5x.
-  std::vector<QualityCase> cases = {{"icosphere 80", testing::IcosphereScene(1), 60, 2, 15.0},
-                                    {"icosphere 320", testing::IcosphereScene(2), 35, 2, 10.0}};
-  if (std::filesystem::exists(testing::BunnyPath())) cases.push_back({"bunny", testing::BunnyScene(), -1, 2, 7.0});
+  std::vector<QualityCase> cases = {{"icosphere 80", scenes::IcosphereScene(1), 60, 2, 15.0},
+                                    {"icosphere 320", scenes::IcosphereScene(2), 35, 2, 10.0}};
+  if (std::filesystem::exists(scenes::BunnyPath())) cases.push_back({"bunny", scenes::BunnyScene(), -1, 2, 7.0});
   for (QualityCase& q : cases) {
     Scene s = q.scene;
     const std::vector<bool> region = HighlightRegion(s);
@@ -328,7 +328,7 @@ TEST(HighlightMethod, KeepsThePeakAndCutsTheErrorAgainstPhong) {
 }
 
 TEST(HighlightMethod, SameBytesAtAnyThreadCountAndOnEveryTarget) {
-  std::vector<Scene> scenes = {testing::IcosphereScene(1, 203, 151), testing::SphereOnPlane(203, 151, ShadingModel::kGouraud)};
+  std::vector<Scene> scenes = {scenes::IcosphereScene(1, 203, 151), scenes::SphereOnPlane(203, 151, ShadingModel::kGouraud)};
   scenes.push_back(scenes[1]);
   scenes.back().two_sided = true, scenes.back().cull = CullMode::kNone;
   scenes.push_back(scenes[0]);
@@ -352,7 +352,7 @@ TEST(HighlightMethod, SameBytesAtAnyThreadCountAndOnEveryTarget) {
 
 TEST(HighlightMethod, UnsplitTrianglesAreClassicGouraud) {
   // Without a specular term nothing is split and the image is exactly `reference`.
-  Scene s = testing::IcosphereScene(2);
+  Scene s = scenes::IcosphereScene(2);
   for (Model& m : s.models) m.material.specular = {0, 0, 0};
   s.shading.method = "reference";
   const Image classic = Render(s, {.threads = 2});
@@ -403,18 +403,31 @@ NormalGrid MakeNormalGrid(int cols, int rows, int w, int h, uint32_t seed) {
   return g;
 }
 
-render::FrameShading GridShading(float shininess) {
-  render::FrameShading s;
-  s.model = ShadingModel::kGouraud;
-  s.gouraudMethod = shade::GouraudMethod::kHighlight;
+shade::FrameShading GridShading(float shininess) {
+  shade::FrameShading s;
+  s.method = shade::Method::kHighlight;
   shade::FrameMaterial m{{0.05f, 0.05f, 0.05f}, {0.5f, 0.3f, 0.2f}, {0.7f, 0.7f, 0.7f}, shininess};
   s.materials = {m};
   const Vec3 V{0, 0, 1};
   for (Vec3 h : {Vec3{-0.3f, 0.25f, 1}, Vec3{0.35f, -0.1f, 1}}) {
     const Vec3 H = Normalize(h);
-    s.lights.push_back({Normalize(testing::LightForHalfVector(H, V)), H, {0.8f, 0.8f, 0.8f}});
+    s.lights.push_back({Normalize(scenes::LightForHalfVector(H, V)), H, {0.8f, 0.8f, 0.8f}});
   }
   return s;
+}
+
+// The grid's triangles through the highlight split, binning and the SIMD tile workers in
+// coverage mode: how many pieces cover each pixel.
+std::vector<uint32_t> HighlightCoverageCounts(const NormalGrid& g, const shade::FrameShading& shading, int width,
+                                              int height, shade::HighlightCounters* counters) {
+  raster::SetupOptions options;
+  options.numPlanes = 3;
+  std::vector<raster::BinnedChunk> chunks(1);
+  for (size_t t = 0; t + 2 < g.verts.size(); t += 3)
+    shade::EmitHighlightTriangle(&g.verts[t], &g.normals[t], width, height, options, 0, shading, &chunks[0].tris,
+                                 counters);
+  raster::BinTriangles(raster::TileGrid::ForImage(width, height), &chunks[0]);
+  return render::CoverageCounts(chunks, width, height);
 }
 
 TEST(HighlightMethod, PiecesCoverEveryPixelExactlyOnce) {
@@ -424,9 +437,8 @@ TEST(HighlightMethod, PiecesCoverEveryPixelExactlyOnce) {
     for (float n : {16.0f, 128.0f, 1000.0f}) {
       SCOPED_TRACE(::testing::Message() << cells << " cells, n " << n);
       const NormalGrid g = MakeNormalGrid(cells, cells, w, h, seed++);
-      render::HighlightCounters counters;
-      const std::vector<uint32_t> counts =
-          render::HighlightCoverageCounts(g.verts, g.normals, GridShading(n), w, h, &counters);
+      shade::HighlightCounters counters;
+      const std::vector<uint32_t> counts = HighlightCoverageCounts(g, GridShading(n), w, h, &counters);
       int bad = 0;
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -445,19 +457,19 @@ TEST(HighlightMethod, PiecesCoverEveryPixelExactlyOnce) {
 TEST(HighlightMethod, SharedEdgesAreSplitTheSameFromBothSides) {
   const int w = 257, h = 193;
   const NormalGrid g = MakeNormalGrid(6, 5, w, h, 7);
-  const render::FrameShading shading = GridShading(128);
+  const shade::FrameShading shading = GridShading(128);
   using Point = std::array<int64_t, 2>;
-  std::vector<std::vector<render::PieceVertices>> pieces(g.verts.size() / 3);
-  for (size_t t = 0; t < pieces.size(); ++t) render::HighlightPieces(&g.verts[t * 3], &g.normals[t * 3], shading, w, h, &pieces[t]);
+  std::vector<std::vector<shade::PieceVertices>> pieces(g.verts.size() / 3);
+  for (size_t t = 0; t < pieces.size(); ++t) shade::HighlightPieces(&g.verts[t * 3], &g.normals[t * 3], shading, w, h, &pieces[t]);
   auto snapped = [](const raster::ScreenVertex& v) {
     return Point{std::lrint(double(v.x) * 256), std::lrint(double(v.y) * 256)};
   };
   // The piece vertices strictly inside segment ab, within 4/256 pixel of it (split points
   // are snapped off the line by at most 1/512 pixel per level).
-  auto onSegment = [](const std::vector<render::PieceVertices>& ps, Point a, Point b) {
+  auto onSegment = [](const std::vector<shade::PieceVertices>& ps, Point a, Point b) {
     std::set<Point> out;
     const double dx = double(b[0] - a[0]), dy = double(b[1] - a[1]), len = std::hypot(dx, dy);
-    for (const render::PieceVertices& p : ps)
+    for (const shade::PieceVertices& p : ps)
       for (const auto& v : p) {
         const double rx = double(v[0] - a[0]), ry = double(v[1] - a[1]);
         const double along = (rx * dx + ry * dy) / len, across = std::abs(rx * dy - ry * dx) / len;

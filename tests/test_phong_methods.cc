@@ -13,16 +13,16 @@
 #include "fastshade/fastshade.h"
 #include "hwy/targets.h"
 #include "shade/lighting.h"
-#include "shade/phong_method.h"
+#include "shade/phong_blocks.h"
 #include "test_scenes.h"
 
 namespace fastshade {
 namespace {
 
 using shade::PhongEnd;
-using shade::PhongMethod;
-using testing::MaxDiff;
-using testing::Psnr;
+using shade::Method;
+using scenes::MaxDiff;
+using scenes::Psnr;
 
 const std::vector<std::string> kMethods = {"fast-rsqrt", "adaptive-normalize", "slerp", "hybrid"};
 
@@ -41,7 +41,7 @@ std::vector<std::pair<std::string, Scene>> LargeTriangleScenes() {
     scene.width = 640, scene.height = 480;
     scene.camera = Camera{{0, 0, 2.6f}, {0, 0, 0}, {0, 1, 0}, 45, 0.1f, 10};
     scene.lights = {{{0.4f, 0.5f, 0.8f}, {1, 1, 1}}, {{-0.7f, -0.2f, 0.4f}, {0.3f, 0.3f, 0.45f}}};
-    scene.models = {testing::MakeModel(testing::UvSphere(rings, segments), name)};
+    scene.models = {scenes::MakeModel(scenes::UvSphere(rings, segments), name)};
     scene.shading.model = ShadingModel::kPhong;
     s.push_back({name, scene});
   }
@@ -49,7 +49,7 @@ std::vector<std::pair<std::string, Scene>> LargeTriangleScenes() {
 }
 
 std::vector<std::pair<std::string, Scene>> AllScenes() {
-  std::vector<std::pair<std::string, Scene>> s = testing::StandardScenes();
+  std::vector<std::pair<std::string, Scene>> s = scenes::StandardScenes();
   for (auto& named : LargeTriangleScenes()) s.push_back(named);
   Scene sharp = LargeTriangleScenes()[0].second;
   sharp.models[0].material.shininess = 512;
@@ -124,7 +124,7 @@ TEST(PhongMethods, DefaultSpecularAddsItsTolerance) {
 // pixel at a time (slerp by the closed form, so this also holds the recurrence to it).
 TEST(PhongMethods, SimdTargetsAgreeWithScalarReference) {
   std::vector<std::pair<std::string, Scene>> scenes = LargeTriangleScenes();
-  scenes.push_back({"sphere-on-plane", testing::SphereOnPlane(320, 240, ShadingModel::kPhong)});
+  scenes.push_back({"sphere-on-plane", scenes::SphereOnPlane(320, 240, ShadingModel::kPhong)});
   int targets = 0;
   for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
     hwy::SetSupportedTargetsForTest(target);
@@ -219,7 +219,7 @@ TEST(SlerpRecurrence, EqualNormalsStayConstant) {
 
 // ---- the block bounds ----
 
-shade::PhongSpanContext Context(PhongMethod method, const shade::FrameMaterial& m,
+shade::PhongSpanContext Context(Method method, const shade::FrameMaterial& m,
                                 const shade::PhongMaterialBounds& b, const shade::FrameLight* light) {
   shade::PhongSpanContext c;
   c.method = method;
@@ -236,7 +236,7 @@ TEST(PhongBlocks, BoundsRefuseWhatTheyCannotBound) {
   const shade::FrameMaterial m{{0.1f, 0.1f, 0.1f}, {0.6f, 0.6f, 0.6f}, {0.4f, 0.4f, 0.4f}, 64,
                                shade::MakeSpecular(shade::SpecularKind::kExact, 0, 64)};
   const shade::PhongMaterialBounds b = shade::MakePhongMaterialBounds(m, &light, 1, 1.0f / 255.0f);
-  for (PhongMethod method : {PhongMethod::kAdaptiveNormalize, PhongMethod::kSlerp, PhongMethod::kHybrid}) {
+  for (Method method : {Method::kAdaptiveNormalize, Method::kSlerp, Method::kHybrid}) {
     const shade::PhongSpanContext c = Context(method, m, b, &light);
     auto end = [&](int x, Vec3 n) { return shade::EvalPhongEnd(c, x, n); };
     // Equal normals: nothing to interpolate, any method is exact.
@@ -252,7 +252,7 @@ TEST(PhongBlocks, BoundsRefuseWhatTheyCannotBound) {
   }
   // A small turn far from the highlight and the light passes for every method.
   const Vec3 away = Normalize(Vec3{-1, -1, 0.2f});
-  for (PhongMethod method : {PhongMethod::kAdaptiveNormalize, PhongMethod::kSlerp, PhongMethod::kHybrid}) {
+  for (Method method : {Method::kAdaptiveNormalize, Method::kSlerp, Method::kHybrid}) {
     const shade::PhongSpanContext c = Context(method, m, b, &light);
     EXPECT_TRUE(shade::AcceptPhongBlock(c, shade::EvalPhongEnd(c, 0, away),
                                         shade::EvalPhongEnd(c, 63, Normalize(away + Vec3{0, 0, 0.01f}))))
@@ -282,7 +282,7 @@ TEST(PhongMethods, DegenerateNormalsRenderAsExact) {
       one.normals.push_back(mesh.normals[3 * tri + k]);
       one.indices.push_back(uint32_t(k));
     }
-    scene.models = {testing::MakeModel(one, "triangle")};
+    scene.models = {scenes::MakeModel(one, "triangle")};
     scene.shading.model = ShadingModel::kPhong;
     scene.shading.specular = "exact";
     scene.cull = CullMode::kNone;

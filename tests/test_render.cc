@@ -13,9 +13,9 @@
 namespace fastshade {
 namespace {
 
-using testing::MakeModel;
-using testing::SphereOnPlane;
-using testing::UvSphere;
+using scenes::MakeModel;
+using scenes::SphereOnPlane;
+using scenes::UvSphere;
 
 int MaxDiff(const Image& a, const Image& b) {
   int m = 0;
@@ -263,7 +263,7 @@ TEST(Conventions, GroundCrossingNearPlaneAndHugeTrianglesFillTheView) {
   s.width = 160;
   s.height = 120;
   s.camera = Camera{{0, 1, 0}, {0, 1, -10}, {0, 1, 0}, 60, 0.1f, 1e5f};
-  Mesh ground = testing::GroundPlane(1e4f, 1);
+  Mesh ground = scenes::GroundPlane(1e4f, 1);
   Model m = MakeModel(std::move(ground), "ground");
   m.material.ambient = {1, 1, 1};
   s.models = {m};

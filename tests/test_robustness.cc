@@ -32,7 +32,7 @@ namespace fastshade {
 namespace {
 
 using ::testing::HasSubstr;
-using testing::MakeModel;
+using scenes::MakeModel;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -248,7 +248,7 @@ TEST(Robustness, NaNNormalsAreRefusedByRenderAndReplacedByTheLoader) {
 }
 
 TEST(Robustness, ShininessZeroAndTenThousand) {
-  const Mesh sphere = testing::UvSphere(16, 32, 1.0f);
+  const Mesh sphere = scenes::UvSphere(16, 32, 1.0f);
   for (float shininess : {0.0f, 1e-6f, 1.0f, 10000.0f}) {
     for (ShadingModel model : kModels) {
       Scene s = BaseScene(model, sphere);
@@ -356,7 +356,7 @@ TEST(FuzzRegressions, OverflowingLightingIsBlackOnEveryPath) {
   // fuzz_render (CI smoke run): finite but huge light colours and materials make
   // inf + (-inf) = NaN in the lighting sum; the scalar reference converted NaN to a byte
   // (undefined behaviour). Both paths now give black there, and the same bytes.
-  Scene scene = testing::SphereOnPlane(64, 48, ShadingModel::kPhong);
+  Scene scene = scenes::SphereOnPlane(64, 48, ShadingModel::kPhong);
   scene.lights = {{{0.3f, 0.8f, 0.6f}, {3e38f, 3e38f, 3e38f}}, {{0.3f, 0.8f, 0.6f}, {-3e38f, -3e38f, -3e38f}}};
   for (Model& m : scene.models) m.material.diffuse = {1e38f, 1e38f, 1e38f};
   for (ShadingModel model : {ShadingModel::kFlat, ShadingModel::kGouraud, ShadingModel::kPhong}) {

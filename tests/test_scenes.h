@@ -13,7 +13,7 @@
 
 #include "fastshade/fastshade.h"
 
-namespace fastshade::testing {
+namespace fastshade::scenes {
 
 // UV sphere of radius r centred at the origin, normals = positions / r, CCW outside.
 inline Mesh UvSphere(int rings, int segments, float r = 1.0f) {
@@ -123,4 +123,4 @@ inline std::vector<std::pair<std::string, Scene>> StandardScenes() {
 }
 #endif  // FASTSHADE_TEST_DATA
 
-}  // namespace fastshade::testing
+}  // namespace fastshade::scenes

@@ -215,7 +215,7 @@ TEST(Specular, AutoNeverExceedsItsTolerance) {
   // A frame with several exponents: one kind, every material within the tolerance.
   std::vector<shade::SpecularEval> specs;
   const std::vector<float> exps = {8, 64, 300, 1000};
-  shade::ResolveFrameSpecular("auto", 1.0f / 255, false, exps, &specs);
+  shade::ResolveFrameSpecular("auto", 1.0f / 255, shade::DefaultSpecular::kAuto, exps, &specs);
   ASSERT_EQ(specs.size(), exps.size());
   for (size_t i = 0; i < exps.size(); ++i) {
     EXPECT_EQ(specs[i].kind, specs[0].kind);
@@ -259,14 +259,17 @@ TEST(Specular, ParsingAndDefaults) {
     EXPECT_THROW(shade::ParseSpecular(bad), Error) << bad;
   // The default: exact pow for the exact/reference methods, auto for the others.
   std::vector<shade::SpecularEval> specs;
-  EXPECT_EQ(shade::ResolveFrameSpecular("", 1.0f / 255, true, {64}, &specs), SpecularKind::kExact);
-  EXPECT_TRUE(shade::MethodKeepsExactPow(ShadingModel::kPhong, "exact"));
-  EXPECT_TRUE(shade::MethodKeepsExactPow(ShadingModel::kGouraud, "sierpinski"));
-  EXPECT_TRUE(shade::MethodKeepsExactPow(ShadingModel::kFlat, "face"));
-  EXPECT_FALSE(shade::MethodKeepsExactPow(ShadingModel::kPhong, "spherical"));
-  EXPECT_NE(shade::ResolveFrameSpecular("", 1.0f / 255, false, {64}, &specs), SpecularKind::kExact);
-  EXPECT_THROW(shade::ResolveFrameSpecular("auto", 0, false, {64}, &specs), Error);
-  EXPECT_THROW(shade::ResolveFrameSpecular("auto", 2, false, {64}, &specs), Error);
+  using shade::DefaultSpecular;
+  EXPECT_EQ(shade::ResolveFrameSpecular("", 1.0f / 255, DefaultSpecular::kExactPow, {64}, &specs), SpecularKind::kExact);
+  // The references and the per-vertex and per-face models keep exact pow; the
+  // accelerated Phong methods take auto.
+  for (const shade::MethodInfo& m : shade::kMethods) {
+    const bool keepsExact = m.model != ShadingModel::kPhong || m.id == shade::Method::kPhongExact;
+    EXPECT_EQ(m.specular == DefaultSpecular::kExactPow, keepsExact) << m.name;
+  }
+  EXPECT_NE(shade::ResolveFrameSpecular("", 1.0f / 255, DefaultSpecular::kAuto, {64}, &specs), SpecularKind::kExact);
+  EXPECT_THROW(shade::ResolveFrameSpecular("auto", 0, DefaultSpecular::kAuto, {64}, &specs), Error);
+  EXPECT_THROW(shade::ResolveFrameSpecular("auto", 2, DefaultSpecular::kAuto, {64}, &specs), Error);
 }
 
 TEST(Specular, SceneFileKeys) {
@@ -290,9 +293,9 @@ TEST(Specular, SceneFileKeys) {
 
 // ---- whole images ----
 
-using testing::MaxDiff;  // MaxDiff, Psnr and StandardScenes: test_scenes.h
-using testing::Psnr;
-using testing::StandardScenes;
+using scenes::MaxDiff;  // MaxDiff, Psnr and StandardScenes: test_scenes.h
+using scenes::Psnr;
+using scenes::StandardScenes;
 
 TEST(SpecularImages, EachEvaluatorAgainstExact) {
   const std::vector<std::string> evaluators = {"cosk:1", "cosk:3", "cosk", "schlick", "schlick-k", "poly2",
@@ -319,7 +322,7 @@ TEST(SpecularImages, EachEvaluatorAgainstExact) {
 
 TEST(SpecularImages, FlatAndGouraudUseAnExplicitEvaluator) {
   for (ShadingModel model : {ShadingModel::kFlat, ShadingModel::kGouraud}) {
-    Scene s = testing::SphereOnPlane(320, 240, model);
+    Scene s = scenes::SphereOnPlane(320, 240, model);
     const Image exact = Render(s, {.threads = 2});
     s.shading.specular = "cosk:1";
     EXPECT_GT(MaxDiff(Render(s, {.threads = 2}), exact), 2) << ToString(model);

@@ -6,33 +6,9 @@
 #include <cstdint>
 
 #include "geometry/clip.h"
+#include "raster/edge.h"
 
 namespace fastshade::raster {
-
-// Sub-pixel precision of snapped vertex positions: 1/256 pixel.
-inline constexpr int kSubpixelBits = 8;
-inline constexpr int kSubpixel = 1 << kSubpixelBits;
-
-// A linear function of the pixel grid: value at the centre of pixel (ox + dx, oy + dy) is
-// a0 + ax*dx + ay*dy. ax, ay are the constant increments ΔI_h and ΔI_v of METHODS.md §1.
-// The row value is computed first and the pixel value from it, always in this order and
-// with two roundings each (the build disables FMA contraction), so every SIMD target and
-// the scalar reference get the same float for the same pixel.
-struct Plane {
-  float a0 = 0, ax = 0, ay = 0;
-  float Row(int dy) const { return a0 + ay * float(dy); }
-  float At(float row, int dx) const { return row + ax * float(dx); }
-};
-
-// Edge i is inside where e00[i] + stepX[i]*x + stepY[i]*y >= 0 for pixel (x, y): the edge
-// function at the pixel centre, in 1/256-pixel units squared, with the top-left bias
-// folded into e00 (a pixel whose centre lies exactly on a shared edge goes to exactly one
-// of the two triangles). All exact integers, so coverage never depends on rounding.
-struct EdgeSetup {
-  int64_t e00[3];
-  int64_t stepX[3];
-  int64_t stepY[3];
-};
 
 // Up to four attribute planes; their meaning depends on the shading model:
 //   gouraud: r, g, b intensity (and 1/w when perspective-correct, r,g,b then divided by w);
@@ -94,7 +70,7 @@ inline bool InSetupRange(const ScreenVertex& v) {
 // down): counter-clockwise in OpenGL's y-up window space, the front face, is negative.
 inline int64_t SnappedArea2(const ScreenVertex v[3], int64_t X[3], int64_t Y[3]) {
   for (int i = 0; i < 3; ++i) X[i] = SnapToSubpixel(v[i].x), Y[i] = SnapToSubpixel(v[i].y);
-  return (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  return DoubleArea(X[0], Y[0], X[1], Y[1], X[2], Y[2]);
 }
 
 // What SetupTriangle's first tests decide from the positions alone: the triangle is

@@ -42,51 +42,6 @@
 
 namespace fastshade::raster {
 
-// The covered run of each row of a triangle given by its edge functions, inside the columns
-// [x0, x0 + width), row after row from y0: WalkSpans' exact DDA as a stepper.
-class RowSpans {
- public:
-  RowSpans(const EdgeSetup& e, int x0, int y0, int width) : x0_(x0), width_(width) {
-    for (int i = 0; i < 3; ++i) {
-      const int64_t e0 = e.e00[i] + e.stepX[i] * x0 + e.stepY[i] * y0;
-      const int64_t sx = e.stepX[i], sy = e.stepY[i];
-      if (sx > 0) {
-        lower_[numLower_++] = FloorStepper(-e0 + sx - 1, sx, -sy);
-      } else if (sx < 0) {
-        upper_[numUpper_++] = FloorStepper(e0, -sx, sy);
-      } else {
-        flatE_[numFlat_] = e0;
-        flatStep_[numFlat_++] = sy;
-      }
-    }
-  }
-  // [*lo, *hi) of the current row (empty where *lo >= *hi), then steps to the next row.
-  void Next(int* lo, int* hi) {
-    int64_t kLo = 0, kHi = width_;
-    for (int i = 0; i < numLower_; ++i) {
-      kLo = std::max(kLo, lower_[i].value());
-      lower_[i].Step();
-    }
-    for (int i = 0; i < numUpper_; ++i) {
-      kHi = std::min(kHi, upper_[i].value() + 1);
-      upper_[i].Step();
-    }
-    for (int i = 0; i < numFlat_; ++i) {
-      if (flatE_[i] < 0) kHi = 0;
-      flatE_[i] += flatStep_[i];
-    }
-    if (kLo >= kHi) kLo = kHi = 0;
-    *lo = x0_ + int(kLo);
-    *hi = x0_ + int(kHi);
-  }
-
- private:
-  int x0_, width_;
-  FloorStepper lower_[3], upper_[3];
-  int numLower_ = 0, numUpper_ = 0, numFlat_ = 0;
-  int64_t flatE_[3], flatStep_[3];
-};
-
 struct SierpinskiSplit {
   int tx[3], ty[3];       // piece k = 0, 1, 2: T0 pixel (x, y) -> (x + tx[k], y + ty[k])
   int cx, cy;             // piece 3: T0 pixel (x, y) -> (cx - 1 - x, cy - 1 - y)
@@ -96,68 +51,40 @@ struct SierpinskiSplit {
   int t0Box[4];           // T0's pixel bounding box [x0, x1) x [y0, y1)
 };
 
-namespace sierpinski_detail {
-
-inline int64_t FloorDiv(int64_t a, int64_t b) {
-  int64_t q = a / b;
-  if ((a % b) != 0 && (a < 0) != (b < 0)) --q;
-  return q;
-}
-
 // Edge functions of a triangle with vertices in 1/256 pixel, ordered as setup orders them
-// (positive area in y-down coordinates), with setup's formulas. turned: bias the edges
-// that are not top-left instead of those that are.
-inline void MakeEdges(const int64_t x[3], const int64_t y[3], bool turned, EdgeSetup* e) {
-  const int64_t half = kSubpixel / 2;
+// (positive area in y-down coordinates), with the given tie rule.
+inline void MakeEdges(const int64_t x[3], const int64_t y[3], TieRule rule, EdgeSetup* e) {
   for (int i = 0; i < 3; ++i) {
     const int a = (i + 1) % 3, b = (i + 2) % 3;
-    const int64_t A = y[a] - y[b], B = x[b] - x[a];
-    const int64_t C = -(A * x[a] + B * y[a]);
-    const bool topLeft = A > 0 || (A == 0 && B > 0);
-    const int64_t bias = turned ? (topLeft ? 1 : 0) : (topLeft ? 0 : 1);
-    e->e00[i] = A * half + B * half + C - bias;
-    e->stepX[i] = A * kSubpixel;
-    e->stepY[i] = B * kSubpixel;
+    StoreEdge(EdgeLine::Through(x[a], y[a], x[b], y[b]), rule, i, e);
   }
 }
 
-}  // namespace sierpinski_detail
-
-// Vertex j of edges with coefficients A, B, C: the solution of the two edge lines through it
-// (Cramer's rule, exact: the vertex is a lattice point). In 64 bits where the products fit
-// (|A|, |B| < 2^20 and |C| < 2^41: vertices within 2048 pixels of the origin), else 128.
-inline void VertexFromEdges(const int64_t A[3], const int64_t B[3], const int64_t C[3], int j, int64_t* x,
-                            int64_t* y) {
-  const int a = (j + 1) % 3, b = (j + 2) % 3;
+// Where edge lines a and b meet, exactly: a vertex of the triangle, a lattice point. In 64
+// bits where the products fit (|A|, |B| < 2^20 and |C| < 2^41: vertices within 2048 pixels
+// of the origin), else Intersect's 128.
+inline void MeetingPoint(const EdgeLine& a, const EdgeLine& b, int64_t* x, int64_t* y) {
   auto small = [](int64_t v, int bits) { return v > -(int64_t(1) << bits) && v < (int64_t(1) << bits); };
-  if (small(A[a], 20) && small(A[b], 20) && small(B[a], 20) && small(B[b], 20) && small(C[a], 41) &&
-      small(C[b], 41)) {
-    const int64_t det = A[a] * B[b] - A[b] * B[a];
-    *x = (-C[a] * B[b] + C[b] * B[a]) / det;
-    *y = (-A[a] * C[b] + A[b] * C[a]) / det;
+  if (small(a.A, 20) && small(b.A, 20) && small(a.B, 20) && small(b.B, 20) && small(a.C, 41) && small(b.C, 41)) {
+    const int64_t det = a.A * b.B - b.A * a.B;
+    *x = (a.B * b.C - b.B * a.C) / det;
+    *y = (b.A * a.C - a.A * b.C) / det;
     return;
   }
-  const __int128 det = __int128(A[a]) * B[b] - __int128(A[b]) * B[a];
-  *x = int64_t((-__int128(C[a]) * B[b] + __int128(C[b]) * B[a]) / det);
-  *y = int64_t((-__int128(A[a]) * C[b] + __int128(A[b]) * C[a]) / det);
+  const LineIntersection p = Intersect(a, b);
+  *x = int64_t(p.nx / p.det);
+  *y = int64_t(p.ny / p.det);
 }
 
 // The snapped vertices (1/256 pixel) of a set-up triangle, in setup's order, recovered
 // exactly from its edge functions: vertex j is where edges j+1 and j+2 meet.
 inline void TriangleVertices(const TriangleSetup& tri, int64_t x[3], int64_t y[3]) {
-  int64_t A[3], B[3], C[3];
-  for (int i = 0; i < 3; ++i) {
-    A[i] = tri.edges.stepX[i] / kSubpixel;
-    B[i] = tri.edges.stepY[i] / kSubpixel;
-    const bool topLeft = A[i] > 0 || (A[i] == 0 && B[i] > 0);
-    C[i] = tri.edges.e00[i] + (topLeft ? 0 : 1) - (A[i] + B[i]) * (kSubpixel / 2);
-  }
-  for (int j = 0; j < 3; ++j) VertexFromEdges(A, B, C, j, &x[j], &y[j]);
+  const EdgeLine l[3] = {LoadEdge(tri.edges, 0), LoadEdge(tri.edges, 1), LoadEdge(tri.edges, 2)};
+  for (int j = 0; j < 3; ++j) MeetingPoint(l[(j + 1) % 3], l[(j + 2) % 3], &x[j], &y[j]);
 }
 
 // Chooses the split (see the top of this file); false where the triangle must fall back.
 inline bool MakeSierpinskiSplit(const TriangleSetup& tri, SierpinskiSplit* s) {
-  using sierpinski_detail::FloorDiv;
   const int64_t S = kSubpixel;
   // The edges are the vertex differences: edge 2 runs from vertex 0 to 1, edge 1 from 2 to
   // 0, so v1 − v0 = (B2, −A2) and v2 − v0 = (−B1, A1) (A = stepX/256, B = stepY/256).
@@ -168,22 +95,14 @@ inline bool MakeSierpinskiSplit(const TriangleSetup& tri, SierpinskiSplit* s) {
   const int64_t t2x = FloorDiv(d2x + S, 2 * S), t2y = FloorDiv(d2y + S, 2 * S);
   if (t1x * t2y - t2x * t1y <= 0) return false;  // degenerate or turned over
   // Vertex 0 (A), rounded to half pixels.
-  int64_t A[3], B[3], C[3], x0, y0;
-  for (int i = 1; i < 3; ++i) {
-    A[i] = tri.edges.stepX[i] / S;
-    B[i] = tri.edges.stepY[i] / S;
-    const bool topLeft = A[i] > 0 || (A[i] == 0 && B[i] > 0);
-    C[i] = tri.edges.e00[i] + (topLeft ? 0 : 1) - (A[i] + B[i]) * (S / 2);
-  }
-  A[0] = B[0] = C[0] = 0;
-  VertexFromEdges(A, B, C, 0, &x0, &y0);
-  const int64_t x[1] = {x0}, y[1] = {y0};
-  const int64_t px = FloorDiv(x[0] + S / 4, S / 2) * (S / 2), py = FloorDiv(y[0] + S / 4, S / 2) * (S / 2);
+  int64_t x0, y0;
+  MeetingPoint(LoadEdge(tri.edges, 1), LoadEdge(tri.edges, 2), &x0, &y0);
+  const int64_t px = FloorDiv(x0 + S / 4, S / 2) * (S / 2), py = FloorDiv(y0 + S / 4, S / 2) * (S / 2);
   const int64_t t0x[3] = {px, px + t1x * S, px + t2x * S}, t0y[3] = {py, py + t1y * S, py + t2y * S};
   const int64_t wx[3] = {px, px + 2 * t1x * S, px + 2 * t2x * S}, wy[3] = {py, py + 2 * t1y * S, py + 2 * t2y * S};
-  sierpinski_detail::MakeEdges(t0x, t0y, false, &s->t0);
-  sierpinski_detail::MakeEdges(t0x, t0y, true, &s->t0Turned);
-  sierpinski_detail::MakeEdges(wx, wy, false, &s->whole);
+  MakeEdges(t0x, t0y, TieRule::kTopLeft, &s->t0);
+  MakeEdges(t0x, t0y, TieRule::kBottomRight, &s->t0Turned);
+  MakeEdges(wx, wy, TieRule::kTopLeft, &s->whole);
   s->tx[0] = 0, s->ty[0] = 0;
   s->tx[1] = int(t1x), s->ty[1] = int(t1y);
   s->tx[2] = int(t2x), s->ty[2] = int(t2y);
@@ -192,10 +111,10 @@ inline bool MakeSierpinskiSplit(const TriangleSetup& tri, SierpinskiSplit* s) {
   // Pixel centres k*256 + 128 inside [min, max] of T0's vertices.
   const int64_t minX = std::min({t0x[0], t0x[1], t0x[2]}), maxX = std::max({t0x[0], t0x[1], t0x[2]});
   const int64_t minY = std::min({t0y[0], t0y[1], t0y[2]}), maxY = std::max({t0y[0], t0y[1], t0y[2]});
-  s->t0Box[0] = int(FloorDiv(minX - S / 2 + S - 1, S));
-  s->t0Box[1] = int(FloorDiv(minY - S / 2 + S - 1, S));
-  s->t0Box[2] = int(FloorDiv(maxX - S / 2, S) + 1);
-  s->t0Box[3] = int(FloorDiv(maxY - S / 2, S) + 1);
+  s->t0Box[0] = int(FirstCentreFrom(minX));
+  s->t0Box[1] = int(FirstCentreFrom(minY));
+  s->t0Box[2] = int(CentresThrough(maxX));
+  s->t0Box[3] = int(CentresThrough(maxY));
   return true;
 }
 

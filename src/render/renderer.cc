@@ -8,11 +8,11 @@
 
 #include "fastshade/error.h"
 #include "fastshade/render.h"
-#include "render/vertex_stage.h"
-#include "util/parallel.h"
 #include "render/frame.h"
-#include "render/frame_setup.h"
-#include "shade/highlight.h"
+#include "render/triangle_stage.h"
+#include "render/vertex_stage.h"
+#include "shade/frame_shading.h"
+#include "util/parallel.h"
 
 namespace fastshade {
 namespace render {
@@ -24,10 +24,6 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-TileGrid MakeGrid(int width, int height) {
-  return {(width + kTileSize - 1) / kTileSize, (height + kTileSize - 1) / kTileSize};
-}
-
 // More threads than cores are clamped to the cores (the image is the same either way).
 int ThreadCount(int requested) {
   const int cores = parallel::MaxConcurrency();
@@ -37,7 +33,7 @@ int ThreadCount(int requested) {
 // What a frame allocates, kept per calling thread between frames.
 struct FrameScratch {
   std::vector<VertexStream> streams;
-  std::vector<BinnedChunk> chunks;
+  std::vector<raster::BinnedChunk> chunks;
   std::unique_ptr<SetupArenas> arenas = std::make_unique<SetupArenas>();
 
   // A frame of more than 4M triangles gives its memory back rather than keep it.
@@ -56,9 +52,8 @@ FrameScratch& CallerScratch() {
 uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference) {
   std::vector<uint64_t> shaded(size_t(ctx.grid.Count()), 0);
   parallel::For(0, ctx.grid.Count(), [&](int tile) {
-    thread_local std::unique_ptr<TileBuffer> buffer = std::make_unique<TileBuffer>();
-    shaded[tile] = scalarReference ? ShadeTileReference(ctx, tile, buffer.get())
-                                   : ShadeTile(ctx, tile, buffer.get());
+    thread_local std::unique_ptr<raster::TileBuffer> buffer = std::make_unique<raster::TileBuffer>();
+    shaded[tile] = scalarReference ? ShadeTileReference(ctx, tile, buffer.get()) : ShadeTile(ctx, tile, buffer.get());
   });
   uint64_t total = 0;
   for (uint64_t n : shaded) total += n;
@@ -67,32 +62,27 @@ uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference) {
 
 }  // namespace
 
-std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& verts, int width,
-                                     int height, int threads, bool cullBack) {
-  std::vector<uint32_t> counts(size_t(width) * height);
+std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& verts, int width, int height, int threads,
+                                     bool cullBack) {
+  std::vector<uint32_t> counts;
   parallel::WithThreads(ThreadCount(threads), [&] {
-    const TileGrid grid = MakeGrid(width, height);
     SetupArenas arenas;
-    std::vector<BinnedChunk> chunks = SetupAndBinScreenTriangles(verts, width, height, cullBack, grid, &arenas);
-    FrameShading shading;
-    shading.coverageCount = true;
-    FrameOutput output{width, height, nullptr, counts.data()};
-    const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, output};
-    ShadeTiles(ctx, false);
+    const std::vector<raster::BinnedChunk> chunks = SetupAndBinScreenTriangles(
+        verts, cullBack ? CullMode::kBack : CullMode::kNone, raster::TileGrid::ForImage(width, height), &arenas);
+    counts = CoverageCounts(chunks, width, height);
   });
   return counts;
 }
 
-}  // namespace render
-
-namespace {
-// The unit vector of a finite, non-zero direction, scaled by its largest component first
-// so that squaring neither underflows ((1e-30, 0, 0)) nor overflows ((1e30, 1e30, 0)).
-Vec3 LightDirection(Vec3 d) {
-  const float m = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
-  return Normalize(Vec3{d.x / m, d.y / m, d.z / m});
+std::vector<uint32_t> CoverageCounts(const std::vector<raster::BinnedChunk>& chunks, int width, int height) {
+  std::vector<uint32_t> counts(size_t(width) * height);
+  const TileContext ctx{nullptr, chunks.data(), chunks.size(), raster::TileGrid::ForImage(width, height),
+                        FrameOutput{nullptr, counts.data()}};
+  ShadeTiles(ctx, false);
+  return counts;
 }
-}  // namespace
+
+}  // namespace render
 
 void ValidateScene(const Scene& scene) {
   auto fail = [](const std::string& what) { throw Error("scene: " + what); };
@@ -152,36 +142,7 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
   const FrameCamera frame = ComputeFrameCamera(scene);
   const Mat4 clipFromWorld = frame.clipFromView * frame.viewFromWorld;
 
-  FrameShading shading;
-  shading.model = scene.shading.model;
-  shading.method = scene.shading.method.empty() ? SupportedMethods(shading.model).front() : scene.shading.method;
-  if (shading.model == ShadingModel::kGouraud)
-    shading.gouraudMethod = shade::ParseGouraudMethod(shading.method).value_or(shade::GouraudMethod::kReference);
-  shading.perspectiveCorrect = scene.shading.perspective_correct;
-  shading.background = shade::PackColor(scene.background);
-  for (const DirectionalLight& l : scene.lights) {
-    const Vec3 L = LightDirection(l.direction);
-    shading.lights.push_back({L, Normalize(L + frame.toViewer), l.color});
-  }
-  for (const Model& model : scene.models) {
-    const Material& m = model.material;
-    shading.materials.push_back({Mul(m.ambient, scene.ambient), m.diffuse, m.specular, m.shininess});
-  }
-  shading.specular = shade::ResolveSpecular(scene.shading.specular, scene.shading.specular_tolerance,
-                                            shading.model, shading.method, &shading.materials);
-  // Adaptive shading (METHODS.md §9): the cutoffs need the resolved specular evaluators.
-  shading.adaptive = scene.shading.adaptive;
-  if (shading.adaptive) shading.specularCutoff = shade::AdaptiveCutoffs(shading.materials, shading.lights);
-  if (shading.model == ShadingModel::kPhong) {
-    shading.phongMethod = shade::ParsePhongMethod(shading.method).value_or(shade::PhongMethod::kExact);
-    // The blocked methods keep per-light state on the stack (kPhongMaxLights).
-    if (shading.lights.size() > size_t(shade::kPhongMaxLights) && shading.phongMethod > shade::PhongMethod::kFastRsqrt)
-      shading.phongMethod = shade::PhongMethod::kExact;
-    shading.methodTolerance = scene.shading.tolerance;
-    for (const shade::FrameMaterial& m : shading.materials)
-      shading.phongBounds.push_back(shade::MakePhongMaterialBounds(m, shading.lights.data(), int(shading.lights.size()),
-                                                                   shading.methodTolerance));
-  }
+  const shade::FrameShading shading = shade::ResolveFrameShading(scene, frame.toViewer);
 
   // Every pixel is written by its tile: reuse the caller's storage without clearing it.
   out->width = scene.width;
@@ -201,9 +162,12 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     for (size_t m = 0; m < scene.models.size(); ++m) {
       const Model& model = scene.models[m];
       const Mat4 worldFromObject = model.transform.WorldFromObject();
-      const VertexLighting lighting{
-          shading.model, scene.two_sided, &shading.materials[m], shading.lights.data(), int(shading.lights.size()),
-          shading.adaptive ? shading.specularCutoff.data() + m * shading.lights.size() : nullptr};
+      const VertexLighting lighting{scene.shading.model,
+                                    scene.two_sided,
+                                    &shading.materials[m],
+                                    shading.lights.data(),
+                                    int(shading.lights.size()),
+                                    shading.CutoffsOf(m)};
       transforms.emplace_back(clipFromWorld * worldFromObject, worldFromObject, lighting);
       const bool perCorner = TransformPerCorner(model.mesh);
       if (perCorner) {
@@ -214,14 +178,13 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
       inputs.push_back({&model.mesh, &transforms.back(), perCorner ? nullptr : &streams[m], uint16_t(m)});
     }
     const auto t1 = Clock::now();
-    const TileGrid grid = MakeGrid(scene.width, scene.height);
+    const raster::TileGrid grid = raster::TileGrid::ForImage(scene.width, scene.height);
     SetupStats setupStats;
-    std::vector<BinnedChunk>& chunks = scratch.chunks;
-    SetupAndBinTriangles(inputs, shading, scene.width, scene.height, scene.cull == CullMode::kBack,
-                         scene.two_sided, grid, scratch.arenas.get(), &chunks, &setupStats);
+    std::vector<raster::BinnedChunk>& chunks = scratch.chunks;
+    SetupAndBinTriangles(inputs, shading, {scene.cull, scene.two_sided}, grid, scratch.arenas.get(), &chunks,
+                         &setupStats);
     const auto t2 = Clock::now();
-    const FrameOutput output{scene.width, scene.height, out->rgb.data(), nullptr};
-    const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, output};
+    const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, FrameOutput{out->rgb.data(), nullptr}};
     local.pixels_shaded = ShadeTiles(ctx, options.scalar_reference);
     scratch.ReleaseIfLarge();
     const auto t3 = Clock::now();

@@ -1,61 +1,49 @@
-// The SIMD tile worker: one dynamically dispatched call per tile rasterizes the tile's
-// triangles into spans and shades each span on whole vectors.
+// The tile workers: one dynamically dispatched call per tile clears the tile, runs the
+// frame's method's tile kernel (a table over the registry, shade/methods.h) and resolves
+// the finished tile to the image; and the same with the scalar reference kernels.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/tile_worker.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+
+#include <array>
+#include <utility>
+
 #include "fastshade/render.h"
-#include "render/tile_loop.h"
+#include "render/frame.h"
+#include "render/tile_output.h"
 #include "shade/flat-inl.h"
 #include "shade/gouraud-inl.h"
-#include "shade/gouraud_tile-inl.h"
+#include "shade/gouraud_steps-inl.h"
 #include "shade/phong-inl.h"
 #include "shade/phong_methods-inl.h"
+#include "shade/sierpinski-inl.h"
+#include "shade/tile_kernel-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::render::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 namespace sh = shade::HWY_NAMESPACE;
 
-// One span [x0, x1) of row y. Vectors start at the aligned x below x0 and run past x1 to a
-// whole vector (the tile's padding), instead of a scalar tail; lanes outside the span are
-// masked. Scalar meaning, per pixel x in [x0, x1):
-//   z = depth plane; if (z < depth[x]) { depth[x] = z; color[x] = shader(x); }
-// One span [x0, x1) of row y with a per-pixel span shader, on the vector loop the Phong
-// methods share (sh::ShadeSpanVectors: whole vectors from the aligned x below x0, lanes
-// outside the span masked). Scalar meaning, per pixel x in [x0, x1):
-//   z = depth plane; if (z < depth[x]) { depth[x] = z; color[x] = shader(x); }
-template <class Shader>
-HWY_INLINE uint64_t ShadeSpan(const raster::TriangleSetup& tri, const Shader& shader, int y, int x0, int x1,
-                              uint32_t* HWY_RESTRICT colorRow, float* HWY_RESTRICT depthRow) {
-  const int dy = y - tri.oy;
-  const typename Shader::Row row = shader.BeginRow(tri, dy);
-  return sh::ShadeSpanVectors(
-      tri, tri.depth.Row(dy), x0, x1, colorRow, depthRow, [&](sh::VF dx) { return shader.Shade(row, dx); },
-      [](int) {});
-}
+using TileKernelFn = uint64_t (*)(const shade::FrameShading&, const raster::TileTriangles&, raster::TileBuffer*);
 
-template <class Shader>
-uint64_t ShadeTileWith(const TileContext& ctx, const TileRect& r, int tile, TileBuffer* fb, Shader shader) {
-  uint64_t shaded = 0;
-  ForEachTileTriangle(ctx, r, tile, [&](const raster::TriangleSetup& tri, auto&& walk) {
-    shader.BeginTriangle(tri);
-    walk([&](int y, int x0, int x1) {
-      shaded += ShadeSpan(tri, shader, y, x0, x1, fb->ColorRow(y), fb->DepthRow(y));
-    });
-  });
-  return shaded;
+// kKernels[m] is TileKernel<Method(m)>::Shade of this target, for every method of the registry.
+template <size_t... I>
+constexpr std::array<TileKernelFn, shade::kNumMethods> MakeTileKernels(std::index_sequence<I...>) {
+  return {&sh::TileKernel<shade::Method(I)>::Shade...};
 }
+constexpr std::array<TileKernelFn, shade::kNumMethods> kKernels =
+    MakeTileKernels(std::make_index_sequence<shade::kNumMethods>());
 
 // The finished tile to the image: RGBA8 words to RGB bytes, whole vectors of pixels and
 // the scalar form (ResolveRgbScalar) for the rest of a row at the image's right edge.
-void ResolveRgb(const TileContext& ctx, const TileRect& r, TileBuffer* fb) {
+void ResolveRgb(const TileContext& ctx, const raster::TileRect& r, raster::TileBuffer* fb) {
   const hn::ScalableTag<uint8_t> d8;
   const int N = int(hn::Lanes(d8));  // pixels per step
   const int whole = r.x0 + (r.x1 - r.x0) / N * N;
   for (int y = r.y0; y < r.y1; ++y) {
     const uint8_t* src = reinterpret_cast<const uint8_t*>(fb->ColorRow(y) + r.x0);
-    uint8_t* dst = ctx.output.rgb + (size_t(y) * ctx.output.width + r.x0) * 3;
+    uint8_t* dst = ctx.output.rgb + (size_t(y) * ctx.grid.width + r.x0) * 3;
     for (int x = r.x0; x < whole; x += N, src += 4 * N, dst += 3 * N) {
       hn::Vec<decltype(d8)> cr, cg, cb, ca;
       hn::LoadInterleaved4(d8, src, cr, cg, cb, ca);
@@ -65,61 +53,15 @@ void ResolveRgb(const TileContext& ctx, const TileRect& r, TileBuffer* fb) {
   if (whole < r.x1) ResolveRgbScalar(ctx, r, fb, whole);
 }
 
-uint64_t ShadeTileWithModel(const TileContext& ctx, const TileRect& r, int tile, TileBuffer* fb) {
-  const FrameShading& s = *ctx.shading;
-  const int numLights = int(s.lights.size());
-  switch (s.model) {
-    case ShadingModel::kFlat:
-      return ShadeTileWith(ctx, r, tile, fb, sh::FlatShader());
-    case ShadingModel::kGouraud:
-      if (s.perspectiveCorrect) return ShadeTileWith(ctx, r, tile, fb, sh::GouraudShader<true>());
-      // The fixed-point methods step screen-linear intensity; with perspective the
-      // intensity is a quotient of planes, so they apply to the affine case only.
-      switch (s.gouraudMethod) {
-        case shade::GouraudMethod::kReference: break;
-        case shade::GouraudMethod::kHighlight: break;  // its pieces are ordinary triangles
-        case shade::GouraudMethod::kIncrements: return sh::ShadeTileStepped<1>(ctx, r, tile, fb);
-        case shade::GouraudMethod::kEvenOdd: return sh::ShadeTileStepped<2>(ctx, r, tile, fb);
-        case shade::GouraudMethod::kLanes: return sh::ShadeTileStepped<0>(ctx, r, tile, fb);
-        case shade::GouraudMethod::kSierpinski: return sh::ShadeTileSierpinski(ctx, r, tile, fb);
-      }
-      return ShadeTileWith(ctx, r, tile, fb, sh::GouraudShader<false>());
-    case ShadingModel::kPhong:
-      // The specular evaluator is a template parameter: one switch per tile, none per pixel.
-      // The blocked methods interpolate along screen rows (affine): with perspective they
-      // shade as `exact` (docs/PHONG.md).
-      return sh::WithSpecularKind(s.specular, [&](auto spec) -> uint64_t {
-        constexpr shade::SpecularKind kSpec = decltype(spec)::value;
-        using M = shade::PhongMethod;
-        const auto* materials = s.materials.data();
-        const auto* lights = s.lights.data();
-        if (s.perspectiveCorrect)
-          return s.phongMethod == M::kFastRsqrt
-                     ? ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<true, kSpec, true>(materials, lights, numLights))
-                     : ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<true, kSpec>(materials, lights, numLights));
-        switch (s.phongMethod) {
-          case M::kExact: break;
-          case M::kFastRsqrt:
-            return ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<false, kSpec, true>(materials, lights, numLights));
-          case M::kAdaptiveNormalize: return sh::ShadeTilePhongMethod<M::kAdaptiveNormalize, kSpec>(ctx, r, tile, fb);
-          case M::kSlerp: return sh::ShadeTilePhongMethod<M::kSlerp, kSpec>(ctx, r, tile, fb);
-          case M::kHybrid: return sh::ShadeTilePhongMethod<M::kHybrid, kSpec>(ctx, r, tile, fb);
-        }
-        return ShadeTileWith(ctx, r, tile, fb, sh::PhongShader<false, kSpec>(materials, lights, numLights));
-      });
-  }
-  return 0;
-}
-
-uint64_t ShadeTileKernel(const TileContext& ctx, int tile, TileBuffer* fb) {
-  const TileRect r = TileBounds(ctx, tile);
-  ClearTile(ctx, r, fb);
-  if (ctx.shading->coverageCount) {
-    CountCoverageTile(ctx, r, tile, fb);
+uint64_t ShadeTileKernel(const TileContext& ctx, int tile, raster::TileBuffer* fb) {
+  const raster::TileTriangles tris = ctx.Triangles(tile);
+  fb->Clear(tris.rect, ctx.ClearColor());
+  if (ctx.output.counts) {
+    CountCoverageTile(ctx, tris, fb);
     return 0;
   }
-  const uint64_t shaded = ShadeTileWithModel(ctx, r, tile, fb);
-  ResolveRgb(ctx, r, fb);
+  const uint64_t shaded = kKernels[size_t(ctx.shading->method)](*ctx.shading, tris, fb);
+  ResolveRgb(ctx, tris.rect, fb);
   return shaded;
 }
 
@@ -129,13 +71,27 @@ const char* TargetNameKernel() { return hwy::TargetName(HWY_TARGET); }
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#include "shade/reference/tile_reference.h"
+
 namespace fastshade::render {
 
 HWY_EXPORT(ShadeTileKernel);
 HWY_EXPORT(TargetNameKernel);
 
-uint64_t ShadeTile(const TileContext& ctx, int tile, TileBuffer* buffer) {
+uint64_t ShadeTile(const TileContext& ctx, int tile, raster::TileBuffer* buffer) {
   return HWY_DYNAMIC_DISPATCH(ShadeTileKernel)(ctx, tile, buffer);
+}
+
+uint64_t ShadeTileReference(const TileContext& ctx, int tile, raster::TileBuffer* buffer) {
+  const raster::TileTriangles tris = ctx.Triangles(tile);
+  buffer->Clear(tris.rect, ctx.ClearColor());
+  if (ctx.output.counts) {
+    CountCoverageTile(ctx, tris, buffer);
+    return 0;
+  }
+  const uint64_t shaded = shade::ShadeTileReference(*ctx.shading, tris, buffer);
+  ResolveRgbScalar(ctx, tris.rect, buffer, tris.rect.x0);
+  return shaded;
 }
 
 }  // namespace fastshade::render

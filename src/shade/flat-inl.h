@@ -7,6 +7,7 @@
 #endif
 
 #include "shade/span_common-inl.h"
+#include "shade/tile_kernel-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::shade::HWY_NAMESPACE {
@@ -20,6 +21,13 @@ class FlatShader {
 
  private:
   uint32_t color_ = 0;
+};
+
+template <>
+struct TileKernel<Method::kFace> {
+  static uint64_t Shade(const FrameShading&, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
+    return ShadeTileSpans(tris, fb, PerPixel<FlatShader>());
+  }
 };
 
 }  // namespace fastshade::shade::HWY_NAMESPACE

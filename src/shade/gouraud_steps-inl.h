@@ -1,6 +1,6 @@
 // Gouraud shading by constant increments in fixed point (METHODS.md §1, §3): the span
 // shaders of methods "increments", "evenodd" and "lanes" (and the span shading of
-// "sierpinski"). The arithmetic, its domain and error are in shade/gouraud_method.h; the
+// "sierpinski"). The arithmetic, its domain and error are in shade/gouraud_fixed.h; the
 // scalar meaning of each kernel is in src/shade/reference/gouraud_reference.cc. All of
 // them compute V(x) = V(xa) + (x − xa)·ΔI_h exactly (mod 2^32), so they write the same
 // bytes on every target; they differ only in how the adds are chained:
@@ -23,8 +23,9 @@
 
 #include <algorithm>
 
-#include "shade/gouraud_method.h"
+#include "shade/gouraud_fixed.h"
 #include "shade/span_common-inl.h"
+#include "shade/tile_kernel-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::shade::HWY_NAMESPACE {
@@ -50,6 +51,7 @@ class GouraudStepShader {
   static_assert(kStreams == 0 || kStreams == 1 || kStreams == 2, "1, 2 or W streams");
 
  public:
+  void BeginTriangle(const raster::TriangleSetup& tri, const raster::TileRect&) { BeginTriangle(tri); }
   void BeginTriangle(const raster::TriangleSetup& tri) {
     tri_ = &tri;
     for (int k = 0; k < 3; ++k) p_[k] = MakeFixedPlane(tri.planes[k]);
@@ -83,33 +85,10 @@ class GouraudStepShader {
   }
 
  private:
-  // Depth test of the vector at xa and the stores of the visible lanes; `color` is called
-  // only when some lane is visible. Scalar meaning, per pixel x of the span:
-  //   z = depth plane; if (z < depth[x]) { depth[x] = z; color[x] = value(x); }
-  template <class ColorFn>
-  HWY_INLINE size_t DepthAndStore(int xa, float zRow, hn::Vec<DI> lo, hn::Vec<DI> hi, ColorFn&& color,
-                                  uint32_t* HWY_RESTRICT colorRow, float* HWY_RESTRICT depthRow) const {
-    const DF df;
-    const DI di;
-    const DU du;
-    const auto x = hn::Add(hn::Set(di, xa), hn::Iota(di, 0));
-    const auto inSpan = hn::And(hn::Gt(x, lo), hn::Lt(x, hi));
-    const VF dx = hn::ConvertTo(df, hn::Sub(x, hn::Set(di, tri_->ox)));
-    const VF z = EvalPlane(zRow, tri_->depth.ax, dx);
-    const auto visible = hn::And(hn::RebindMask(df, inSpan), hn::Lt(z, hn::Load(df, depthRow + xa)));
-    if (hn::AllFalse(df, visible)) return 0;
-    hn::BlendedStore(z, visible, df, depthRow + xa);
-    hn::BlendedStore(color(), hn::RebindMask(du, visible), du, colorRow + xa);
-    return hn::CountTrue(df, visible);
-  }
-
   uint64_t ShadeLanes(const uint32_t start[3], int y, int x0, int x1, uint32_t* HWY_RESTRICT colorRow,
                       float* HWY_RESTRICT depthRow) const {
-    const DI di;
     const DU du;
     const int N = int(hn::Lanes(du));
-    const float zRow = tri_->depth.Row(y - tri_->oy);
-    const auto lo = hn::Set(di, x0 - 1), hi = hn::Set(di, x1);
     // Lane i starts at V(xa) + i·ΔI_h and steps by W·ΔI_h.
     VU r = hn::Add(hn::Set(du, start[0]), hn::Load(du, laneOffset_[0]));
     VU g = hn::Add(hn::Set(du, start[1]), hn::Load(du, laneOffset_[1]));
@@ -117,14 +96,13 @@ class GouraudStepShader {
     const VU stepR = hn::Set(du, p_[0].ax * uint32_t(N));
     const VU stepG = hn::Set(du, p_[1].ax * uint32_t(N));
     const VU stepB = hn::Set(du, p_[2].ax * uint32_t(N));
-    uint64_t shaded = 0;
-    for (int xa = AlignedStart(x0); xa < x1; xa += N) {
-      shaded += DepthAndStore(xa, zRow, lo, hi, [&] { return PackFixed(r, g, b); }, colorRow, depthRow);
-      r = hn::Add(r, stepR);
-      g = hn::Add(g, stepG);
-      b = hn::Add(b, stepB);
-    }
-    return shaded;
+    return ShadeSpanVectors(
+        *tri_, tri_->depth.Row(y - tri_->oy), x0, x1, colorRow, depthRow, [&](VF) { return PackFixed(r, g, b); },
+        [&](int) {
+          r = hn::Add(r, stepR);
+          g = hn::Add(g, stepG);
+          b = hn::Add(b, stepB);
+        });
   }
 
   // Keeps a value in a register from one iteration to the next, so the compiler cannot
@@ -173,9 +151,9 @@ class GouraudStepShader {
         }
       }
       for (int i = 0; i < n; i += N) {
-        shaded += DepthAndStore(
-            cs + i, zRow, lo, hi,
-            [&] { return PackFixed(hn::Load(du, buf[0] + i), hn::Load(du, buf[1] + i), hn::Load(du, buf[2] + i)); },
+        shaded += DepthTestAndStore(
+            *tri_, zRow, cs + i, lo, hi,
+            [&](VF) { return PackFixed(hn::Load(du, buf[0] + i), hn::Load(du, buf[1] + i), hn::Load(du, buf[2] + i)); },
             colorRow, depthRow);
       }
     }
@@ -186,6 +164,24 @@ class GouraudStepShader {
   FixedPlane p_[3];
   HWY_ALIGN uint32_t laneOffset_[3][kStreams == 0 ? HWY_MAX_BYTES / sizeof(uint32_t) : 1];
 };
+
+// The span shader of each stepping method, which its tile kernel and the span test hook
+// (ShadeGouraudSpan) run.
+template <Method M>
+using GouraudStepShaderOf = GouraudStepShader<M == Method::kIncrements ? 1 : M == Method::kEvenOdd ? 2 : 0>;
+
+template <Method M>
+struct GouraudStepKernel {
+  static uint64_t Shade(const FrameShading&, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
+    return ShadeTileSpans(tris, fb, GouraudStepShaderOf<M>());
+  }
+};
+template <>
+struct TileKernel<Method::kIncrements> : GouraudStepKernel<Method::kIncrements> {};
+template <>
+struct TileKernel<Method::kEvenOdd> : GouraudStepKernel<Method::kEvenOdd> {};
+template <>
+struct TileKernel<Method::kLanes> : GouraudStepKernel<Method::kLanes> {};
 
 }  // namespace fastshade::shade::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();

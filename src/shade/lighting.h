@@ -10,6 +10,7 @@
 
 #include "fastshade/math.h"
 #include "fastshade/scene.h"
+#include "shade/methods.h"
 #include "shade/specular.h"
 
 namespace fastshade::shade {
@@ -39,10 +40,11 @@ inline float SpecularTerm(const FrameMaterial& m, float t) {
 // then gives black on every target instead of an undefined float-to-int conversion.
 inline float ClampUnit(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
 
-// Resolves a frame's specular setting (ShadingOptions::specular and specular_tolerance)
-// for the shading model and method: sets every material's spec and returns the kind all
-// of them use (ResolveFrameSpecular). Throws Error for a bad name or tolerance.
-SpecularKind ResolveSpecular(const std::string& name, float tolerance, ShadingModel model, const std::string& method,
+// Resolves a frame's specular setting (ShadingOptions::specular and specular_tolerance),
+// with `byDefault` where the scene names no evaluator (the method's, shade/methods.h):
+// sets every material's spec and returns the kind all of them use (ResolveFrameSpecular).
+// Throws Error for a bad name or tolerance.
+SpecularKind ResolveSpecular(const std::string& name, float tolerance, DefaultSpecular byDefault,
                              std::vector<FrameMaterial>* materials);
 
 // Blinn-Phong for a unit (or zero) normal; each channel clamped to [0, 1]:

@@ -14,6 +14,7 @@
 #include "shade/lighting.h"
 #include "shade/span_common-inl.h"
 #include "shade/specular-inl.h"
+#include "shade/tile_kernel-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::shade::HWY_NAMESPACE {
@@ -130,6 +131,27 @@ class PhongShader {
   const FrameMaterial* material_ = nullptr;
   bool specular_ = true;
 };
+
+// exact and fast-rsqrt: the per-pixel shader, with the specular evaluator as a template
+// parameter (one switch per tile, none per pixel), affine or perspective-correct.
+template <bool kFastRsqrt>
+struct PhongPixelKernel {
+  static uint64_t Shade(const FrameShading& s, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
+    return WithSpecularKind(s.specular, [&](auto spec) -> uint64_t {
+      constexpr SpecularKind kSpec = decltype(spec)::value;
+      const FrameMaterial* materials = s.materials.data();
+      const FrameLight* lights = s.lights.data();
+      const int numLights = int(s.lights.size());
+      if (s.perspectiveCorrect)
+        return ShadeTileSpans(tris, fb, PerPixel<PhongShader<true, kSpec, kFastRsqrt>>(materials, lights, numLights));
+      return ShadeTileSpans(tris, fb, PerPixel<PhongShader<false, kSpec, kFastRsqrt>>(materials, lights, numLights));
+    });
+  }
+};
+template <>
+struct TileKernel<Method::kPhongExact> : PhongPixelKernel<false> {};
+template <>
+struct TileKernel<Method::kFastRsqrt> : PhongPixelKernel<true> {};
 
 }  // namespace fastshade::shade::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();

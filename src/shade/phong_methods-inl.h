@@ -1,11 +1,11 @@
 // The accelerated Phong methods of METHODS.md §6–§8 on whole vectors: a span is cut into
-// blocks by ForEachPhongBlock (phong_method.h, shared with the scalar reference), and each
+// blocks by ForEachPhongBlock (phong_blocks.h, shared with the scalar reference), and each
 // block that passed its error bound is shaded from its two exact ends:
 //   adaptive-normalize (§7): N = lerp of the unit end normals, not normalized per pixel;
 //   slerp (§8):              N·L and N·H by the cosine recurrence along the great arc;
 //   hybrid (§6):             the intensity itself linear between the ends' full models.
 // Blocks that failed are shaded by the exact per-pixel shader (phong-inl.h). Affine
-// interpolation only: with perspective_correct the tile worker uses `exact` for them.
+// interpolation only: with perspective_correct the registry runs `exact` instead.
 #if defined(FASTSHADE_SHADE_PHONG_METHODS_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef FASTSHADE_SHADE_PHONG_METHODS_INL_H_
 #undef FASTSHADE_SHADE_PHONG_METHODS_INL_H_
@@ -15,46 +15,15 @@
 
 #include <cmath>
 
-#include "render/tile_loop.h"
 #include "shade/phong-inl.h"
-#include "shade/phong_method.h"
+#include "shade/phong_blocks.h"
+#include "shade/phong_cells.h"
 #include "shade/span_common-inl.h"
 #include "shade/specular-inl.h"
+#include "shade/tile_kernel-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::shade::HWY_NAMESPACE {
-
-// The vectors of pixels [x0, x1) of row y with the depth test, in order. color(dx) gives
-// the colours of the vector at x = xa + lane (dx = x − tri.ox) and is called only when a
-// lane is visible; advance(xa) is called after every vector, visible or not, so stateful
-// shaders (the recurrence) stay in step. Scalar meaning, per pixel x in [x0, x1):
-//   z = depth plane; if (z < depth[x]) { depth[x] = z; color[x] = color(x); }
-template <class ColorFn, class AdvanceFn>
-HWY_INLINE uint64_t ShadeSpanVectors(const raster::TriangleSetup& tri, float zRow, int x0, int x1,
-                                     uint32_t* HWY_RESTRICT colorRow, float* HWY_RESTRICT depthRow, ColorFn&& color,
-                                     AdvanceFn&& advance) {
-  const DF df;
-  const DI di;
-  const DU du;
-  const int N = int(hn::Lanes(df));
-  const auto lo = hn::Set(di, x0 - 1), hi = hn::Set(di, x1);
-  const auto lane = hn::Iota(di, 0);
-  uint64_t shaded = 0;
-  for (int xa = x0 & ~(N - 1); xa < x1; xa += N) {
-    const auto x = hn::Add(hn::Set(di, xa), lane);
-    const auto inSpan = hn::And(hn::Gt(x, lo), hn::Lt(x, hi));
-    const VF dx = hn::ConvertTo(df, hn::Sub(x, hn::Set(di, tri.ox)));
-    const VF z = EvalPlane(zRow, tri.depth.ax, dx);
-    const auto visible = hn::And(hn::RebindMask(df, inSpan), hn::Lt(z, hn::Load(df, depthRow + xa)));
-    if (!hn::AllFalse(df, visible)) {
-      hn::BlendedStore(z, visible, df, depthRow + xa);
-      hn::BlendedStore(color(dx), hn::RebindMask(du, visible), du, colorRow + xa);
-      shaded += hn::CountTrue(df, visible);
-    }
-    advance(xa);
-  }
-  return shaded;
-}
 
 // Scalar meaning: Lerp(t, a, d) = a + t·d, lane by lane.
 HWY_INLINE VF Lerp(VF t, float a, float d) {
@@ -129,14 +98,16 @@ class SlerpRecurrence {
   VF cur_[2 * kPhongMaxLights], prev_[2 * kPhongMaxLights];
 };
 
-template <PhongMethod kMethod, SpecularKind kSpecular>
+template <Method kMethod, SpecularKind kSpecular>
 class PhongMethodShader {
+  using ExactShader = PhongShader<false, kSpecular, true>;
+
  public:
-  explicit PhongMethodShader(const render::FrameShading& s)
+  explicit PhongMethodShader(const FrameShading& s)
       : shading_(s), exact_(s.materials.data(), s.lights.data(), int(s.lights.size())) {}
 
   // The triangle in tile r: its bound decided once for all its spans there.
-  void BeginTriangle(const raster::TriangleSetup& tri, const render::TileRect& r) {
+  void BeginTriangle(const raster::TriangleSetup& tri, const raster::TileRect& r) {
     tri_ = &tri;
     exact_.BeginTriangle(tri);
     cells_.Begin(shading_, tri, r);
@@ -146,116 +117,110 @@ class PhongMethodShader {
   ~PhongMethodShader() { GetPhongCounters().Add(cheapPixels_, exactPixels_, ends_); }
 
   uint64_t ShadeSpan(int y, int x0, int x1, uint32_t* colorRow, float* depthRow) {
-    const raster::TriangleSetup& tri = *tri_;
-    const int dy = y - tri.oy;
-    const auto row = exact_.BeginRow(tri, dy);
-    const float zRow = tri.depth.Row(dy);
-    uint64_t shaded = 0;
+    const int dy = y - tri_->oy;
+    const Span span{exact_.BeginRow(*tri_, dy), tri_->depth.Row(dy), colorRow, depthRow};
     if (trivial_) {  // the exact shader, as the block path would choose for every pixel
       exactPixels_ += uint64_t(x1 - x0);
-      return ShadeSpanVectors(tri, zRow, x0, x1, colorRow, depthRow, [&](VF dx) { return exact_.Shade(row, dx); },
-                              [](int) {});
+      return Fill(span, x0, x1, [&](VF dx) { return exact_.Shade(span.row, dx); });
     }
     PhongSpanContext c = cells_.context();
-    if constexpr (kMethod == PhongMethod::kSlerp) {
+    if constexpr (kMethod == Method::kSlerp) {
       // Slerp runs along whole spans: with every cell it crosses passing, one block.
       bool all = true;
-      cells_.ForEachPiece(y, x0, x1, [&](int, int, const render::PhongTileCells::Cell* cell) { all = all && cell; });
+      cells_.ForEachPiece(y, x0, x1, [&](int, int, const PhongTileCells::Cell* cell) { all = all && cell; });
       c.patchPasses = all;
-      ShadeBlocks(c, tri, row, zRow, x0, x1, colorRow, depthRow, &shaded);
+      return ShadeBlocks(c, span, x0, x1);
     } else {
-      ShadePieces(c, tri, row, zRow, y, x0, x1, colorRow, depthRow, &shaded);
+      return ShadePieces(c, span, y, x0, x1);
     }
-    return shaded;
   }
 
  private:
+  // The row of the span being shaded: the exact shader's row values and where it writes.
+  struct Span {
+    typename ExactShader::Row row;
+    float zRow;
+    uint32_t* colorRow;
+    float* depthRow;
+  };
+
+  // Pixels [px0, px1) of the span with color(dx), depth-tested.
+  template <class ColorFn>
+  uint64_t Fill(const Span& span, int px0, int px1, ColorFn&& color) const {
+    return ShadeSpanVectors(*tri_, span.zRow, px0, px1, span.colorRow, span.depthRow, color, [](int) {});
+  }
+
   // Adaptive-normalize and hybrid: the span in pieces of passing cells (the cheap form over
   // the whole cell) and runs of failing ones (blocks).
-  void ShadePieces(const PhongSpanContext& c, const raster::TriangleSetup& tri,
-                   const typename PhongShader<false, kSpecular, true>::Row& row, float zRow, int y, int x0, int x1,
-                   uint32_t* colorRow, float* depthRow, uint64_t* shadedOut) {
-    const DF df;
-    const raster::Plane* p = tri.planes;
-    const FrameMaterial& m = *c.material;
-    auto noState = [](int) {};
+  uint64_t ShadePieces(const PhongSpanContext& c, const Span& span, int y, int x0, int x1) {
+    const raster::Plane* p = tri_->planes;
     uint64_t shaded = 0;
-    cells_.ForEachPiece(y, x0, x1, [&](int px0, int px1, const render::PhongTileCells::Cell* cell) {
-      if (!cell) return ShadeBlocks(c, tri, row, zRow, px0, px1, colorRow, depthRow, &shaded);
+    cells_.ForEachPiece(y, x0, x1, [&](int px0, int px1, const PhongTileCells::Cell* cell) {
+      if (!cell) {
+        shaded += ShadeBlocks(c, span, px0, px1);
+        return;
+      }
       cheapPixels_ += uint64_t(px1 - px0);
-      if constexpr (kMethod == PhongMethod::kAdaptiveNormalize) {
+      if constexpr (kMethod == Method::kAdaptiveNormalize) {
         // The cell within the bound: the linear normal, unnormalized.
-        shaded += ShadeSpanVectors(
-            tri, zRow, px0, px1, colorRow, depthRow,
-            [&](VF dx) {
-              return ShadeUnitNormal<kSpecular>(m, c.lights, c.numLights, c.specular, EvalPlane(row.nx, p[0].ax, dx),
-                                                EvalPlane(row.ny, p[1].ax, dx), EvalPlane(row.nz, p[2].ax, dx));
-            },
-            noState);
+        shaded += Fill(span, px0, px1, [&](VF dx) {
+          return ShadeUnitNormal<kSpecular>(*c.material, c.lights, c.numLights, c.specular,
+                                            EvalPlane(span.row.nx, p[0].ax, dx), EvalPlane(span.row.ny, p[1].ax, dx),
+                                            EvalPlane(span.row.nz, p[2].ax, dx));
+        });
       } else {
         // The cell within the bound: its corners' intensity, bilinearly.
         Vec3 left, right;
         float inv;
-        render::PhongTileCells::HybridRow(*cell, y, &left, &right, &inv);
+        PhongTileCells::HybridRow(*cell, y, &left, &right, &inv);
         const Vec3 d = (right - left) * inv;
-        const VF toT = hn::Set(df, float(tri.ox - cell->x0));
-        shaded += ShadeSpanVectors(
-            tri, zRow, px0, px1, colorRow, depthRow, [&](VF dx) { return LerpColor(hn::Add(dx, toT), left, d); },
-            noState);
+        const VF toT = hn::Set(DF(), float(tri_->ox - cell->x0));
+        shaded += Fill(span, px0, px1, [&](VF dx) { return LerpColor(hn::Add(dx, toT), left, d); });
       }
     });
-    *shadedOut += shaded;
+    return shaded;
   }
 
   // Span [x0, x1) cut into blocks (ForEachPhongBlock), each shaded from its ends or exactly.
-  void ShadeBlocks(const PhongSpanContext& c, const raster::TriangleSetup& tri,
-                   const typename PhongShader<false, kSpecular, true>::Row& row, float zRow, int x0, int x1,
-                   uint32_t* colorRow, float* depthRow, uint64_t* shadedOut) {
+  uint64_t ShadeBlocks(const PhongSpanContext& c, const Span& span, int x0, int x1) {
     const DF df;
-    const raster::Plane* p = tri.planes;
+    const raster::Plane* p = tri_->planes;
     const FrameMaterial& m = *c.material;
-    auto noState = [](int) {};
     uint64_t shaded = 0;
     // The interpolated normal at x, the same floats as the per-pixel shader's EvalPlane.
     auto normalAt = [&](int x) {
       ++ends_;
-      const int dx = x - tri.ox;
-      return Vec3{p[0].At(row.nx, dx), p[1].At(row.ny, dx), p[2].At(row.nz, dx)};
+      const int dx = x - tri_->ox;
+      return Vec3{p[0].At(span.row.nx, dx), p[1].At(span.row.ny, dx), p[2].At(span.row.nz, dx)};
     };
     ForEachPhongBlock(c, x0, x1, normalAt, [&](int px0, int px1, const PhongEnd* a, const PhongEnd* b) {
       (a ? cheapPixels_ : exactPixels_) += uint64_t(px1 - px0);
       if (!a) {
-        shaded += ShadeSpanVectors(tri, zRow, px0, px1, colorRow, depthRow,
-                                   [&](VF dx) { return exact_.Shade(row, dx); }, noState);
+        shaded += Fill(span, px0, px1, [&](VF dx) { return exact_.Shade(span.row, dx); });
         return;
       }
       // t = x − a.x for the lanes; 1/(b.x − a.x) spreads the end difference per pixel.
-      const VF toT = hn::Set(df, float(tri.ox - a->x));
+      const VF toT = hn::Set(df, float(tri_->ox - a->x));
       const float inv = b->x > a->x ? 1.0f / float(b->x - a->x) : 0.0f;
-      if constexpr (kMethod == PhongMethod::kAdaptiveNormalize) {
+      if constexpr (kMethod == Method::kAdaptiveNormalize) {
         // Scalar meaning: N(x) = a.n + (x − a.x)·(b.n − a.n)/(b.x − a.x), used unnormalized.
         const Vec3 d = (b->n - a->n) * inv;
-        shaded += ShadeSpanVectors(
-            tri, zRow, px0, px1, colorRow, depthRow,
-            [&](VF dx) {
-              const VF t = hn::Add(dx, toT);
-              return ShadeUnitNormal<kSpecular>(m, c.lights, c.numLights, c.specular, Lerp(t, a->n.x, d.x),
-                                                Lerp(t, a->n.y, d.y), Lerp(t, a->n.z, d.z));
-            },
-            noState);
-      } else if constexpr (kMethod == PhongMethod::kHybrid) {
+        shaded += Fill(span, px0, px1, [&](VF dx) {
+          const VF t = hn::Add(dx, toT);
+          return ShadeUnitNormal<kSpecular>(m, c.lights, c.numLights, c.specular, Lerp(t, a->n.x, d.x),
+                                            Lerp(t, a->n.y, d.y), Lerp(t, a->n.z, d.z));
+        });
+      } else if constexpr (kMethod == Method::kHybrid) {
         // Scalar meaning: I(x) = a.I + (x − a.x)·(b.I − a.I)/(b.x − a.x), clamped per pixel.
         const Vec3 d = (b->intensity - a->intensity) * inv;
         const Vec3 i0 = a->intensity;
-        shaded += ShadeSpanVectors(
-            tri, zRow, px0, px1, colorRow, depthRow, [&](VF dx) { return LerpColor(hn::Add(dx, toT), i0, d); },
-            noState);
+        shaded += Fill(span, px0, px1, [&](VF dx) { return LerpColor(hn::Add(dx, toT), i0, d); });
       } else {
-        static_assert(kMethod == PhongMethod::kSlerp);
+        static_assert(kMethod == Method::kSlerp);
         SlerpRecurrence rec(*a, *b, c.lights, c.numLights, c.bounds->slerpReseedSteps);
         rec.Seed(px0 & ~(int(hn::Lanes(df)) - 1));
         shaded += ShadeSpanVectors(
-            tri, zRow, px0, px1, colorRow, depthRow,
+            *tri_, span.zRow, px0, px1, span.colorRow, span.depthRow,
             [&](VF) {
               return ShadeFromDots<kSpecular>(m, c.lights, c.numLights, c.specular, [&](int i, VF* ndl, VF* ndh) {
                 *ndl = rec.NdotL(i);
@@ -265,30 +230,35 @@ class PhongMethodShader {
             [&](int xa) { rec.Advance(xa); });
       }
     });
-    *shadedOut += shaded;
+    return shaded;
   }
 
-  const render::FrameShading& shading_;
+  const FrameShading& shading_;
   // Blocks that fail their bound: the full model per pixel, normalized by the reciprocal
   // square root and one Newton step (relative error <= 2e-7 on x86 SIMD targets).
-  PhongShader<false, kSpecular, true> exact_;
-  render::PhongTileCells cells_;
+  ExactShader exact_;
+  PhongTileCells cells_;
   bool trivial_ = false;
   const raster::TriangleSetup* tri_ = nullptr;
   uint64_t cheapPixels_ = 0, exactPixels_ = 0, ends_ = 0;
 };
 
-template <PhongMethod kMethod, SpecularKind kSpecular>
-uint64_t ShadeTilePhongMethod(const render::TileContext& ctx, const render::TileRect& r, int tile,
-                              render::TileBuffer* fb) {
-  PhongMethodShader<kMethod, kSpecular> shader(*ctx.shading);
-  uint64_t shaded = 0;
-  render::ForEachTileTriangle(ctx, r, tile, [&](const raster::TriangleSetup& tri, auto&& walk) {
-    shader.BeginTriangle(tri, r);
-    walk([&](int y, int x0, int x1) { shaded += shader.ShadeSpan(y, x0, x1, fb->ColorRow(y), fb->DepthRow(y)); });
-  });
-  return shaded;
-}
+// The blocked methods' tile kernels: the specular evaluator a template parameter, one
+// switch per tile.
+template <Method kMethod>
+struct PhongBlockKernel {
+  static uint64_t Shade(const FrameShading& s, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
+    return WithSpecularKind(s.specular, [&](auto spec) -> uint64_t {
+      return ShadeTileSpans(tris, fb, PhongMethodShader<kMethod, decltype(spec)::value>(s));
+    });
+  }
+};
+template <>
+struct TileKernel<Method::kAdaptiveNormalize> : PhongBlockKernel<Method::kAdaptiveNormalize> {};
+template <>
+struct TileKernel<Method::kSlerp> : PhongBlockKernel<Method::kSlerp> {};
+template <>
+struct TileKernel<Method::kHybrid> : PhongBlockKernel<Method::kHybrid> {};
 
 }  // namespace fastshade::shade::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();

@@ -1,4 +1,4 @@
-// Test hook of the slerp recurrence (phong_method.h): the SIMD SlerpRecurrence of
+// Test hook of the slerp recurrence (phong_blocks.h): the SIMD SlerpRecurrence of
 // phong_methods-inl.h run over one run of any length, dispatched like the tile worker.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "shade/phong_span_kernels.cc"

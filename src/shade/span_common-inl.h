@@ -1,5 +1,6 @@
-// Per-target helpers shared by the span shaders: plane evaluation on whole vectors and
-// packing intensities to RGBA8. Highway "-inl.h" idiom: re-included once per target.
+// Per-target helpers shared by the span shaders: plane evaluation on whole vectors,
+// packing intensities to RGBA8, and the one depth-tested vector loop every span shader
+// writes its pixels through. Highway "-inl.h" idiom: re-included once per target.
 #if defined(FASTSHADE_SHADE_SPAN_COMMON_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef FASTSHADE_SHADE_SPAN_COMMON_INL_H_
 #undef FASTSHADE_SHADE_SPAN_COMMON_INL_H_
@@ -41,6 +42,48 @@ HWY_INLINE VU PackColor(VF r, VF g, VF b) {
   const VU ug = hn::ShiftLeft<8>(hn::BitCast(du, ToBytes(g)));
   const VU ub = hn::ShiftLeft<16>(hn::BitCast(du, ToBytes(b)));
   return hn::Or(hn::Or(ur, ug), hn::Or(ub, hn::Set(du, 0xFF000000u)));
+}
+
+// The depth test of the vector of pixels at x = xa + lane (xa aligned to the vector) of a
+// span given by lo = x0 − 1 and hi = x1 in every lane, and the stores of its visible
+// lanes; color(dx) gives their colours (dx = x − tri.ox) and is called only when a lane is
+// visible. Returns the lanes written. Scalar meaning, per pixel x of the vector in [x0, x1):
+//   z = depth plane; if (z < depth[x]) { depth[x] = z; color[x] = color(x); }
+template <class ColorFn>
+HWY_INLINE size_t DepthTestAndStore(const raster::TriangleSetup& tri, float zRow, int xa, hn::Vec<DI> lo,
+                                    hn::Vec<DI> hi, ColorFn&& color, uint32_t* HWY_RESTRICT colorRow,
+                                    float* HWY_RESTRICT depthRow) {
+  const DF df;
+  const DI di;
+  const DU du;
+  const auto x = hn::Add(hn::Set(di, xa), hn::Iota(di, 0));
+  const auto inSpan = hn::And(hn::Gt(x, lo), hn::Lt(x, hi));
+  const VF dx = hn::ConvertTo(df, hn::Sub(x, hn::Set(di, tri.ox)));
+  const VF z = EvalPlane(zRow, tri.depth.ax, dx);
+  const auto visible = hn::And(hn::RebindMask(df, inSpan), hn::Lt(z, hn::Load(df, depthRow + xa)));
+  if (hn::AllFalse(df, visible)) return 0;
+  hn::BlendedStore(z, visible, df, depthRow + xa);
+  hn::BlendedStore(color(dx), hn::RebindMask(du, visible), du, colorRow + xa);
+  return hn::CountTrue(df, visible);
+}
+
+// The pixels [x0, x1) of a row, whole vectors from the aligned x below x0 to one past x1
+// (the rows are padded to whole tiles, so no scalar tail), lanes outside the span masked:
+// DepthTestAndStore for each vector in order. advance(xa) is called after every vector,
+// visible or not, so stateful shaders (a recurrence) stay in step.
+template <class ColorFn, class AdvanceFn>
+HWY_INLINE uint64_t ShadeSpanVectors(const raster::TriangleSetup& tri, float zRow, int x0, int x1,
+                                     uint32_t* HWY_RESTRICT colorRow, float* HWY_RESTRICT depthRow, ColorFn&& color,
+                                     AdvanceFn&& advance) {
+  const DI di;
+  const int N = int(hn::Lanes(di));
+  const auto lo = hn::Set(di, x0 - 1), hi = hn::Set(di, x1);
+  uint64_t shaded = 0;
+  for (int xa = x0 & ~(N - 1); xa < x1; xa += N) {
+    shaded += DepthTestAndStore(tri, zRow, xa, lo, hi, color, colorRow, depthRow);
+    advance(xa);
+  }
+  return shaded;
 }
 
 }  // namespace fastshade::shade::HWY_NAMESPACE

@@ -385,19 +385,12 @@ SpecularEval ChooseAutoSpecular(float n, float tolerance) {
   return best;
 }
 
-bool MethodKeepsExactPow(ShadingModel model, const std::string& method) {
-  // Flat and Gouraud evaluate the power per triangle or vertex, where it costs nothing
-  // worth saving: they keep exact pow unless a scene names an evaluator.
-  if (model != ShadingModel::kPhong) return true;
-  return method.empty() || method == "exact" || method == "reference";
-}
-
-SpecularKind ResolveFrameSpecular(const std::string& name, float tolerance, bool methodKeepsExactPow,
+SpecularKind ResolveFrameSpecular(const std::string& name, float tolerance, DefaultSpecular byDefault,
                                   const std::vector<float>& exponents, std::vector<SpecularEval>* specs) {
   if (!(tolerance > 0.0f && tolerance <= 1.0f))
     throw Error("specular tolerance must be in (0, 1], not " + std::to_string(tolerance));
   SpecularChoice choice;
-  if (name.empty()) choice.isAuto = !methodKeepsExactPow;
+  if (name.empty()) choice.isAuto = byDefault == DefaultSpecular::kAuto;
   else choice = ParseSpecular(name);
   specs->clear();
   if (!choice.isAuto) {
@@ -438,14 +431,14 @@ SpecularKind ResolveFrameSpecular(const std::string& name, float tolerance, bool
 
 namespace fastshade::shade {
 
-SpecularKind ResolveSpecular(const std::string& name, float tolerance, ShadingModel model, const std::string& method,
+SpecularKind ResolveSpecular(const std::string& name, float tolerance, DefaultSpecular byDefault,
                              std::vector<FrameMaterial>* materials) {
   std::vector<float> exponents;
   for (const FrameMaterial& m : *materials) exponents.push_back(m.shininess);
   std::vector<SpecularEval> specs;
   SpecularKind kind;
   try {
-    kind = ResolveFrameSpecular(name, tolerance, MethodKeepsExactPow(model, method), exponents, &specs);
+    kind = ResolveFrameSpecular(name, tolerance, byDefault, exponents, &specs);
   } catch (const Error& e) {
     throw Error(std::string("scene: ") + e.what());
   }

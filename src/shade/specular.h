@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "fastshade/scene.h"
+#include "shade/methods.h"
 
 namespace fastshade::shade {
 
@@ -134,17 +135,12 @@ SpecularEval ChooseAutoSpecular(float n, float tolerance);
 
 // For a frame: one evaluator kind for all materials (the Phong span shader takes the kind
 // as a template parameter), each material with its own parameter and constants for its n.
-// `name` is the scene's specular setting ("" = default: exact pow where
-// MethodKeepsExactPow, else auto). Fills specs (one per exponent) and
-// returns the kind. Throws Error for a bad name or tolerance.
-SpecularKind ResolveFrameSpecular(const std::string& name, float tolerance, bool methodKeepsExactPow,
+// `name` is the scene's specular setting ("": `byDefault`, the method's default of
+// shade/methods.h: exact pow for the references and the per-vertex and per-face models,
+// whose power is cheap; auto for the accelerated Phong methods). Fills specs (one per
+// exponent) and returns the kind. Throws Error for a bad name or tolerance.
+SpecularKind ResolveFrameSpecular(const std::string& name, float tolerance, DefaultSpecular byDefault,
                                   const std::vector<float>& exponents, std::vector<SpecularEval>* specs);
-
-// Whether a method of a shading model keeps exact pow by default: Phong's "exact" (and a
-// "reference"), and flat and Gouraud (per triangle / per vertex, the power is cheap
-// there; they use an evaluator only when the scene names one). Every other Phong method,
-// an accelerated one, defaults to auto.
-bool MethodKeepsExactPow(ShadingModel model, const std::string& method);
 
 // ---- SIMD (dynamic dispatch, the best target, or the one a test forces) ----
 // out[i] = the evaluator at t[i], i < count.

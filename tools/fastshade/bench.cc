@@ -11,8 +11,9 @@
 #include "cli.h"
 #include "hwy/targets.h"
 #include "plot.h"
-#include "shade/gouraud_method.h"
-#include "shade/phong_method.h"
+#include "shade/gouraud_fixed.h"
+#include "shade/methods.h"
+#include "shade/phong_blocks.h"
 
 namespace fastshade::cli {
 namespace {
@@ -104,8 +105,9 @@ int RunBenchAllMethods(const SceneOverrides& overrides, int threads, int frames,
   Scene scene = LoadSceneWithOverrides(base);
   const bool phong = scene.shading.model == ShadingModel::kPhong;
   std::vector<Variant> variants;
-  for (const std::string& m : SupportedMethods(scene.shading.model)) {
-    const bool tolerant = phong && shade::ParsePhongMethod(m) > shade::PhongMethod::kFastRsqrt;
+  for (const shade::MethodInfo& info : shade::MethodsOf(scene.shading.model)) {
+    const std::string m(info.name);
+    const bool tolerant = info.bound.kind == shade::ErrorBoundKind::kTolerance;
     if (!tolerant) {
       variants.push_back({m, scene.shading.tolerance, false});
       continue;
@@ -186,8 +188,10 @@ int RunBenchAllMethods(const SceneOverrides& overrides, int threads, int frames,
       medians[v] = ms[v][ms[v].size() / 2];
       mpix[v] = double(stats[v].pixels_shaded) / (medians[v] * 1e3);
     }
-    // fast-rsqrt: the second Phong method, the baseline the accelerated ones must beat.
-    const double rsqrtMedian = phong && count > 1 ? medians[1] : medians[0];
+    // fast-rsqrt: the baseline the accelerated Phong methods must beat.
+    double rsqrtMedian = medians[0];
+    for (size_t v = 0; v < count; ++v)
+      if (variants[v].method == shade::Info(shade::Method::kFastRsqrt).name) rsqrtMedian = medians[v];
     for (size_t v = 0; v < count; ++v) {
       int maxDiff = 0;
       psnr[v] = PsnrDb(images[v], images[0], &maxDiff);

@@ -1,42 +1,31 @@
-// Tile loops of the accelerated Gouraud methods: the stepping span shaders over the ordinary
-// spans, and method "sierpinski" (METHODS.md §2), a triangle-level method with its own
-// traversal (raster/sierpinski.h): one walk of the top corner sub-triangle T0, each run
+// The tile kernel of Gouraud method "sierpinski" (METHODS.md §2), a triangle-level method
+// with its own traversal (raster/sierpinski.h): one walk of the top corner sub-triangle T0, each run
 // replayed onto the two other corners by translation and onto the middle one by point
-// reflection, with start values replayed from T0's (shade/gouraud_method.h,
+// reflection, with start values replayed from T0's (shade/gouraud_fixed.h,
 // SierpinskiValue), the leftover pixels and the fallback triangles shaded as `lanes` does.
 // A tile worker writes only its tile; the depth test is ShadeSpan's.
-#if defined(FASTSHADE_SHADE_GOURAUD_TILE_INL_H_) == defined(HWY_TARGET_TOGGLE)
-#ifdef FASTSHADE_SHADE_GOURAUD_TILE_INL_H_
-#undef FASTSHADE_SHADE_GOURAUD_TILE_INL_H_
+#if defined(FASTSHADE_SHADE_SIERPINSKI_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef FASTSHADE_SHADE_SIERPINSKI_INL_H_
+#undef FASTSHADE_SHADE_SIERPINSKI_INL_H_
 #else
-#define FASTSHADE_SHADE_GOURAUD_TILE_INL_H_
+#define FASTSHADE_SHADE_SIERPINSKI_INL_H_
 #endif
 
 #include "raster/sierpinski.h"
-#include "render/tile_loop.h"
-#include "shade/gouraud_method.h"
+#include "shade/gouraud_fixed.h"
 #include "shade/gouraud_steps-inl.h"
+#include "shade/tile_kernel-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace fastshade::shade::HWY_NAMESPACE {
 
-template <int kStreams>
-uint64_t ShadeTileStepped(const render::TileContext& ctx, const render::TileRect& r, int tile,
-                          render::TileBuffer* fb) {
-  GouraudStepShader<kStreams> shader;
-  uint64_t shaded = 0;
-  render::ForEachTileTriangle(ctx, r, tile, [&](const raster::TriangleSetup& tri, auto&& walk) {
-    shader.BeginTriangle(tri);
-    walk([&](int y, int x0, int x1) { shaded += shader.ShadeSpan(y, x0, x1, fb->ColorRow(y), fb->DepthRow(y)); });
-  });
-  return shaded;
-}
-
-inline uint64_t ShadeTileSierpinski(const render::TileContext& ctx, const render::TileRect& r, int tile,
-                                    render::TileBuffer* fb) {
+template <>
+struct TileKernel<Method::kSierpinski> {
+  static uint64_t Shade(const FrameShading&, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
+  const raster::TileRect& r = tris.rect;
   GouraudStepShader<0> shader;
   uint64_t shaded = 0, triangles = 0, fallbacks = 0, replayed = 0, leftover = 0;
-  render::ForEachTileTriangle(ctx, r, tile, [&](const raster::TriangleSetup& tri, auto&& walk) {
+  tris.ForEach([&](const raster::TriangleSetup& tri, auto&& walk) {
     shader.BeginTriangle(tri);
     // Counted once: by the tile holding the triangle's first bounding-box pixel.
     const bool counts = tri.minX >= r.x0 && tri.minX < r.x1 && tri.minY >= r.y0 && tri.minY < r.y1;
@@ -48,7 +37,7 @@ inline uint64_t ShadeTileSierpinski(const render::TileContext& ctx, const render
       return;
     }
     const FixedPlane* p = shader.planes();
-    raster::ForEachSierpinskiSpan<render::kTileSize>(
+    raster::ForEachSierpinskiSpan<raster::kTileSize>(
         tri, split, r.x0, r.y0, r.x1, r.y1, [&](int y, int x0, int x1, int piece, int) {
           const int xa = shader.AlignedStart(x0);
           const uint32_t start[3] = {SierpinskiValue(p[0], split, tri.ox, tri.oy, piece, xa, y),
@@ -64,9 +53,10 @@ inline uint64_t ShadeTileSierpinski(const render::TileContext& ctx, const render
   c.replayedPixels.fetch_add(replayed, std::memory_order_relaxed);
   c.leftoverPixels.fetch_add(leftover, std::memory_order_relaxed);
   return shaded;
-}
+  }
+};
 
 }  // namespace fastshade::shade::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
-#endif  // FASTSHADE_SHADE_GOURAUD_TILE_INL_H_
+#endif  // FASTSHADE_SHADE_SIERPINSKI_INL_H_

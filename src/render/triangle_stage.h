@@ -1,13 +1,16 @@
-// The triangle stage of a frame: assemble triangles from the transformed vertices, clip,
-// cull, set up (src/raster/setup.h) and bin them, in parallel over fixed-size chunks.
+// The triangle stage of a frame: assemble triangles from the vertex stage's output, cull,
+// resolve their corners' attributes, clip, set up (src/raster/setup.h) and bin them, in
+// parallel over fixed-size chunks of the input.
 #pragma once
 
 #include <memory>
 #include <mutex>
 #include <vector>
 
+#include "raster/bin.h"
+#include "raster/tile.h"
 #include "render/vertex_stage.h"
-#include "render/frame.h"
+#include "shade/frame_shading.h"
 
 namespace fastshade::render {
 
@@ -23,7 +26,7 @@ struct ModelInput {
 struct SetupStats {
   uint64_t trianglesIn = 0, trianglesSetup = 0;
   // Adaptive shading: triangles set up with the full model; the highlight method: input
-  // triangles split and the pieces they became (render/highlight_split.h).
+  // triangles split and the pieces they became (shade/highlight_split.h).
   uint64_t trianglesFullModel = 0, trianglesSplit = 0, highlightPieces = 0;
 };
 
@@ -37,27 +40,33 @@ class SetupArenas {
   // Empties every arena (keeping its memory) and makes sure there are `threads` of them,
   // each with room for at least `records` (fresh room advised for huge pages).
   void BeginFrame(size_t threads, size_t records);
-  SetupArena* Acquire();
-  void Release(SetupArena* arena);
+  raster::SetupArena* Acquire();
+  void Release(raster::SetupArena* arena);
   size_t CapacityRecords() const;
 
  private:
-  std::vector<std::unique_ptr<SetupArena>> arenas_;
-  std::vector<SetupArena*> free_;
+  std::vector<std::unique_ptr<raster::SetupArena>> arenas_;
+  std::vector<raster::SetupArena*> free_;
   std::mutex mutex_;
+};
+
+// What the triangle stage needs of the frame besides its models.
+struct TriangleStageOptions {
+  CullMode cull = CullMode::kBack;
+  bool twoSided = false;
 };
 
 // Fills `chunks` (resized to the chunk count), their records in `arenas`. The chunks'
 // and arenas' storage is reused from the previous frame, so a steady stream of frames
 // allocates nothing here.
-void SetupAndBinTriangles(const std::vector<ModelInput>& models, const FrameShading& shading,
-                          int width, int height, bool cullBack, bool twoSided, const TileGrid& grid,
-                          SetupArenas* arenas, std::vector<BinnedChunk>* chunks, SetupStats* stats);
+void SetupAndBinTriangles(const std::vector<ModelInput>& models, const shade::FrameShading& shading,
+                          const TriangleStageOptions& options, const raster::TileGrid& grid, SetupArenas* arenas,
+                          std::vector<raster::BinnedChunk>* chunks, SetupStats* stats);
 
 // Sets up and bins triangles given directly in screen space (pixels, y down), 3
 // vertices each: the same setup, binning and tile path as a frame, for the coverage tests.
-std::vector<BinnedChunk> SetupAndBinScreenTriangles(const std::vector<raster::ScreenVertex>& verts,
-                                                    int width, int height, bool cullBack,
-                                                    const TileGrid& grid, SetupArenas* arenas);
+std::vector<raster::BinnedChunk> SetupAndBinScreenTriangles(const std::vector<raster::ScreenVertex>& verts,
+                                                            CullMode cull, const raster::TileGrid& grid,
+                                                            SetupArenas* arenas);
 
 }  // namespace fastshade::render

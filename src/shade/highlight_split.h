@@ -1,7 +1,8 @@
-// Highlights that Gouraud keeps (METHODS.md §4; `--shading gouraud --method highlight`) and
-// the per-triangle decision of adaptive shading (§9), both made in frame setup.
+// Highlights that Gouraud keeps (METHODS.md §4; `--shading gouraud --method highlight`):
+// the triangle-level transform the triangle stage applies before setup for the registry's
+// TriangleStage::kSplitAtHighlights.
 //
-// Highlight method: a triangle whose Gouraud interpolation misses a highlight by more than
+// A triangle whose Gouraud interpolation misses a highlight by more than
 // kHighlightToleranceLevels 8-bit levels (at an edge's §4 peak, at the interior peak where
 // the normal is H, or, once split, at an edge midpoint) is split there into pieces whose
 // new vertices get the interpolated normal and exact lighting; the pieces are split again,
@@ -24,10 +25,11 @@
 #include <vector>
 
 #include "fastshade/math.h"
+#include "raster/bin.h"
 #include "raster/setup.h"
-#include "render/frame.h"
+#include "shade/frame_shading.h"
 
-namespace fastshade::render {
+namespace fastshade::shade {
 
 // A split is made where the exact intensity exceeds the Gouraud interpolation by more than
 // this (max over the channels), and only on edges where some light's specular term can
@@ -43,45 +45,24 @@ inline constexpr int kHighlightMaxDepth = 6;
 inline constexpr int kHighlightMaxPieces = 1024;
 
 struct HighlightCounters {
-  uint64_t fullModel = 0;  // adaptive: pieces set up with the full model
-  uint64_t split = 0;      // highlight: input triangles split
-  uint64_t pieces = 0;     // highlight: pieces emitted for the split triangles
+  uint64_t split = 0;   // input triangles split
+  uint64_t pieces = 0;  // pieces emitted for the split triangles
 };
 
 // Sets up the (unclipped) triangle v of the gouraud method "highlight" and appends it to
-// chunk->tris, split at its highlights when it has any. normals: the vertices' unit world
-// normals; v[i].attr: the front colour (0..2) and, two-sided, the back colour (3..5), as
-// frame setup lays them out. Returns whether the triangle was kept (not culled, visible).
+// `out`, split at its highlights when it has any. normals: the vertices' unit world normals;
+// v[i].attr: the front colour (0..2) and, two-sided, the back colour (3..5), as the
+// triangle stage lays them out. Returns whether the triangle was kept (not culled, visible).
 bool EmitHighlightTriangle(const raster::ScreenVertex v[3], const Vec3 normals[3], int width, int height,
                            const raster::SetupOptions& options, uint16_t material, const FrameShading& shading,
-                           BinnedChunk* chunk, HighlightCounters* counters);
+                           raster::SetupList* out, HighlightCounters* counters);
 
-// What adaptive shading knows of one input triangle.
-struct AdaptiveTriangle {
-  Vec3 normal[3]{};                // phong: the vertices' unit world normals
-  uint8_t vertexFull[3]{};         // gouraud: VertexStream::fullModel of the vertices
-  bool faceFull[2]{true, true};    // flat: the front and the back colour kept a specular term
-};
-
-// Adaptive shading: flags chunk->tris[first, end) — the pieces of one input triangle —
-// raster::kNoHighlight when no light's specular term can reach half a level on them
-// (phong: shade::TriangleMayHaveHighlight on the vertex normals, flipped for a two-sided
-// back face; gouraud and flat: no vertex or face colour kept one), and counts the others
-// (onePerTriangle: the pieces of the highlight method count as their one input triangle).
-void MarkAdaptive(const FrameShading& shading, const AdaptiveTriangle& t, uint16_t material, bool twoSided,
-                  BinnedChunk* chunk, size_t first, HighlightCounters* counters, bool onePerTriangle = false);
-
-// Test hooks. The snapped vertices (1/256 pixel) of one piece.
+// Test hook. The snapped vertices (1/256 pixel) of one piece.
 using PieceVertices = std::array<std::array<int64_t, 2>, 3>;
-// The pieces EmitHighlightTriangle makes of one screen triangle (attr[0..2] its colour),
-// and their snapped vertices.
+// The pieces EmitHighlightTriangle makes of one screen triangle (attr[0..2] its colour, the
+// frame's first material), and their snapped vertices.
 std::vector<raster::TriangleSetup> HighlightPieces(const raster::ScreenVertex v[3], const Vec3 normals[3],
                                                    const FrameShading& shading, int width, int height,
                                                    std::vector<PieceVertices>* vertices = nullptr);
-// Screen triangles (3 vertices and 3 normals each) through EmitHighlightTriangle, binning
-// and the SIMD tile workers in coverage mode: how many pieces cover each pixel.
-std::vector<uint32_t> HighlightCoverageCounts(const std::vector<raster::ScreenVertex>& verts,
-                                              const std::vector<Vec3>& normals, const FrameShading& shading,
-                                              int width, int height, HighlightCounters* counters);
 
-}  // namespace fastshade::render
+}  // namespace fastshade::shade

@@ -1,39 +1,17 @@
-// The Gouraud methods of METHODS.md §1–§3 (`--method`), resolved once per frame, and the
-// fixed-point arithmetic the accelerated ones share with their scalar references.
+// The fixed-point arithmetic the accelerated Gouraud methods of METHODS.md §1–§3 share with
+// their scalar references (increments, evenodd, lanes, sierpinski; shade/methods.h).
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <optional>
-#include <string_view>
 
 #include "raster/setup.h"
 #include "raster/sierpinski.h"
+#include "shade/methods.h"
 
 namespace fastshade::shade {
-
-// The order is SupportedMethods(kGouraud) order after its default (src/render/scene_enums.cc).
-enum class GouraudMethod : uint8_t {
-  kReference,   // per-pixel float plane evaluation (row + ΔI_h·dx), the ground truth
-  kIncrements,  // §1: fixed point, one serial add per pixel and channel
-  kEvenOdd,     // §3: two serial streams (even and odd pixels) stepping by 2·ΔI_h
-  kLanes,       // §3 for W = SIMD width: lane i starts at I_1 + i·ΔI_h, steps by W·ΔI_h
-  kSierpinski,  // §2: one traversal of the top corner sub-triangle replayed onto four
-  kHighlight,   // §4: triangles split at their highlights in setup (render/highlight_split.h),
-                // the pieces shaded as kReference
-};
-
-inline std::optional<GouraudMethod> ParseGouraudMethod(std::string_view name) {
-  if (name == "reference") return GouraudMethod::kReference;
-  if (name == "increments") return GouraudMethod::kIncrements;
-  if (name == "evenodd") return GouraudMethod::kEvenOdd;
-  if (name == "lanes") return GouraudMethod::kLanes;
-  if (name == "sierpinski") return GouraudMethod::kSierpinski;
-  if (name == "highlight") return GouraudMethod::kHighlight;
-  return std::nullopt;
-}
 
 // ---------------------------------------------------------------------------------------
 // Fixed point (increments, evenodd, lanes, sierpinski).
@@ -135,10 +113,11 @@ SierpinskiCounters& GetSierpinskiCounters();
 // included) into rows indexed by absolute x, padded and aligned to whole vectors of the
 // widest target (64 bytes); any length, not limited to a tile. Sierpinski, a triangle
 // method, shades spans as lanes does. Returns the pixels shaded.
-uint64_t ShadeGouraudSpan(GouraudMethod method, const raster::TriangleSetup& tri, int y, int x0, int x1,
-                          uint32_t* color, float* depth);
+// The span shader is the one the method's tile kernel runs.
+uint64_t ShadeGouraudSpan(Method method, const raster::TriangleSetup& tri, int y, int x0, int x1, uint32_t* color,
+                          float* depth);
 // ...the scalar reference of the same.
-uint64_t ShadeGouraudSpanReference(GouraudMethod method, const raster::TriangleSetup& tri, int y, int x0,
-                                   int x1, uint32_t* color, float* depth);
+uint64_t ShadeGouraudSpanReference(Method method, const raster::TriangleSetup& tri, int y, int x0, int x1,
+                                   uint32_t* color, float* depth);
 
 }  // namespace fastshade::shade

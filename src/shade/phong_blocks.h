@@ -19,40 +19,20 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <optional>
-#include <string_view>
 #include <vector>
 
 #include "fastshade/math.h"
 #include "shade/lighting.h"
+#include "shade/methods.h"
 
 namespace fastshade::shade {
-
-// The order is SupportedMethods(kPhong) order (src/render/scene_enums.cc).
-enum class PhongMethod : uint8_t {
-  kExact,              // linear normal, normalized per pixel by an exact sqrt and division
-  kFastRsqrt,          // the same with the hardware reciprocal square root and one Newton step
-  kAdaptiveNormalize,  // §7: unit normals at block ends, linear in between, no normalization
-  kSlerp,              // §8: slerp between block ends, N·L and N·H by the cosine recurrence
-  kHybrid,             // §6: full model at block ends, intensity linear in between
-};
-
-inline std::optional<PhongMethod> ParsePhongMethod(std::string_view name) {
-  if (name == "exact") return PhongMethod::kExact;
-  if (name == "fast-rsqrt") return PhongMethod::kFastRsqrt;
-  if (name == "adaptive-normalize") return PhongMethod::kAdaptiveNormalize;
-  if (name == "slerp") return PhongMethod::kSlerp;
-  if (name == "hybrid") return PhongMethod::kHybrid;
-  return std::nullopt;
-}
 
 inline constexpr int kPhongBlockMax = 64;  // the tile width: a span lies in one such block
 inline constexpr int kPhongBlockMin = 16;  // the widest float vector (AVX-512)
 // Spans shorter than this are shaded exactly: two end evaluations cost more than they save.
 inline constexpr int kPhongMinSpan = 16;
-// The blocked methods keep per-light state on the stack; a frame with more lights uses
-// `exact` (the renderer resolves it so; docs/PHONG.md).
-inline constexpr int kPhongMaxLights = 8;
+// The blocked methods keep per-light state on the stack for at most kPhongMaxLights
+// (shade/methods.h); a frame with more lights runs `exact` (the registry's fallback).
 
 // What an error of a dot product costs one light's contribution, max over the colour
 // channels: kd = max_c color_c·kd_c, ks = max_c color_c·ks_c.
@@ -94,7 +74,7 @@ struct PhongEnd {
 
 // What ForEachPhongBlock needs of the frame for one triangle.
 struct PhongSpanContext {
-  PhongMethod method = PhongMethod::kExact;
+  Method method = Method::kPhongExact;
   float tolerance = 1.0f / 255.0f;  // max intensity error a block may add
   const FrameMaterial* material = nullptr;
   const PhongMaterialBounds* bounds = nullptr;
@@ -132,7 +112,7 @@ inline constexpr int kPhongCell = 16;
 // exactly as the per-pixel shader evaluates it.
 template <class NormalAt, class Leaf>
 void ForEachPhongBlock(const PhongSpanContext& c, int x0, int x1, NormalAt&& normalAt, Leaf&& leaf) {
-  if (c.method == PhongMethod::kExact || c.method == PhongMethod::kFastRsqrt || x1 - x0 < kPhongMinSpan) {
+  if (c.method == Method::kPhongExact || c.method == Method::kFastRsqrt || x1 - x0 < kPhongMinSpan) {
     leaf(x0, x1, nullptr, nullptr);
     return;
   }

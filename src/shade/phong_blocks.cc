@@ -1,6 +1,6 @@
-// Block ends and error bounds of the Phong methods (phong_method.h; derived in
+// Block ends and error bounds of the Phong methods (phong_blocks.h; derived in
 // docs/PHONG.md). Everything here runs once per block end or block, never per pixel.
-#include "shade/phong_method.h"
+#include "shade/phong_blocks.h"
 
 #include <limits>
 
@@ -71,7 +71,7 @@ PhongEnd EvalPhongEnd(const PhongSpanContext& c, int x, Vec3 interpolated) {
     e.ndl[i] = Dot(e.n, c.lights[i].L);
     e.ndh[i] = Dot(e.n, c.lights[i].H);
   }
-  if (c.method == PhongMethod::kHybrid)
+  if (c.method == Method::kHybrid)
     e.intensity = BlinnPhongFromDots(*c.material, c.lights, c.numLights, e.ndl, e.ndh, c.specular);
   return e;
 }
@@ -132,7 +132,7 @@ float PhongPatchError(const PhongSpanContext& c, const PhongPatch& p, bool rawNo
       continue;
     }
     switch (c.method) {
-      case PhongMethod::kAdaptiveNormalize: {
+      case Method::kAdaptiveNormalize: {
         // The lerp of unit ends at angle <= ψ has length >= cos(ψ/2) = 1 − d (§7), which
         // scales N·L by at most d and N·H^n by at most n·d·u^n; plus the direction error.
         const float d = 0.25f * p.chord2 / (1.0f + std::sqrt(0.5f * (1.0f + p.cosPsi)));  // 1 − cos(ψ/2)
@@ -140,13 +140,13 @@ float PhongPatchError(const PhongSpanContext& c, const PhongPatch& p, bool rawNo
         if (u > 0.0f) err += w.ks * (n * d * mb.PowBound(0, u) + specRate * asym);
         break;
       }
-      case PhongMethod::kSlerp: {
+      case Method::kSlerp: {
         // Slerp moves at a uniform angle per pixel: `dir` is all its error.
         if (diffuseOn) err += w.kd * dir;
         if (u > 0.0f) err += w.ks * specRate * dir;
         break;
       }
-      case PhongMethod::kHybrid: {
+      case Method::kHybrid: {
         // The exact intensity is f(θ(x)); against f along the uniform-angle path it differs by
         // rate·dir, and linear interpolation of f along that path errs by at most
         // (ψ²/8)·max|f''| (f'' per radian²). N·L: |f''| <= 1, and a sign change inside adds
@@ -162,8 +162,7 @@ float PhongPatchError(const PhongSpanContext& c, const PhongPatch& p, bool rawNo
         err += bilinear ? 2.0f * e : e;
         break;
       }
-      case PhongMethod::kExact:
-      case PhongMethod::kFastRsqrt: return kInf;
+      default: return kInf;  // exact, fast-rsqrt: no cheap form to bound
     }
   }
   return err;
@@ -225,7 +224,7 @@ bool AcceptPhongPatch(const PhongSpanContext& c, const PhongEnd corners[4]) {
   const float sumLen = std::sqrt(Dot(sum, sum));
   if (!(sumLen > 0.0f)) return false;
   for (int i = 0; i < 4; ++i) p.lenMin = std::min(p.lenMin, Dot(n[i], sum) * len[i] / sumLen);
-  return PhongPatchError(c, p, c.method == PhongMethod::kAdaptiveNormalize, c.method == PhongMethod::kHybrid) <=
+  return PhongPatchError(c, p, c.method == Method::kAdaptiveNormalize, c.method == Method::kHybrid) <=
          0.9f * c.tolerance;
 }
 

@@ -1,0 +1,51 @@
+#include "shade/frame_shading.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "shade/highlight.h"
+
+namespace fastshade::shade {
+namespace {
+
+// The unit vector of a finite, non-zero direction, scaled by its largest component first
+// so that squaring neither underflows ((1e-30, 0, 0)) nor overflows ((1e30, 1e30, 0)).
+Vec3 LightDirection(Vec3 d) {
+  const float m = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+  return Normalize(Vec3{d.x / m, d.y / m, d.z / m});
+}
+
+}  // namespace
+
+FrameShading ResolveFrameShading(const Scene& scene, Vec3 toViewer) {
+  FrameShading shading;
+  const ShadingModel model = scene.shading.model;
+  const Method requested =
+      scene.shading.method.empty() ? DefaultMethod(model) : FindMethod(model, scene.shading.method).value();
+  shading.perspectiveCorrect = scene.shading.perspective_correct;
+  shading.background = PackColor(scene.background);
+  for (const DirectionalLight& l : scene.lights) {
+    const Vec3 L = LightDirection(l.direction);
+    shading.lights.push_back({L, Normalize(L + toViewer), l.color});
+  }
+  shading.method = ResolveMethod(requested, shading.perspectiveCorrect, int(shading.lights.size()));
+  for (const Model& m : scene.models) {
+    const Material& mat = m.material;
+    shading.materials.push_back({Mul(mat.ambient, scene.ambient), mat.diffuse, mat.specular, mat.shininess});
+  }
+  // The default evaluator is the requested method's (a fallback keeps it).
+  shading.specular = ResolveSpecular(scene.shading.specular, scene.shading.specular_tolerance,
+                                     Info(requested).specular, &shading.materials);
+  // Adaptive shading (METHODS.md §9): the cutoffs need the resolved specular evaluators.
+  shading.adaptive = scene.shading.adaptive;
+  if (shading.adaptive) shading.specularCutoff = AdaptiveCutoffs(shading.materials, shading.lights);
+  if (model == ShadingModel::kPhong) {
+    shading.methodTolerance = scene.shading.tolerance;
+    for (const FrameMaterial& m : shading.materials)
+      shading.phongBounds.push_back(
+          MakePhongMaterialBounds(m, shading.lights.data(), int(shading.lights.size()), shading.methodTolerance));
+  }
+  return shading;
+}
+
+}  // namespace fastshade::shade
