@@ -35,36 +35,21 @@
 #include "fastshade/mesh.h"
 #include "io/ai_vector.h"
 #include "io/obj_reader.h"
+#include "io/reader_util.h"
 #include "io/stl_binary.h"
 
 namespace fastshade {
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& path, const std::string& problem) {
-  throw Error(path + ": " + problem);
-}
-
-// assimp's messages can span lines and carry trailing whitespace; ours are one line.
-std::string OneLine(std::string_view text) {
-  std::string out;
-  bool space = false;
-  for (char ch : text) {
-    const bool isSpace =
-        ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\f' || ch == '\v';
-    if (isSpace) {
-      space = !out.empty();
-      continue;
-    }
-    if (static_cast<unsigned char>(ch) < 0x20) continue;
-    if (space) out += ' ';
-    space = false;
-    out += ch;
-  }
-  constexpr size_t kMaxLength = 300;
-  if (out.size() > kMaxLength) out = out.substr(0, kMaxLength) + "...";
-  return out;
-}
+using io::BeginsLikeNumber;
+using io::CheckTriangleBudget;
+using io::Fail;
+using io::OneLine;
+using io::ParseUint;
+using io::ReadBytes;
+using io::SplitWords;
+using io::Str;
 
 // assimp's number parser reports the rest of the file: 'Cannot parse string "<text, its
 // line breaks as ?>" as a real number: does not start with digit ...'. That is one line
@@ -93,29 +78,6 @@ std::optional<Format> FormatOf(const std::string& path) {
   return std::nullopt;
 }
 
-// Reads up to maxBytes from the start of the file (all of it by default).
-std::string ReadBytes(const std::string& path, size_t maxBytes = SIZE_MAX) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
-  std::string data;
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<size_t>(in.tellg());
-  in.seekg(0);
-  data.resize(std::min(size, maxBytes));
-  in.read(data.data(), static_cast<std::streamsize>(data.size()));
-  if (static_cast<size_t>(in.gcount()) != data.size()) Fail(path, "read error");
-  return data;
-}
-
-std::string Str(uint64_t v) { return std::to_string(v); }
-
-void CheckTriangleBudget(const std::string& path, uint64_t triangles, const LoadOptions& options) {
-  if (triangles > options.max_triangles) {
-    Fail(path, "model has " + Str(triangles) + " triangles, more than the limit of " +
-                   Str(options.max_triangles));
-  }
-}
-
 // ---------------------------------------------------------------------------------------
 // STL. Binary STL is an 80-byte header, a uint32 triangle count and 50 bytes per triangle;
 // assimp takes a file as binary only when its size matches the count exactly and
@@ -137,24 +99,6 @@ bool LooksLikeAsciiStl(std::string_view head, uint64_t fileSize) {
     }
   }
   return true;
-}
-
-// Whether an ASCII token begins as assimp's number parsers require (fast_atoreal_move
-// throws otherwise, and assimp's STL and PLY readers then leak what they were building):
-// an optional sign, then a digit, a point and a digit, or nan or inf.
-bool BeginsLikeNumber(std::string_view token) {
-  size_t q = !token.empty() && (token[0] == '-' || token[0] == '+');
-  auto isDigit = [](char c) { return c >= '0' && c <= '9'; };
-  auto named = [&](std::string_view w) {
-    if (token.size() < q + w.size()) return false;
-    for (size_t i = 0; i < w.size(); ++i) {
-      if (std::tolower(static_cast<unsigned char>(token[q + i])) != w[i]) return false;
-    }
-    return true;
-  };
-  return (q < token.size() && isDigit(token[q])) ||
-         (q + 1 < token.size() && token[q] == '.' && isDigit(token[q + 1])) || named("nan") ||
-         named("inf");
 }
 
 // assimp's ASCII STL reader parses the three numbers after 'vertex' and 'facet normal'
@@ -325,29 +269,6 @@ int PlyTypeSize(std::string_view type, bool* isSigned) {
   if (type == "ushort" || type == "uint16") return 2;
   if (type == "uint" || type == "uint32") return 4;
   return 0;
-}
-
-std::vector<std::string_view> SplitWords(std::string_view line) {
-  std::vector<std::string_view> words;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
-  }
-  return words;
-}
-
-bool ParseUint(std::string_view s, uint64_t* out) {
-  if (s.empty() || s.size() > 19) return false;
-  uint64_t v = 0;
-  for (char c : s) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + static_cast<uint64_t>(c - '0');
-  }
-  *out = v;
-  return true;
 }
 
 uint64_t ReadUnsigned(const unsigned char* p, int size, bool bigEndian) {
@@ -838,35 +759,6 @@ bool UsableNormals(const aiMesh* mesh) {
   return true;
 }
 
-// Merges vertices with bit-identical position and normal (-0 counted as +0), numbering the
-// survivors in order of first use. This replaces aiProcess_JoinIdenticalVertices: that step
-// compares every attribute with a spatial sort and took 5 s of a 6 s load of a 1M-triangle
-// STL; the weld (detail::WeldCorners, parallel, deterministic) does the same job for our
-// two attributes in a fraction.
-void JoinIdenticalVertices(Mesh& mesh) {
-  using detail::FoldedBits;
-  const Vec3* positions = mesh.positions.data();
-  const Vec3* normals = mesh.normals.data();
-  const uint32_t* indices = mesh.indices.data();
-  std::vector<uint32_t> welded(mesh.indices.size());
-  const std::vector<uint32_t> first = detail::WeldCorners<6>(
-      mesh.indices.size(),
-      [&](size_t c) {
-        const Vec3 p = positions[indices[c]], q = normals[indices[c]];
-        return detail::WeldKey<6>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
-                                  FoldedBits(q.x), FoldedBits(q.y), FoldedBits(q.z)};
-      },
-      welded.data());
-  std::vector<Vec3> outPositions(first.size()), outNormals(first.size());
-  for (size_t v = 0; v < first.size(); ++v) {
-    outPositions[v] = positions[indices[first[v]]];
-    outNormals[v] = normals[indices[first[v]]];
-  }
-  mesh.positions = std::move(outPositions);
-  mesh.normals = std::move(outNormals);
-  mesh.indices = std::move(welded);
-}
-
 void Append(Mesh& to, const Mesh& from) {
   const auto base = static_cast<uint32_t>(to.positions.size());
   to.positions.insert(to.positions.end(), from.positions.begin(), from.positions.end());
@@ -936,7 +828,8 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
     ComputeSmoothNormals(computed, options.crease_angle_deg);
   }
   if (withNormals.indices.empty()) return computed;
-  JoinIdenticalVertices(withNormals);
+  withNormals = io::JoinIdenticalVertices(
+      {withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
   Append(withNormals, computed);
   return withNormals;
 }

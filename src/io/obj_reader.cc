@@ -23,7 +23,8 @@
 #include <streambuf>
 #include <vector>
 
-#include "geometry/weld.h"
+#include "io/ai_vector.h"
+#include "io/reader_util.h"
 
 namespace fastshade::detail {
 
@@ -37,10 +38,6 @@ class MemoryBuf : public std::streambuf {
     setg(p, p, p + data.size());
   }
 };
-
-bool Finite(const aiVector3D& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 // assimp's TriangulateProcess for a quad: fan from the concave corner if there is one,
 // else from corner 0. The same aiVector3D arithmetic, so the same choice.
@@ -191,10 +188,10 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
     positions[v] = Vec3(p.x, p.y, p.z);
   }
 
-  Mesh mesh;
   if (!anyNormal) {
     // As the assimp path: every corner to ComputeSmoothNormals, which welds by position in
     // corner order (unused vertices drop out).
+    Mesh mesh;
     mesh.positions = std::move(positions);
     mesh.indices = std::move(vertexOf);
     ComputeSmoothNormals(mesh, options.crease_angle_deg);
@@ -217,24 +214,8 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
     v = len > 0.0f ? v / len : aiVector3D(0, 1, 0);
     unit[n] = Vec3(v.x, v.y, v.z);
   }
-  // One vertex per distinct (position, normal), numbered in order of first use: the
-  // loader's JoinIdenticalVertices on the same corners.
-  mesh.indices.resize(vertexOf.size());
-  const std::vector<uint32_t> first = WeldCorners<6>(
-      vertexOf.size(),
-      [&](size_t c) {
-        const Vec3 p = positions[vertexOf[c]], q = unit[normalOf[c]];
-        return WeldKey<6>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
-                          FoldedBits(q.x), FoldedBits(q.y), FoldedBits(q.z)};
-      },
-      mesh.indices.data());
-  mesh.positions.resize(first.size());
-  mesh.normals.resize(first.size());
-  for (size_t v = 0; v < first.size(); ++v) {
-    mesh.positions[v] = positions[vertexOf[first[v]]];
-    mesh.normals[v] = unit[normalOf[first[v]]];
-  }
-  return mesh;
+  // The assimp path's weld on the same corners.
+  return io::JoinIdenticalVertices({positions, vertexOf, unit, normalOf});
 }
 
 }  // namespace fastshade::detail

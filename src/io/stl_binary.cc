@@ -14,6 +14,7 @@
 
 #include "io/stl_binary.h"
 #include "io/ai_vector.h"
+#include "io/reader_util.h"
 #include "util/parallel.h"
 
 #include <assimp/types.h>
@@ -39,9 +40,7 @@ namespace fastshade::detail {
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& path, const std::string& problem) {
-  throw Error(path + ": " + problem);
-}
+using io::Fail;
 
 constexpr size_t kHeader = 84, kFacet = 50;
 

@@ -1,0 +1,107 @@
+#include "io/reader_util.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include "fastshade/error.h"
+#include "geometry/weld.h"
+
+namespace fastshade::io {
+
+void Fail(const std::string& path, const std::string& problem) {
+  throw Error(path + ": " + problem);
+}
+
+std::string OneLine(std::string_view text) {
+  std::string out;
+  bool space = false;
+  for (char ch : text) {
+    const bool isSpace =
+        ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\f' || ch == '\v';
+    if (isSpace) {
+      space = !out.empty();
+      continue;
+    }
+    if (static_cast<unsigned char>(ch) < 0x20) continue;
+    if (space) out += ' ';
+    space = false;
+    out += ch;
+  }
+  constexpr size_t kMaxLength = 300;
+  if (out.size() > kMaxLength) out = out.substr(0, kMaxLength) + "...";
+  return out;
+}
+
+std::string ReadBytes(const std::string& path, size_t maxBytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
+  std::string data;
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<size_t>(in.tellg());
+  in.seekg(0);
+  data.resize(std::min(size, maxBytes));
+  in.read(data.data(), static_cast<std::streamsize>(data.size()));
+  if (static_cast<size_t>(in.gcount()) != data.size()) Fail(path, "read error");
+  return data;
+}
+
+std::string Str(uint64_t v) { return std::to_string(v); }
+
+void CheckTriangleBudget(const std::string& path, uint64_t triangles, const LoadOptions& options) {
+  if (triangles > options.max_triangles) {
+    Fail(path, "model has " + Str(triangles) + " triangles, more than the limit of " +
+                   Str(options.max_triangles));
+  }
+}
+
+std::vector<std::string_view> SplitWords(std::string_view line) {
+  std::vector<std::string_view> words;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > start) words.push_back(line.substr(start, i - start));
+  }
+  return words;
+}
+
+bool ParseUint(std::string_view s, uint64_t* out) {
+  if (s.empty() || s.size() > 19) return false;
+  uint64_t v = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + static_cast<uint64_t>(c - '0');
+  }
+  *out = v;
+  return true;
+}
+
+Mesh JoinIdenticalVertices(const IndexedCorners& corners) {
+  using detail::FoldedBits;
+  const Vec3* positions = corners.positions.data();
+  const Vec3* normals = corners.normals.data();
+  const uint32_t* positionOf = corners.positionOf.data();
+  const uint32_t* normalOf = corners.normalOf.data();
+  Mesh mesh;
+  mesh.indices.resize(corners.positionOf.size());
+  const std::vector<uint32_t> first = detail::WeldCorners<6>(
+      corners.positionOf.size(),
+      [&](size_t c) {
+        const Vec3 p = positions[positionOf[c]], q = normals[normalOf[c]];
+        return detail::WeldKey<6>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
+                                  FoldedBits(q.x), FoldedBits(q.y), FoldedBits(q.z)};
+      },
+      mesh.indices.data());
+  mesh.positions.resize(first.size());
+  mesh.normals.resize(first.size());
+  for (size_t v = 0; v < first.size(); ++v) {
+    mesh.positions[v] = positions[positionOf[first[v]]];
+    mesh.normals[v] = normals[normalOf[first[v]]];
+  }
+  return mesh;
+}
+
+}  // namespace fastshade::io
