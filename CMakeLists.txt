@@ -82,7 +82,8 @@ add_library(fastshade STATIC
   src/render/frame_setup.cc
   src/render/renderer.cc
   src/render/scene_enums.cc
-  src/io/model_loader.cc src/io/reader_util.cc src/io/stl_binary.cc src/io/obj_reader.cc
+  src/io/model_loader.cc src/io/reader_util.cc src/io/assimp_reader.cc src/io/obj_reader.cc
+  src/io/ply_reader.cc src/io/stl_reader.cc src/io/gltf_reader.cc
   src/io/scene_json.cc
   src/io/image_io.cc
   src/io/read_file.cc

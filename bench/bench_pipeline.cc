@@ -12,7 +12,8 @@
 #include <string>
 
 #include "fastshade/fastshade.h"
-#include "io/stl_binary.h"
+#include "geometry/weld.h"
+#include "io/model_reader.h"
 #include "util/parallel.h"
 #include "raster/setup.h"
 #include "test_scenes.h"

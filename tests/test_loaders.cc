@@ -27,8 +27,8 @@
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
 #include "geometry/face_geometry.h"
-#include "io/obj_reader.h"
-#include "io/stl_binary.h"
+#include "geometry/weld.h"
+#include "io/model_reader.h"
 
 namespace fastshade {
 namespace {

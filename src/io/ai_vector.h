@@ -1,7 +1,7 @@
 #pragma once
 // Internal to the loaders: the two ways they look at an assimp vector, shared by the
-// assimp path (model_loader.cc) and the direct binary STL reader (stl_binary.cc) so that
-// both refuse the same vertices with the same words.
+// assimp path (io/assimp_reader.cc) and the direct readers (io/stl_reader.cc,
+// io/obj_reader.cc) so that they refuse the same vertices with the same words.
 
 #include <assimp/types.h>
 

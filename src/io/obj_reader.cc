@@ -1,29 +1,46 @@
-// OBJ through tinyobjloader. assimp's OBJ importer cost ~100 ms for even a 3.7k-triangle
-// file on the 2-core dev VM (most of it first-touch page faults of its buffers, which are
-// very expensive there), more than the whole render; tinyobjloader parses the text into
-// flat arrays in a few ms. assimp stays the reader for what this one does not reproduce
-// (see obj_reader.h): the loader falls back to it, and the tests hold the two paths to
-// the same mesh.
+// OBJ. It is free-form text with no counts, so a cut-off file is only visible in its last
+// line; assimp turns a face cut to two vertices into a line (which we would then drop)
+// and random bytes into an empty scene. The precheck (PrecheckObj, at the end of this
+// file) checks that the file is text and that every v/vn/f line is complete. The same
+// pass counts triangles for an early budget check, and tells whether the file is plain
+// enough for the tinyobjloader reader: what only assimp reads as the assimp path would
+// (line continuations, comments after data, polygons of more than 4 corners, repeated
+// object or group names, coordinates that are not three plain finite decimals such as
+// "nan") goes to assimp.
 //
-// The mesh is built as the assimp path builds it (model_loader.cc, MergeInstances): the
-// corners of every triangle in file order, positions through the identity node
-// transform, file normals through its inverse transpose and to unit length, then the same
-// welds (by position and normal, or by position with computed smooth normals).
-
-#include "io/obj_reader.h"
+// A plain file is read through tinyobjloader: assimp's OBJ importer takes longer than the
+// whole render even for small files (most of it first-touch page faults of its buffers;
+// docs/PERFORMANCE.md), and tinyobjloader parses the text into flat arrays. The mesh is
+// built as the assimp path builds it (io/assimp_reader.cc, MergeInstances): the corners
+// of every triangle in file order, positions through the identity node transform, file
+// normals through its inverse transpose and to unit length, then the same welds (by
+// position and normal, or by position with computed smooth normals). The tests hold the
+// two paths to the same mesh.
 
 #include <assimp/fast_atof.h>
 #include <assimp/types.h>  // aiVector3D and the matrices, with their inline operators
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <istream>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <streambuf>
+#include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
+#include "fastshade/io.h"
+#include "fastshade/mesh.h"
 #include "io/ai_vector.h"
+#include "io/model_reader.h"
 #include "io/reader_util.h"
 
 namespace fastshade::detail {
@@ -149,7 +166,8 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
       if (count < 3 || count > 4 || at + count > available) return std::nullopt;
       for (unsigned k = 0; k < count; ++k) {
         const tinyobj::index_t& i = index[at + k];
-        if (i.vertex_index < 0 || static_cast<size_t>(i.vertex_index) >= vertexCount) return std::nullopt;
+        if (i.vertex_index < 0 || static_cast<size_t>(i.vertex_index) >= vertexCount)
+          return std::nullopt;
         if (i.normal_index >= 0) {
           if (static_cast<size_t>(i.normal_index) >= normalCount) return std::nullopt;
           anyNormal = true;
@@ -161,7 +179,8 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
       unsigned triangles = 1;
       if (count == 4) {
         const aiVector3D* quad[4];
-        for (unsigned k = 0; k < 4; ++k) quad[k] = &raw[static_cast<size_t>(index[at + k].vertex_index)];
+        for (unsigned k = 0; k < 4; ++k)
+          quad[k] = &raw[static_cast<size_t>(index[at + k].vertex_index)];
         const unsigned s = QuadStart(quad);
         const unsigned split[6] = {s, (s + 1) % 4, (s + 2) % 4, s, (s + 2) % 4, (s + 3) % 4};
         std::copy(split, split + 6, order);
@@ -219,3 +238,145 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
 }
 
 }  // namespace fastshade::detail
+
+namespace fastshade::io {
+
+namespace {
+
+// A coordinate token the tinyobjloader reader takes: a finite float, the whole token.
+bool PlainNumber(std::string_view token) {
+  float value;
+  const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  return ec == std::errc() && end == token.data() + token.size() && std::isfinite(value);
+}
+
+// An index part of a face token: empty, or digits with an optional minus.
+bool PlainIndex(std::string_view part) {
+  if (!part.empty() && part[0] == '-') part.remove_prefix(1);
+  return std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
+  std::string text = ReadBytes(path);
+  const std::string& data = text;
+  bool plain = true;
+  std::set<std::string, std::less<>> objectNames, groupNames;
+  for (size_t i = 0; i < data.size(); ++i) {
+    const auto c = static_cast<unsigned char>(data[i]);
+    // Text has no control characters but tab, line feed, vtab, form feed and return.
+    if (c < 0x09 || (c > 0x0d && c < 0x20)) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "not a text OBJ file (byte 0x%02x at offset %zu)", c, i);
+      Fail(path, buf);
+    }
+  }
+  uint64_t triangles = 0;
+  uint64_t lineNo = 0;
+  uint64_t vertices = 0;
+  // The largest positive vertex index and its line: OBJ indices may point forward (the
+  // count is only known at the end), negative ones count back from the current vertex.
+  uint64_t maxIndex = 0, maxIndexLine = 0;
+  size_t pos = 0;
+  while (pos < data.size()) {
+    ++lineNo;
+    const uint64_t firstLine = lineNo;
+    // A line ending in a backslash continues on the next one.
+    std::string joined;
+    std::string_view line;
+    for (;;) {
+      size_t eol = data.find('\n', pos);
+      if (eol == std::string::npos) eol = data.size();
+      std::string_view part(data.data() + pos, eol - pos);
+      pos = eol + 1;
+      while (!part.empty() && (part.back() == '\r' || part.back() == ' ')) part.remove_suffix(1);
+      if (!part.empty() && part.back() == '\\' && pos < data.size()) {
+        plain = false;
+        part.remove_suffix(1);
+        joined.append(part).push_back(' ');
+        ++lineNo;
+        continue;
+      }
+      if (!joined.empty()) {
+        joined.append(part);
+        line = joined;
+      } else {
+        line = part;
+      }
+      break;
+    }
+    const size_t hash = line.find('#');
+    if (hash != std::string_view::npos) line = line.substr(0, hash);
+    const auto words = SplitWords(line);
+    if (words.empty()) continue;
+    if (hash != std::string_view::npos) plain = false;
+    if (words[0] == "o" || words[0] == "g") {
+      auto& names = words[0] == "o" ? objectNames : groupNames;
+      const std::string_view name = words.size() > 1 ? words[1] : std::string_view();
+      if (words.size() > 2 || !names.emplace(name).second) plain = false;
+    }
+    const size_t args = words.size() - 1;
+    const std::string where = "line " + Str(firstLine) + ": ";
+    if ((words[0] == "v" || words[0] == "vn") && args < 3) {
+      Fail(path, where + (words[0] == "v" ? "vertex" : "normal") + " with only " + Str(args) +
+                     " coordinates (truncated file?)");
+    }
+    if (words[0] == "v") ++vertices;
+    if (plain && (words[0] == "v" || words[0] == "vn")) {
+      // Exactly x, y, z: assimp divides by a fourth (w) coordinate, tinyobjloader does not.
+      plain = args == 3;
+      for (size_t k = 1; k <= 3 && plain; ++k) plain = PlainNumber(words[k]);
+    }
+    if (words[0] == "f") {
+      if (args < 3) {
+        Fail(path, where + "face with only " + Str(args) + " vertices (truncated file?)");
+      }
+      triangles += args - 2;
+      if (args > 4) plain = false;
+      for (size_t k = 1; k < words.size() && plain; ++k) {
+        const std::string_view w = words[k];
+        const size_t slash1 = w.find('/');
+        const size_t slash2 = slash1 == std::string_view::npos ? slash1 : w.find('/', slash1 + 1);
+        if (slash2 != std::string_view::npos && w.find('/', slash2 + 1) != std::string_view::npos) {
+          plain = false;
+        } else if (slash1 != std::string_view::npos) {
+          plain = PlainIndex(w.substr(slash1 + 1, slash2 == std::string_view::npos
+                                                      ? std::string_view::npos
+                                                      : slash2 - slash1 - 1)) &&
+                  (slash2 == std::string_view::npos || PlainIndex(w.substr(slash2 + 1)));
+        }
+      }
+      for (size_t k = 1; k < words.size(); ++k) {
+        std::string_view token = words[k].substr(0, words[k].find('/'));
+        const bool negative = !token.empty() && token[0] == '-';
+        if (negative) token.remove_prefix(1);
+        uint64_t index;
+        if (!ParseUint(token, &index)) {
+          Fail(path, where + "bad vertex index '" + OneLine(words[k]) + "'");
+        }
+        if (index == 0) Fail(path, where + "vertex index 0 (OBJ counts from 1)");
+        if (negative && index > vertices) {
+          Fail(path, where + "relative vertex index -" + Str(index) + " reaches before the " +
+                         "first vertex (" + Str(vertices) + " so far)");
+        }
+        if (!negative && index > maxIndex) maxIndex = index, maxIndexLine = firstLine;
+      }
+    }
+  }
+  if (maxIndex > vertices) {
+    Fail(path, "line " + Str(maxIndexLine) + ": face uses vertex " + Str(maxIndex) +
+                   " but the file has only " + Str(vertices) + " vertices");
+  }
+  CheckTriangleBudget(path, triangles, options);
+  if (!plain) return {};
+  return {[path, options, text = std::move(text)] {
+    return detail::LoadObjWithTinyobj(path, text, options);
+  }};
+}
+
+constexpr std::string_view kObjExtensions[] = {".obj"};
+
+}  // namespace
+
+const ModelReader kObjReader = {kObjExtensions, PrecheckObj};
+
+}  // namespace fastshade::io

@@ -1,0 +1,242 @@
+// The assimp import: every file its format's reader does not read itself. The file is
+// read without post-processing first, so that the raw scene can be checked before the
+// steps that trust it run (indices, finite numbers, triangle budget); then its meshes are
+// triangulated and merged into one with their node transforms.
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <filesystem>
+#include <new>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "fastshade/error.h"
+#include "fastshade/io.h"
+#include "fastshade/mesh.h"
+#include "io/ai_vector.h"
+#include "io/model_reader.h"
+#include "io/reader_util.h"
+
+namespace fastshade::io {
+
+namespace {
+
+// assimp's number parser reports the rest of the file: 'Cannot parse string "<text, its
+// line breaks as ?>" as a real number: does not start with digit ...'. That is one line
+// naming what stood where a number was expected.
+std::string ExplainAssimpError(const std::string& why) {
+  constexpr std::string_view kHead = "Cannot parse string \"";
+  if (why.rfind(kHead, 0) != 0) return why;
+  std::string_view rest = std::string_view(why).substr(kHead.size());
+  while (!rest.empty() && (rest.front() == '?' || rest.front() == ' ')) rest.remove_prefix(1);
+  const size_t end = std::min(rest.find_first_of("?\""), size_t{40});
+  const std::string found(rest.substr(0, std::min(end, rest.size())));
+  return "malformed file: a number was expected where it has '" + found + "'";
+}
+
+using detail::Finite;
+using detail::Format3;
+
+// One mesh reference of a node, with the node's accumulated transform.
+struct Instance {
+  const aiMesh* mesh;
+  aiMatrix4x4 transform;
+};
+
+std::vector<Instance> CollectInstances(const aiScene* scene) {
+  std::vector<Instance> instances;
+  if (scene->mRootNode == nullptr) return instances;
+  // Iterative, so a deep hierarchy cannot overflow the stack.
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{
+      {scene->mRootNode, scene->mRootNode->mTransformation}};
+  while (!stack.empty()) {
+    const auto [node, transform] = stack.back();
+    stack.pop_back();
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+      const unsigned index = node->mMeshes[i];
+      if (index < scene->mNumMeshes && scene->mMeshes[index] != nullptr) {
+        instances.push_back({scene->mMeshes[index], transform});
+      }
+    }
+    // Children pushed in reverse so they come out in file order.
+    for (unsigned i = node->mNumChildren; i-- > 0;) {
+      const aiNode* child = node->mChildren[i];
+      if (child != nullptr) stack.push_back({child, transform * child->mTransformation});
+    }
+  }
+  return instances;
+}
+
+// The raw scene, before post-processing: every index in range (assimp's post-processing
+// steps would read out of bounds otherwise), every used coordinate finite, and the
+// triangle count (counting instances) within budget. Checking before post-processing
+// also means the message is about the file's data, not a derived mesh.
+void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOptions& options) {
+  uint64_t triangles = 0;
+  for (const Instance& inst : CollectInstances(scene)) {
+    const aiMesh* mesh = inst.mesh;
+    uint64_t meshTriangles = 0;
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      // assimp's post-processing aborts the process on a face without indices (a PLY list
+      // of length 0: tests/data/bad/zero_index_face.ply, docs/ROBUSTNESS.md).
+      if (face.mNumIndices == 0) Fail(path, "face " + Str(f) + " has no vertex indices");
+      if (face.mNumIndices >= 3) meshTriangles += face.mNumIndices - 2;
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= mesh->mNumVertices) {
+          Fail(path, "face " + Str(f) + " has vertex index " + Str(face.mIndices[k]) +
+                         " out of range (" + Str(mesh->mNumVertices) + " vertices)");
+        }
+      }
+    }
+    if (meshTriangles == 0) continue;  // points and lines: skipped, so not checked
+    if (mesh->mVertices == nullptr) Fail(path, "mesh without vertex positions");
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      if (!Finite(mesh->mVertices[v])) {
+        Fail(path, "vertex with non-finite coordinates " + Format3(mesh->mVertices[v]));
+      }
+    }
+    triangles += meshTriangles;
+  }
+  if (triangles == 0) Fail(path, "contains no triangles");
+  CheckTriangleBudget(path, triangles, options);
+}
+
+// File normals are used only when every one of them is finite and non-zero; otherwise
+// (e.g. the all-zero facet normals many STL writers emit) the mesh gets computed normals.
+bool UsableNormals(const aiMesh* mesh) {
+  if (mesh->mNormals == nullptr) return false;
+  for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+    const aiVector3D& n = mesh->mNormals[v];
+    if (!Finite(n) || !(n.SquareLength() > 1e-24f)) return false;
+  }
+  return true;
+}
+
+// `from`'s vertices and triangles after `to`'s.
+void Append(Mesh& to, const Mesh& from) {
+  const auto base = static_cast<uint32_t>(to.positions.size());
+  to.positions.insert(to.positions.end(), from.positions.begin(), from.positions.end());
+  to.normals.insert(to.normals.end(), from.normals.begin(), from.normals.end());
+  to.indices.reserve(to.indices.size() + from.indices.size());
+  for (uint32_t i : from.indices) to.indices.push_back(base + i);
+}
+
+Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOptions& options) {
+  // Meshes with usable file normals go to `withNormals`; the rest to `computed`, which is
+  // smoothed as one surface so a model split into several meshes (per material in OBJ)
+  // has no shading seams where the parts meet.
+  Mesh withNormals, computed;
+  for (const Instance& inst : CollectInstances(scene)) {
+    const aiMesh* mesh = inst.mesh;
+    // SortByPType left each mesh one primitive type; points and lines are skipped.
+    if ((mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
+    const aiMatrix3x3 linear(inst.transform);
+    const float det = linear.Determinant();
+    // A singular transform flattens the mesh; its normals cannot be carried over.
+    const bool invertible = std::isfinite(det) && det != 0.0f;
+    const bool keepNormals = invertible && UsableNormals(mesh);
+    aiMatrix3x3 normalMatrix = linear;
+    if (keepNormals) normalMatrix.Inverse().Transpose();
+    // A mirroring transform turns counter-clockwise into clockwise; swap two corners so
+    // the front face stays front (what glTF prescribes for negative determinants).
+    const bool flip = det < 0.0f;
+
+    Mesh& target = keepNormals ? withNormals : computed;
+    if (target.positions.size() + mesh->mNumVertices > UINT32_MAX) {
+      Fail(path, "too many vertices for 32-bit indices");
+    }
+    const auto base = static_cast<uint32_t>(target.positions.size());
+    target.positions.reserve(target.positions.size() + mesh->mNumVertices);
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D p = inst.transform * mesh->mVertices[v];
+      target.positions.emplace_back(p.x, p.y, p.z);
+      if (keepNormals) {
+        aiVector3D n = normalMatrix * mesh->mNormals[v];
+        const float len = n.Length();
+        n = len > 0.0f ? n / len : aiVector3D(0, 1, 0);
+        target.normals.emplace_back(n.x, n.y, n.z);
+      }
+    }
+    target.indices.reserve(target.indices.size() + 3 * size_t{mesh->mNumFaces});
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      for (unsigned k = 0; k < 3; ++k) {
+        const unsigned index = face.mIndices[flip && k > 0 ? 3 - k : k];
+        if (index >= mesh->mNumVertices) {
+          Fail(path, "face " + Str(f) + " has vertex index " + Str(index) + " out of range (" +
+                         Str(mesh->mNumVertices) + " vertices)");
+        }
+        target.indices.push_back(base + index);
+      }
+    }
+  }
+  // Transformed positions can overflow (a huge scale); catch that before smoothing.
+  for (const Vec3& p : computed.positions) {
+    if (!Finite(aiVector3D(p.x, p.y, p.z))) {
+      Fail(path, "vertex with non-finite coordinates " + Format3(aiVector3D(p.x, p.y, p.z)) +
+                     " after its node transform");
+    }
+  }
+  if (!computed.indices.empty()) {
+    ComputeSmoothNormals(computed, options.crease_angle_deg);
+  }
+  if (withNormals.indices.empty()) return computed;
+  withNormals = JoinIdenticalVertices(
+      {withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
+  Append(withNormals, computed);
+  return withNormals;
+}
+
+}  // namespace
+
+Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
+  // No DefaultLogger is created: assimp then logs to its NullLogger, so nothing but our
+  // error reaches stdout/stderr.
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = nullptr;
+  try {
+    // Read without post-processing first, so the raw data can be checked before the
+    // steps that trust it run.
+    scene = importer.ReadFile(path, 0);
+    if (scene == nullptr) {
+      const std::string why = ExplainAssimpError(OneLine(importer.GetErrorString()));
+      // assimp's wording when every importer's format sniffing refused the file.
+      if (why.empty() || why.find("No suitable reader found") != std::string::npos) {
+        Fail(path, "malformed file: assimp cannot read it as " +
+                       std::filesystem::path(path).extension().string().substr(1));
+      }
+      Fail(path, why);
+    }
+    CheckRawScene(path, scene, options);
+    // Deliberately no aiProcess_GenNormals/GenSmoothNormals: ComputeSmoothNormals is ours.
+    // Nor aiProcess_JoinIdenticalVertices: far too slow on big meshes, and both of our
+    // paths weld vertices themselves (JoinIdenticalVertices in MergeInstances,
+    // ComputeSmoothNormals).
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
+    if (scene == nullptr) Fail(path, OneLine(importer.GetErrorString()));
+  } catch (const Error&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    Fail(path, "out of memory while loading");
+  } catch (const std::exception& e) {
+    Fail(path, OneLine(e.what()));
+  }
+
+  Mesh mesh = MergeInstances(path, scene, options);
+  if (mesh.indices.empty()) Fail(path, "contains no triangles");
+  return mesh;
+}
+
+}  // namespace fastshade::io

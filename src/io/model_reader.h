@@ -1,0 +1,89 @@
+// The model readers behind LoadModel: one per format, each in a file of its own
+// (io/obj_reader.cc, io/ply_reader.cc, io/stl_reader.cc, io/gltf_reader.cc). A reader
+// prechecks its files for what assimp trusts or misreads (counts in headers, truncation,
+// malformed numbers) and may read a file itself; whatever it does not read goes to the
+// assimp import (io/assimp_reader.cc). io/model_loader.cc picks the reader by extension
+// and does the work they share (the file checks, the choice of path, the validation).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "fastshade/io.h"
+#include "fastshade/mesh.h"
+
+namespace fastshade::io {
+
+// Whether the loader runs ValidateMesh over the mesh of a reader's own read.
+enum class MeshCheck {
+  kValidate,
+  // Valid by construction: indices are the reader's own, positions checked finite, normals
+  // unit or smooth. The renderer validates every scene it is given anyway, and the tests
+  // hold such a reader to the assimp path's mesh, which is validated.
+  kValidByConstruction,
+};
+
+// What a precheck leaves to the load.
+struct Prechecked {
+  // The reader's own read of the file, with what the precheck found (a count, the text);
+  // empty when assimp reads the file. It may return nullopt to hand the file to assimp
+  // after all, which then also words the errors.
+  std::function<std::optional<Mesh>()> readDirectly;
+  MeshCheck meshCheck = MeshCheck::kValidate;
+};
+
+struct ModelReader {
+  // The file name extensions the reader takes: lower case, with the dot.
+  std::span<const std::string_view> extensions;
+  // Checks the cheap format-level facts before anything allocates for the file's claims;
+  // throws Error ("PATH: problem"). A reader that reads every file itself does its work
+  // in the returned readDirectly; one that leaves every file to assimp returns {}.
+  Prechecked (*precheck)(const std::string& path, const LoadOptions& options);
+};
+
+// In the order the loader tries them and its message lists their extensions.
+extern const ModelReader kObjReader;   // io/obj_reader.cc
+extern const ModelReader kPlyReader;   // io/ply_reader.cc
+extern const ModelReader kStlReader;   // io/stl_reader.cc
+extern const ModelReader kGltfReader;  // io/gltf_reader.cc
+extern const ModelReader kGlbReader;   // io/gltf_reader.cc
+
+// The assimp import of a prechecked file, its scene checked before post-processing and its
+// meshes merged with their node transforms (io/assimp_reader.cc); throws Error. The
+// caller validates the mesh.
+Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options);
+
+}  // namespace fastshade::io
+
+// The direct readers and the assimp-only load, for the tests and measurements that hold
+// the direct readers to the assimp path.
+namespace fastshade::detail {
+
+// Loads a binary STL whose size the caller has checked against its header count
+// (`triangles`, non-zero and within options.max_triangles); throws Error ("PATH:
+// problem"). With computed normals, the same mesh, bit for bit, as LoadModelWithAssimp
+// gives for the file; with facet normals, the same corners (every corner's position and
+// normal bits), each corner a vertex of its own.
+Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOptions& options);
+
+// Loads an OBJ file whose text (`data`) the OBJ precheck has already checked (text only,
+// complete lines, indices in range, finite coordinates, within the triangle budget) and
+// found plain: faces of 3 or 4 corners, no line continuations, no repeated object or
+// group names, three plain decimals per v and vn line. Gives the mesh the assimp path
+// gives for the file, bit for bit (same floats, triangles in the same order, the same
+// triangulation of quads, the same welds and normals). Returns nullopt when the file uses
+// something this reader does not reproduce (normals on some corners only, an unusable
+// normal, an index out of range, no triangles): the caller then uses assimp, which also
+// words the errors.
+std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::string& data,
+                                       const LoadOptions& options);
+
+// LoadModel without the direct readers (binary STL, plain OBJ): every format goes
+// through assimp, after the same prechecks.
+Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options = {});
+
+}  // namespace fastshade::detail
