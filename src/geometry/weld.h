@@ -2,7 +2,7 @@
 // The exact vertex weld: corners with the same key (position bits, -0 folded into +0, and
 // whatever else a caller keys on) become one vertex, numbered in order of first use, the
 // same result whatever the pieces, chunks and threads. Shared by ComputeSmoothNormals, the
-// direct binary STL reader (src/io/stl_binary.cc) and the loader's JoinIdenticalVertices.
+// direct binary STL reader (src/io/stl_reader.cc) and the loaders' JoinIdenticalVertices.
 // It depends on nothing but the standard library and the parallel loops.
 
 #include <algorithm>
