@@ -128,7 +128,7 @@ constexpr std::string_view kGlbExtensions[] = {".glb"};
 
 }  // namespace
 
-const ModelReader kGltfReader = {kGltfExtensions, PrecheckGltf};
-const ModelReader kGlbReader = {kGlbExtensions, PrecheckGlb};
+constinit const ModelReader kGltfReader = {kGltfExtensions, PrecheckGltf};
+constinit const ModelReader kGlbReader = {kGlbExtensions, PrecheckGlb};
 
 }  // namespace fastshade::io

@@ -45,7 +45,10 @@ struct ModelReader {
   Prechecked (*precheck)(const std::string& path, const LoadOptions& options);
 };
 
-// In the order the loader tries them and its message lists their extensions.
+// In the order the loader tries them and its message lists their extensions. Each is
+// defined constinit in its file, so the loader's table of them (model_loader.cc) is
+// complete before any code runs. A new reader is a file defining one more of these and a
+// line in that table.
 extern const ModelReader kObjReader;   // io/obj_reader.cc
 extern const ModelReader kPlyReader;   // io/ply_reader.cc
 extern const ModelReader kStlReader;   // io/stl_reader.cc

@@ -377,6 +377,6 @@ constexpr std::string_view kObjExtensions[] = {".obj"};
 
 }  // namespace
 
-const ModelReader kObjReader = {kObjExtensions, PrecheckObj};
+constinit const ModelReader kObjReader = {kObjExtensions, PrecheckObj};
 
 }  // namespace fastshade::io

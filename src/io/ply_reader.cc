@@ -219,6 +219,6 @@ constexpr std::string_view kPlyExtensions[] = {".ply"};
 
 }  // namespace
 
-const ModelReader kPlyReader = {kPlyExtensions, PrecheckPly};
+constinit const ModelReader kPlyReader = {kPlyExtensions, PrecheckPly};
 
 }  // namespace fastshade::io

@@ -439,6 +439,6 @@ constexpr std::string_view kStlExtensions[] = {".stl"};
 
 }  // namespace
 
-const ModelReader kStlReader = {kStlExtensions, PrecheckStl};
+constinit const ModelReader kStlReader = {kStlExtensions, PrecheckStl};
 
 }  // namespace fastshade::io
