@@ -61,35 +61,37 @@ if(FASTSHADE_FUZZ)
 endif()
 
 add_library(fastshade STATIC
+  # util <- geometry <- raster <- shade <- render; io beside them on geometry (docs/ARCHITECTURE.md)
+  src/util/parallel.cc
   src/geometry/math.cc
   src/geometry/mesh.cc
   src/geometry/face_geometry.cc
   src/geometry/camera.cc
-  src/render/vertex_stage.cc
   src/geometry/clip.cc
   src/raster/setup.cc
   src/raster/bin.cc
-  src/shade/frame_shading.cc
-  src/render/tile_worker.cc
-  src/shade/reference/tile_reference.cc
-  src/shade/gouraud_span_kernels.cc
   src/shade/methods.cc
+  src/shade/frame_shading.cc
   src/shade/specular.cc
+  src/shade/specular_simd.cc
   src/shade/highlight.cc
   src/shade/highlight_split.cc
   src/shade/adaptive.cc
   src/shade/phong_blocks.cc
   src/shade/phong_span_kernels.cc
-  src/shade/specular_simd.cc
+  src/shade/gouraud_span_kernels.cc
+  src/shade/reference/tile_reference.cc
+  src/render/vertex_stage.cc
   src/render/triangle_stage.cc
+  src/render/tile_worker.cc
   src/render/renderer.cc
-  src/io/model_loader.cc src/io/stl_binary.cc src/io/obj_reader.cc
+  src/io/model_loader.cc src/io/reader_util.cc src/io/assimp_reader.cc src/io/obj_reader.cc
+  src/io/ply_reader.cc src/io/stl_reader.cc src/io/gltf_reader.cc
   src/io/scene_json.cc
   src/io/image_io.cc
   src/io/read_file.cc
   src/io/teapot.cc
   src/io/builtin_scene.cc
-  src/util/parallel.cc
 )
 add_library(fastshade::fastshade ALIAS fastshade)
 target_include_directories(fastshade
