@@ -105,7 +105,7 @@ add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc to
 set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags hwy::hwy)
-target_link_libraries(fastshade_cli PRIVATE CLI11::CLI11)
+target_link_libraries(fastshade_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(fastshade_example examples/render_model.cc)
 target_link_libraries(fastshade_example PRIVATE fastshade fastshade_flags)

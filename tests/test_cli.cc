@@ -2,6 +2,7 @@
 // the problem, and never a partial or replaced output file on failure.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 
@@ -32,15 +33,23 @@ class CliTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
 
-  // Runs the CLI with `args` (shell words), stdout discarded, stderr captured.
-  Result Run(const std::string& args) {
-    const fs::path errFile = dir_ / "stderr.txt";
-    const std::string cmd = std::string(FASTSHADE_CLI) + " " + args + " >/dev/null 2>" + errFile.string();
+  // Runs the CLI with `args` (shell words), stderr captured; stdout into `out` where given,
+  // else discarded.
+  Result Run(const std::string& args, std::string* out = nullptr) {
+    const fs::path errFile = dir_ / "stderr.txt", outFile = dir_ / "stdout.txt";
+    const std::string cmd = std::string(FASTSHADE_CLI) + " " + args + " >" +
+                            (out ? outFile.string() : std::string("/dev/null")) + " 2>" +
+                            errFile.string();
     const int raw = std::system(cmd.c_str());
-    std::ifstream in(errFile);
+    if (out) *out = ReadText(outFile);
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ReadText(errFile)};
+  }
+
+  static std::string ReadText(const fs::path& path) {
+    std::ifstream in(path);
     std::stringstream ss;
     ss << in.rdbuf();
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+    return ss.str();
   }
 
   static std::string Data(const std::string& rel) { return std::string(FASTSHADE_TEST_DATA) + "/" + rel; }
@@ -124,6 +133,31 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
 }
 
+// A path with a quote and a backslash is escaped in every JSON line bench prints, and each
+// line parses back to the same path.
+TEST_F(CliTest, BenchJsonEscapesThePath) {
+  const fs::path model = dir_ / "a \"quoted\" back\\slash.obj";
+  fs::copy_file(Data("models/cube.obj"), model);
+  const std::string common =
+      " '" + model.string() + "' --size 32x32 --frames 1 --warmup 0 --threads 1 --json";
+  for (const std::string& args :
+       {"bench" + common, "bench --shading phong --method all" + common}) {
+    SCOPED_TRACE(args);
+    std::string out;
+    ASSERT_EQ(Run(args, &out).status, 0);
+    std::istringstream lines(out);
+    int count = 0;
+    for (std::string line; std::getline(lines, line); ++count) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      ASSERT_FALSE(j.is_discarded()) << line;
+      EXPECT_EQ(j.at("input").get<std::string>(), model.string());
+      EXPECT_TRUE(j.at("median_ms").is_number());
+      EXPECT_TRUE(j.at("pixels_shaded").is_number_unsigned());
+    }
+    EXPECT_GE(count, 1);
+  }
+}
+
 TEST_F(CliTest, UnwritableOutputLeavesNothing) {
   ExpectFailure("render " + Data("models/cube.obj") + " -o " + (dir_ / "missing_dir" / "out.png").string(), 1,
                 {"out.png"});
@@ -137,9 +171,7 @@ TEST_F(CliTest, FailureNeverReplacesAnExistingImage) {
   const fs::path out = dir_ / "keep.png";
   std::ofstream(out) << "previous contents";
   ExpectFailure("render " + Data("bad/garbage.obj") + " -o " + out.string(), 1, {"garbage.obj"});
-  std::ifstream in(out);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(text, "previous contents");
+  EXPECT_EQ(ReadText(out), "previous contents");
   // Nothing else (no temporary file) was left in the directory.
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir_)) files += e.path().filename() != "stderr.txt";
@@ -154,8 +186,7 @@ TEST_F(CliTest, BuiltinSceneAndBenchJson) {
   const std::string cmd = std::string(FASTSHADE_CLI) + " bench --size 160x90 --frames 3 --warmup 1 --json --threads 2 > " +
                           json.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::ifstream in(json);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = ReadText(json);
   EXPECT_THAT(text, HasSubstr("\"median_ms\":"));
   EXPECT_THAT(text, HasSubstr("\"threads\":2"));
   EXPECT_THAT(text, HasSubstr("\"simd_target\":"));

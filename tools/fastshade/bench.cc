@@ -1,10 +1,13 @@
 // fastshade bench: frame time of a scene, rendered repeatedly after a warm-up.
+#include <nlohmann/json.hpp>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -40,6 +43,28 @@ double PsnrDb(const Image& a, const Image& b, int* maxDiff) {
     *maxDiff = std::max(*maxDiff, std::abs(d));
   }
   return se == 0 ? INFINITY : 10.0 * std::log10(255.0 * 255.0 * double(a.rgb.size()) / se);
+}
+
+// One JSON object per line. Invalid UTF-8 (a path in another encoding) becomes U+FFFD
+// rather than failing the run after its work.
+void PrintJsonLine(const nlohmann::ordered_json& line) {
+  std::printf("%s\n",
+              line.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
+}
+
+// A measurement to `decimals` places: the JSON shows no more digits than the timing has.
+double Rounded(double value, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::round(value * scale) / scale;
+}
+
+// A float as the double of its shortest decimal form: 1/255 as 0.003921569, not as the
+// float's binary value 0.003921568859368563.
+double Shortest(float value) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text - 1, value).ptr;
+  *end = '\0';
+  return std::strtod(text, nullptr);
 }
 
 // The quality-speed plot: PSNR against `exact` over Mpixels/s, one point per variant, the
@@ -195,14 +220,24 @@ int RunBenchAllMethods(const SceneOverrides& overrides, int threads, int frames,
       char psnrText[32];
       std::snprintf(psnrText, sizeof psnrText, std::isfinite(psnr[v]) ? "%.2f" : "identical", psnr[v]);
       if (json) {
-        std::printf("{\"input\":\"%s\",\"width\":%d,\"height\":%d,\"shading\":\"%s\",\"method\":\"%s\","
-                    "\"tolerance\":%.6g,\"threads\":%d,\"simd_target\":\"%s\",\"frames\":%d,\"median_ms\":%.4f,"
-                    "\"min_ms\":%.4f,\"pixels_shaded\":%llu,\"mpixels_per_s\":%.3f,\"speedup\":%.3f,"
-                    "\"speedup_vs_fast_rsqrt\":%.3f,\"psnr_db\":%.3f,\"max_diff\":%d,\"notes\":\"%s\"}\n",
-                    input, scene.width, scene.height, ToString(scene.shading.model), variants[v].method.c_str(),
-                    variants[v].tolerance, t, target.c_str(), frames, medians[v], ms[v].front(),
-                    (unsigned long long)stats[v].pixels_shaded, mpix[v], medians[0] / medians[v],
-                    rsqrtMedian / medians[v], std::isfinite(psnr[v]) ? psnr[v] : 999.0, maxDiff, notes[v].c_str());
+        PrintJsonLine({{"input", input},
+                       {"width", scene.width},
+                       {"height", scene.height},
+                       {"shading", ToString(scene.shading.model)},
+                       {"method", variants[v].method},
+                       {"tolerance", Shortest(variants[v].tolerance)},
+                       {"threads", t},
+                       {"simd_target", target},
+                       {"frames", frames},
+                       {"median_ms", Rounded(medians[v], 4)},
+                       {"min_ms", Rounded(ms[v].front(), 4)},
+                       {"pixels_shaded", stats[v].pixels_shaded},
+                       {"mpixels_per_s", Rounded(mpix[v], 3)},
+                       {"speedup", Rounded(medians[0] / medians[v], 3)},
+                       {"speedup_vs_fast_rsqrt", Rounded(rsqrtMedian / medians[v], 3)},
+                       {"psnr_db", Rounded(std::isfinite(psnr[v]) ? psnr[v] : 999.0, 3)},
+                       {"max_diff", maxDiff},
+                       {"notes", notes[v]}});
       } else {
         char vsRsqrt[32] = "";
         if (phong) std::snprintf(vsRsqrt, sizeof vsRsqrt, "%.2fx | ", rsqrtMedian / medians[v]);
@@ -260,19 +295,28 @@ int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmu
   const char* method = scene.shading.method.empty() ? SupportedMethods(scene.shading.model)[0].c_str()
                                                     : scene.shading.method.c_str();
   if (json) {
-    std::printf(
-        "{\"input\":\"%s\",\"width\":%d,\"height\":%d,\"shading\":\"%s\",\"method\":\"%s\",\"threads\":%d,"
-        "\"simd_target\":\"%s\",\"frames\":%d,\"median_ms\":%.4f,\"min_ms\":%.4f,\"max_ms\":%.4f,"
-        "\"p10_ms\":%.4f,\"p90_ms\":%.4f,\"triangles\":%llu,\"triangles_setup\":%llu,\"pixels_shaded\":%llu,"
-        "\"mpixels_per_s\":%.3f,\"mtriangles_per_s\":%.3f,\"adaptive\":%s,\"triangles_full_model\":%llu,"
-        "\"triangles_split\":%llu,\"highlight_pieces\":%llu}\n",
-        overrides.input.empty() ? "builtin" : overrides.input.c_str(), scene.width, scene.height,
-        ToString(scene.shading.model), method, threadCount, target.c_str(), frames, median, sorted.front(),
-        sorted.back(), quantile(0.1), quantile(0.9), static_cast<unsigned long long>(stats.triangles_in),
-        static_cast<unsigned long long>(stats.triangles_setup), static_cast<unsigned long long>(stats.pixels_shaded),
-        mpix, mtri, scene.shading.adaptive ? "true" : "false",
-        static_cast<unsigned long long>(stats.triangles_full_model), static_cast<unsigned long long>(stats.triangles_split),
-        static_cast<unsigned long long>(stats.highlight_pieces));
+    PrintJsonLine({{"input", overrides.input.empty() ? "builtin" : overrides.input},
+                   {"width", scene.width},
+                   {"height", scene.height},
+                   {"shading", ToString(scene.shading.model)},
+                   {"method", method},
+                   {"threads", threadCount},
+                   {"simd_target", target},
+                   {"frames", frames},
+                   {"median_ms", Rounded(median, 4)},
+                   {"min_ms", Rounded(sorted.front(), 4)},
+                   {"max_ms", Rounded(sorted.back(), 4)},
+                   {"p10_ms", Rounded(quantile(0.1), 4)},
+                   {"p90_ms", Rounded(quantile(0.9), 4)},
+                   {"triangles", stats.triangles_in},
+                   {"triangles_setup", stats.triangles_setup},
+                   {"pixels_shaded", stats.pixels_shaded},
+                   {"mpixels_per_s", Rounded(mpix, 3)},
+                   {"mtriangles_per_s", Rounded(mtri, 3)},
+                   {"adaptive", scene.shading.adaptive},
+                   {"triangles_full_model", stats.triangles_full_model},
+                   {"triangles_split", stats.triangles_split},
+                   {"highlight_pieces", stats.highlight_pieces}});
   } else {
     std::printf("%s: %dx%d, %s/%s, %d threads, SIMD %s\n", overrides.input.empty() ? "builtin" : overrides.input.c_str(),
                 scene.width, scene.height, ToString(scene.shading.model), method, threadCount, target.c_str());
