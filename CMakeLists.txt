@@ -101,7 +101,7 @@ target_link_libraries(fastshade
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
 
 add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc
-  tools/fastshade/plot.cc tools/fastshade/huge_pages.cc)
+  tools/fastshade/huge_pages.cc)
 set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags hwy::hwy)
@@ -114,6 +114,8 @@ target_link_libraries(fastshade_example PRIVATE fastshade fastshade_flags)
 install(TARGETS fastshade EXPORT fastshadeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS fastshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The plots of `fastshade brdf --samples` and `fastshade bench --method all --json` (matplotlib).
+install(PROGRAMS bench/plot_brdf.py bench/plot_quality_speed.py DESTINATION ${CMAKE_INSTALL_DATADIR}/fastshade)
 install(DIRECTORY include/fastshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT fastshadeTargets NAMESPACE fastshade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fastshade)
 include(CMakePackageConfigHelpers)

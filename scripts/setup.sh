@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 # (threads), assimp (models), tinyobjloader (OBJ, faster than assimp's), libspng (PNG), nlohmann-json (scene files), CLI11 (command
 # line). Tests and benchmarks: GoogleTest, Google Benchmark, Mesa's llvmpipe through
 # OSMesa (the independent reference renderer), hyperfine, clang-14 with its runtimes for
-# the libFuzzer targets (tests/fuzz).
+# the libFuzzer targets (tests/fuzz). Plots: matplotlib (bench/plot_*.py).
 PACKAGES=(
   build-essential cmake pkg-config git
   libhwy-dev libtbb-dev libassimp-dev libtinyobjloader-dev libspng-dev nlohmann-json3-dev libcli11-dev
@@ -18,6 +18,7 @@ PACKAGES=(
   libosmesa6-dev libgl-dev
   hyperfine
   clang-14 libclang-rt-14-dev
+  python3-matplotlib
 )
 
 SUDO=""

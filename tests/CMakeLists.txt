@@ -22,8 +22,9 @@ fastshade_add_test(test_render test_render.cc)
 fastshade_add_test(test_parallel test_parallel.cc)
 fastshade_add_test(test_cli test_cli.cc)
 add_dependencies(test_cli fastshade_cli)
-# The JSON lines of `bench --json` are parsed back.
+# The JSON lines of `bench --json` are parsed back; the plot scripts are run from bench/.
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE FASTSHADE_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
 fastshade_add_test(test_golden test_golden.cc)
 fastshade_add_test(test_specular test_specular.cc)
 add_dependencies(test_specular fastshade_cli)

@@ -54,6 +54,15 @@ class CliTest : public ::testing::Test {
 
   static std::string Data(const std::string& rel) { return std::string(FASTSHADE_TEST_DATA) + "/" + rel; }
 
+  // The python3 that imports matplotlib, or empty: Debian's python3-matplotlib is for
+  // /usr/bin/python3, and a python3 earlier on PATH (pyenv, a venv) may lack it.
+  static std::string PlotPython() {
+    for (const std::string python : {"python3", "/usr/bin/python3"})
+      if (std::system((python + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) == 0)
+        return python;
+    return "";
+  }
+
   // One failure: the given status, exactly one line on stderr containing every `parts`.
   void ExpectFailure(const std::string& args, int status, std::initializer_list<std::string> parts) {
     SCOPED_TRACE(args);
@@ -124,13 +133,23 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
   ExpectFailure("render " + model + " --crease-angle -3", 2, {"--crease-angle"});
   ExpectFailure("render " + model + " --no-such-flag", 2, {"--no-such-flag"});
   ExpectFailure("render " + model + " --shading phong --method slerp --tolerance 0", 2, {"--tolerance"});
-  ExpectFailure("bench " + Data("models/cube.obj") + " --plot " + (dir_ / "p.png").string(), 2, {"--method all"});
+  ExpectFailure("bench " + Data("models/cube.obj") + " --tolerances 1,2", 2, {"--method all"});
   ExpectFailure("bench " + Data("models/cube.obj") + " --shading phong --method all --tolerances 1,x", 2,
                 {"--tolerances"});
   ExpectFailure("bench " + Data("models/cube.obj") + " --simd-target NEON", 2, {"--simd-target"});
   ExpectFailure("frobnicate", 2, {"frobnicate"});
   EXPECT_EQ(Run("").status, 2) << "no subcommand: help and a usage status";
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
+}
+
+// The plots are drawn by bench/plot_*.py now; --plot says so and writes nothing.
+TEST_F(CliTest, PlotOptionPointsToTheScripts) {
+  const fs::path png = dir_ / "p.png";
+  ExpectFailure(
+      "bench " + Data("models/cube.obj") + " --shading phong --method all --plot " + png.string(),
+      2, {"--plot", "bench/plot_quality_speed.py"});
+  ExpectFailure("brdf --plot " + png.string(), 2, {"--plot", "bench/plot_brdf.py"});
+  EXPECT_FALSE(fs::exists(png));
 }
 
 // A path with a quote and a backslash is escaped in every JSON line bench prints, and each
@@ -192,22 +211,47 @@ TEST_F(CliTest, BuiltinSceneAndBenchJson) {
   EXPECT_THAT(text, HasSubstr("\"simd_target\":"));
 }
 
-// Every Phong method in one run at two tolerances, each image compared with exact's, and the
-// quality-speed plot written.
-TEST_F(CliTest, BenchAllPhongMethodsWithPlot) {
-  const fs::path plot = dir_ / "quality_speed.png";
-  const fs::path json = dir_ / "all.json";
-  const std::string cmd = std::string(FASTSHADE_CLI) +
-                          " bench --size 200x150 --shading phong --method all --tolerances 1,4 --frames 2 --warmup 1 "
-                          "--threads 2 --json --plot " + plot.string() + " > " + json.string();
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::ifstream in(json);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// Every Phong method in one run at two tolerances, each image compared with exact's.
+TEST_F(CliTest, BenchAllPhongMethods) {
+  std::string text;
+  const std::string args =
+      "bench --size 200x150 --shading phong --method all --tolerances 1,4 --frames 2 --warmup 1 "
+      "--threads 2 --json";
+  ASSERT_EQ(Run(args, &text).status, 0);
   for (const char* method : {"exact", "fast-rsqrt", "adaptive-normalize", "slerp", "hybrid"})
     EXPECT_THAT(text, HasSubstr("\"method\":\"" + std::string(method) + "\"")) << method;
   EXPECT_THAT(text, HasSubstr("\"psnr_db\":"));
   EXPECT_THAT(text, HasSubstr("\"speedup_vs_fast_rsqrt\":"));
-  EXPECT_EQ(ReadImage(plot.string()).width, 1100);
+}
+
+// bench/plot_quality_speed.py on the JSON of `bench --method all`, and bench/plot_brdf.py on
+// `brdf --samples`: each writes a PNG, and refuses the other command's output in one line.
+TEST_F(CliTest, PlotScriptsDrawTheCommandsOutput) {
+  const std::string python = PlotPython();
+  if (python.empty())
+    GTEST_SKIP() << "no python3 with matplotlib (Debian: apt-get install python3-matplotlib)";
+  const std::string cli = FASTSHADE_CLI, dir = dir_.string();
+  const std::string qsPlot = python + " " FASTSHADE_BENCH_DIR "/plot_quality_speed.py ";
+  const std::string brdfPlot = python + " " FASTSHADE_BENCH_DIR "/plot_brdf.py ";
+  auto sh = [](const std::string& cmd) { return std::system(cmd.c_str()); };
+  const std::string all = dir + "/all.json", samples = dir + "/samples.csv";
+  ASSERT_EQ(sh(cli + " bench --size 96x64 --shading phong --method all --tolerances 1,4 " +
+               "--frames 1 --warmup 0 --threads 1 --json > " + all),
+            0);
+  ASSERT_EQ(sh(cli + " brdf --samples --n 100 > " + samples), 0);
+  ASSERT_EQ(sh(qsPlot + all + " -o " + dir + "/qs.png"), 0);
+  ASSERT_EQ(sh(brdfPlot + samples + " -o " + dir + "/curves.png"), 0);
+  const Image qs = ReadImage(dir + "/qs.png"), curves = ReadImage(dir + "/curves.png");
+  EXPECT_EQ(qs.width, 1100);
+  EXPECT_EQ(qs.height, 720);
+  EXPECT_EQ(curves.width, 1420);
+  EXPECT_EQ(curves.height, 1660);
+  const std::string wrong = " -o " + dir + "/wrong.png 2>" + dir + "/script_stderr.txt";
+  EXPECT_NE(sh(brdfPlot + all + wrong), 0);
+  EXPECT_THAT(ReadText(dir_ / "script_stderr.txt"), HasSubstr("brdf --samples"));
+  EXPECT_NE(sh(qsPlot + samples + wrong), 0);
+  EXPECT_THAT(ReadText(dir_ / "script_stderr.txt"), HasSubstr("not a JSON line"));
+  EXPECT_FALSE(fs::exists(dir_ / "wrong.png"));
 }
 
 }  // namespace

@@ -13,7 +13,6 @@
 
 #include "cli.h"
 #include "hwy/targets.h"
-#include "plot.h"
 #include "shade/gouraud_method.h"
 #include "shade/phong_method.h"
 
@@ -65,55 +64,6 @@ double Shortest(float value) {
   const auto end = std::to_chars(text, text + sizeof text - 1, value).ptr;
   *end = '\0';
   return std::strtod(text, nullptr);
-}
-
-// The quality-speed plot: PSNR against `exact` over Mpixels/s, one point per variant, the
-// tolerances of a method joined by a line (infinite PSNR drawn at the top).
-void WriteQualitySpeedPlot(const std::string& path, const std::string& title, const std::vector<Variant>& variants,
-                           const std::vector<double>& mpix, const std::vector<double>& psnr) {
-  double xmax = 0, ymin = 1e9, ymax = 0;
-  for (size_t v = 0; v < variants.size(); ++v) {
-    xmax = std::max(xmax, mpix[v]);
-    if (std::isfinite(psnr[v])) ymin = std::min(ymin, psnr[v]), ymax = std::max(ymax, psnr[v]);
-  }
-  if (ymax <= ymin) ymin = 0, ymax = 100;
-  const double top = ymax + 0.1 * (ymax - ymin) + 1;  // where "identical" is drawn
-  plot::Canvas canvas(1100, 720);
-  plot::Panel panel{110, 60, 760, 640, 0, xmax * 1.1, std::floor(ymin - 2), std::ceil(top + 1)};
-  panel.title = title;
-  panel.xlabel = "Mpixels/s (median frame)";
-  panel.ylabel = "PSNR against exact (dB)";
-  panel.legendX = 790;
-  const plot::Rgb colors[] = {{0, 0, 0}, {0.5f, 0.5f, 0.5f}, {0.85f, 0.33f, 0.1f}, {0, 0.45f, 0.74f}, {0.47f, 0.67f, 0.19f}};
-  std::vector<std::string> methods;
-  for (const Variant& v : variants)
-    if (std::find(methods.begin(), methods.end(), v.method) == methods.end()) methods.push_back(v.method);
-  const double dx = xmax * 0.012, dy = (panel.ymax - panel.ymin) * 0.012;
-  for (size_t m = 0; m < methods.size(); ++m) {
-    const plot::Rgb c = colors[m % 5];
-    plot::Series line(methods[m], c);
-    for (size_t v = 0; v < variants.size(); ++v) {
-      if (variants[v].method != methods[m]) continue;
-      const double y = std::isfinite(psnr[v]) ? psnr[v] : top;
-      line.x.push_back(mpix[v]);
-      line.y.push_back(y);
-      // A cross at the point.
-      panel.series.push_back(plot::Series("", c, {mpix[v] - dx, mpix[v] + dx}, {y - dy, y + dy}, 2.5));
-      panel.series.push_back(plot::Series("", c, {mpix[v] - dx, mpix[v] + dx}, {y + dy, y - dy}, 2.5));
-    }
-    panel.series.push_back(line);
-  }
-  plot::DrawPanel(canvas, panel);
-  std::string levels;
-  for (const Variant& v : variants)
-    if (v.tolerant && levels.find(v.Label().substr(v.method.size() + 1)) == std::string::npos)
-      levels += (levels.empty() ? "" : ",") + v.Label().substr(v.method.size() + 1);
-  canvas.Text(790, 580, "top: identical", {0.3f, 0.3f, 0.3f}, 2);
-  if (!levels.empty()) {
-    canvas.Text(790, 605, "line: tolerance", {0.3f, 0.3f, 0.3f}, 2);
-    canvas.Text(790, 630, levels + " levels", {0.3f, 0.3f, 0.3f}, 2);
-  }
-  WriteImage(canvas.image(), path);
 }
 
 // `--method all`: every method of the shading model (the blocked Phong methods at each of
@@ -225,6 +175,7 @@ int RunBenchAllMethods(const SceneOverrides& overrides, int threads, int frames,
                        {"height", scene.height},
                        {"shading", ToString(scene.shading.model)},
                        {"method", variants[v].method},
+                       {"variant", label},
                        {"tolerance", Shortest(variants[v].tolerance)},
                        {"threads", t},
                        {"simd_target", target},
@@ -244,12 +195,6 @@ int RunBenchAllMethods(const SceneOverrides& overrides, int threads, int frames,
         std::printf("| %d | %s | %.2f | %.2f | %.1f | %.2fx | %s%s | %d | %s |\n", t, label.c_str(), medians[v],
                     ms[v].front(), mpix[v], medians[0] / medians[v], vsRsqrt, psnrText, maxDiff, notes[v].c_str());
       }
-    }
-    if (!all.plot.empty() && t == threadCounts.back()) {
-      char title[256];
-      std::snprintf(title, sizeof title, "%s %dx%d, %d thread%s, %s", input, scene.width, scene.height, t,
-                    t == 1 ? "" : "s", target.c_str());
-      WriteQualitySpeedPlot(all.plot, title, variants, mpix, psnr);
     }
   }
   return 0;

@@ -1,6 +1,8 @@
 // fastshade brdf: how well the cheaper specular powers (METHODS.md §5, shade/specular.h)
-// approximate cos^n(γ), and what one SIMD evaluation costs.
-//   fastshade brdf [--csv] [--plot FILE.png] [--n N] [--tolerance T] [--bench-ms MS]
+// approximate cos^n(γ), and what one SIMD evaluation costs; the samples of its plots
+// (bench/plot_brdf.py).
+//   fastshade brdf [--csv] [--tolerance T] [--bench-ms MS]
+//   fastshade brdf --samples [--n N] [--tolerance T]
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -14,7 +16,6 @@
 #include <vector>
 
 #include "cli.h"
-#include "plot.h"
 #include "shade/specular.h"
 
 namespace fastshade::cli {
@@ -68,116 +69,64 @@ double TimeNs(const std::function<void(const float*, float*, size_t)>& fn, doubl
   return best;
 }
 
-void WritePlot(const BrdfOptions& o, const std::vector<Row>& rows) {
-  using plot::Rgb;
-  using plot::Series;
+// `--samples`: what bench/plot_brdf.py draws, as CSV rows
+//   panel,evaluator,param,n,tolerance,gamma_deg,value
+// panel "curve": the power at gamma_deg for exponent n (--n), of exact, of cosk with the
+// paper's k = 1 and 3, and of the others with the parameter they choose at the tolerance,
+// gamma until the exact lobe is below 1e-3, with room for the tails; panel "max_error": the
+// max abs error over gamma in [0, 90] against n (gamma_deg empty) for fixed parameters,
+// whose dips to 0 are where a form is exact.
+void PrintSamples(const BrdfOptions& o) {
   const double n = o.plotN;
-  // Colours by evaluator, so a panel's curves and the max-error panel match.
-  auto colorOf = [](SpecularKind kind, int param) -> Rgb {
-    switch (kind) {
-      case SpecularKind::kCosK: return param == 1 ? Rgb{0.85f, 0.10f, 0.10f} : Rgb{0.95f, 0.55f, 0.05f};
-      case SpecularKind::kSchlick: return {0.10f, 0.45f, 0.90f};
-      case SpecularKind::kSchlickK: return param <= 2 ? Rgb{0.30f, 0.75f, 0.95f} : Rgb{0.05f, 0.60f, 0.60f};
-      case SpecularKind::kPoly2: return {0.60f, 0.20f, 0.80f};
-      case SpecularKind::kPoly3: return {0.10f, 0.60f, 0.15f};
-      case SpecularKind::kLyon: return param <= 4 ? Rgb{0.55f, 0.40f, 0.10f} : Rgb{0.90f, 0.30f, 0.65f};
-      default: return {0, 0, 0};
-    }
-  };
-  // The curves at n: cosk with the paper's k = 1 and 3, and the other evaluators with the
-  // parameter they choose for this tolerance.
-  std::vector<std::pair<SpecularKind, int>> curves = {
-      {SpecularKind::kCosK, 1}, {SpecularKind::kCosK, 3}, {SpecularKind::kSchlick, 0},
-      {SpecularKind::kSchlickK, shade::ChooseSpecularParam(SpecularKind::kSchlickK, float(n), o.tolerance)},
-      {SpecularKind::kPoly2, 0}, {SpecularKind::kPoly3, 0},
-      {SpecularKind::kLyon, shade::ChooseSpecularParam(SpecularKind::kLyon, float(n), o.tolerance)}};
-  // γ range: until the exact lobe is below 1e-3, with room for the tails.
+  const std::vector<std::pair<SpecularKind, int>> curves = {
+      {SpecularKind::kExact, 0},
+      {SpecularKind::kCosK, 1},
+      {SpecularKind::kCosK, 3},
+      {SpecularKind::kSchlick, 0},
+      {SpecularKind::kSchlickK,
+       shade::ChooseSpecularParam(SpecularKind::kSchlickK, float(n), o.tolerance)},
+      {SpecularKind::kPoly2, 0},
+      {SpecularKind::kPoly3, 0},
+      {SpecularKind::kLyon,
+       shade::ChooseSpecularParam(SpecularKind::kLyon, float(n), o.tolerance)}};
   const double gEnd = std::min(90.0, 1.6 * std::acos(std::pow(1e-3, 1 / n)) * 180 / std::numbers::pi);
   const int samples = 1200;
-  auto gammaAt = [&](int i) { return gEnd * i / samples; };
-
-  const int W = 1420, panelH = 420, right = 1060;  // legends right of the plot areas
-  plot::Canvas canvas(W, 3 * (panelH + 120) + 40);
-  char title[160];
-
-  plot::Panel a{130, 60, right, 60 + panelH, 0, gEnd, -0.02, 1.02};
-  std::snprintf(title, sizeof title, "cos^n(gamma) and the approximations, n = %g", n);
-  a.title = title;
-  a.xlabel = "gamma (degrees)";
-  a.ylabel = "specular power";
-  plot::Panel b{130, a.y1 + 120, right, a.y1 + 120 + panelH, 0, gEnd, 0, 0};
-  std::snprintf(title, sizeof title, "error (approximation - exact) against gamma, n = %g, tolerance %.4g", n,
-                double(o.tolerance));
-  b.title = title;
-  b.xlabel = "gamma (degrees)";
-  b.ylabel = "error";
-
-  Series exact{"exact", {0, 0, 0}, {}, {}, 2.6};
-  for (int i = 0; i <= samples; ++i) {
-    exact.x.push_back(gammaAt(i));
-    exact.y.push_back(std::pow(std::cos(gammaAt(i) * std::numbers::pi / 180), n));
-  }
-  a.series.push_back(exact);
-  double emin = 0, emax = 0;
-  for (size_t c = 0; c < curves.size(); ++c) {
-    const SpecularEval e = shade::MakeSpecular(curves[c].first, curves[c].second, float(n));
-    Series s{Label(curves[c].first, curves[c].second), colorOf(curves[c].first, curves[c].second)};
-    Series d = s;
+  std::printf("panel,evaluator,param,n,tolerance,gamma_deg,value\n");
+  for (const auto& [kind, param] : curves) {
+    const SpecularEval e = shade::MakeSpecular(kind, param, float(n));
     for (int i = 0; i <= samples; ++i) {
-      const double t = std::cos(gammaAt(i) * std::numbers::pi / 180);
-      const double v = shade::EvalSpecularDouble(e, n, t);
-      s.x.push_back(gammaAt(i));
-      s.y.push_back(v);
-      d.x.push_back(gammaAt(i));
-      d.y.push_back(v - std::pow(t, n));
-      emin = std::min(emin, d.y.back());
-      emax = std::max(emax, d.y.back());
+      const double gamma = gEnd * i / samples;
+      const double v = shade::EvalSpecularDouble(e, n, std::cos(gamma * std::numbers::pi / 180));
+      std::printf("curve,%s,%s,%g,%.9g,%.9g,%.9g\n", shade::ToString(kind),
+                  ParamText(kind, param).c_str(), n, double(o.tolerance), gamma, v);
     }
-    a.series.push_back(s);
-    b.series.push_back(d);
   }
-  const double pad = 0.05 * (emax - emin);
-  b.ymin = emin - pad, b.ymax = emax + pad;
-  b.series.push_back({"+-tolerance", {0, 0, 0}, {0, gEnd}, {o.tolerance, o.tolerance}, 1.2, 6});
-  b.series.push_back({"", {0, 0, 0}, {0, gEnd}, {-o.tolerance, -o.tolerance}, 1.2, 6});
-  a.legendX = b.legendX = right + 20;
-  plot::DrawPanel(canvas, a);
-  plot::DrawPanel(canvas, b);
-
-  // Max error against n (log-log), fixed parameters.
-  plot::Panel c{130, b.y1 + 120, right, b.y1 + 120 + panelH, 1, 1000, 1e-6, 1, true, true};
-  c.title = "max abs error over gamma in [0, 90] against n";
-  c.xlabel = "n";
-  c.ylabel = "max abs error";
   const std::vector<std::pair<SpecularKind, int>> fixed = {
-      {SpecularKind::kCosK, 1},     {SpecularKind::kCosK, 3}, {SpecularKind::kSchlick, 0},
+      {SpecularKind::kCosK, 1},     {SpecularKind::kCosK, 3},     {SpecularKind::kSchlick, 0},
       {SpecularKind::kSchlickK, 2}, {SpecularKind::kSchlickK, 8}, {SpecularKind::kPoly2, 0},
-      {SpecularKind::kPoly3, 0},    {SpecularKind::kLyon, 4}, {SpecularKind::kLyon, 8}};
+      {SpecularKind::kPoly3, 0},    {SpecularKind::kLyon, 4},     {SpecularKind::kLyon, 8}};
   std::vector<double> ns;
   for (int i = 0; i <= 40; ++i) ns.push_back(std::min(1000.0, std::pow(2.0, i / 4.0)));
-  std::vector<Series> errSeries(fixed.size());
-  tbb::parallel_for(size_t(0), fixed.size(), [&](size_t f) {
-    Series s{Label(fixed[f].first, fixed[f].second), colorOf(fixed[f].first, fixed[f].second)};
-    for (double nv : ns) {
-      const double err = shade::SpecularMaxError(shade::MakeSpecular(fixed[f].first, fixed[f].second, float(nv)),
-                                                 nv, 2048, 1e300);
-      s.x.push_back(nv);
-      s.y.push_back(std::max(err, 1e-7));
-    }
-    errSeries[f] = s;
+  std::vector<double> err(fixed.size() * ns.size());
+  tbb::parallel_for(size_t(0), err.size(), [&](size_t i) {
+    const auto& [kind, param] = fixed[i / ns.size()];
+    const double nv = ns[i % ns.size()];
+    err[i] = shade::SpecularMaxError(shade::MakeSpecular(kind, param, float(nv)), nv, 2048, 1e300);
   });
-  c.series = errSeries;
-  c.series.push_back({"tolerance", {0, 0, 0}, {1, 1000}, {o.tolerance, o.tolerance}, 1.2, 6});
-  c.legendX = right + 20;
-  plot::DrawPanel(canvas, c);
-  (void)rows;
-  WriteImage(canvas.image(), o.plot);
+  for (size_t i = 0; i < err.size(); ++i) {
+    const auto& [kind, param] = fixed[i / ns.size()];
+    std::printf("max_error,%s,%s,%.9g,%.9g,,%.9g\n", shade::ToString(kind),
+                ParamText(kind, param).c_str(), ns[i % ns.size()], double(o.tolerance), err[i]);
+  }
 }
 
 }  // namespace
 
 int RunBrdf(const BrdfOptions& o) {
-  if (!o.plot.empty()) ImageFormatFromPath(o.plot);  // a bad extension fails before any work
+  if (o.samples) {
+    PrintSamples(o);
+    return 0;
+  }
   std::vector<Row> rows;
   for (SpecularKind kind : kKinds)
     for (int p : shade::TableParams(kind))
@@ -248,7 +197,6 @@ int RunBrdf(const BrdfOptions& o) {
       }
     std::printf("  max_rel_half: max relative error where exact >= 1/2; fwhm: relative error of the half-maximum angle\n");
   }
-  if (!o.plot.empty()) WritePlot(o, rows);
   return 0;
 }
 

@@ -39,11 +39,12 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o);
 // directory, or a directory that does not exist.
 void CheckOutputPath(const std::string& output);
 
-// fastshade brdf: the error table and plots of the specular evaluators (brdf.cc).
+// fastshade brdf: the error table of the specular evaluators, or the samples that
+// bench/plot_brdf.py plots (brdf.cc).
 struct BrdfOptions {
   bool csv = false;
-  std::string plot;  // PNG path, empty: no plot
-  float plotN = 64;
+  bool samples = false;  // --samples: the plot's data as CSV instead of the table
+  float plotN = 64;      // exponent of the sampled curves
   float tolerance = 1.0f / 255.0f;
   double benchMs = 20;  // time per evaluator for ns_per_eval; 0: skip timing
 };
@@ -54,10 +55,9 @@ int RunBrdf(const BrdfOptions& options);
 void SelectSimdTarget(const std::string& name);
 
 // What `bench --method all` adds: the tolerances (intensity, in (0, 1]) at which the
-// blocked Phong methods run, and the quality-speed plot to write (PNG; empty: none).
+// blocked Phong methods run.
 struct BenchAllOptions {
   std::vector<float> tolerances{1.0f / 255.0f};
-  std::string plot;
 };
 
 int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmup, bool json,

@@ -1,6 +1,7 @@
 // fastshade: the command line, a thin layer over the library.
 //   fastshade render [SCENE.json | MODEL] [-o out.png] [overrides]
 //   fastshade bench  [SCENE.json | MODEL] [--frames N] [--json] [overrides]
+//   fastshade brdf   [--csv | --samples [--n N]]
 #include <CLI/CLI.hpp>
 
 #include <sys/resource.h>
@@ -158,6 +159,14 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
       ->check(CLI::PositiveNumber);
 }
 
+// The plots are drawn by bench/plot_*.py from what the commands print, so that the binary
+// needs no Python (README.md); `--plot` is kept only so that using it names the script.
+void AddRemovedPlot(CLI::App* cmd, const std::string& instead) {
+  cmd->add_option_function<std::string>(
+         "--plot", [](const std::string&) {}, "Removed: " + instead)
+      ->check(CLI::Validator([instead](std::string&) { return "removed: " + instead; }, ""));
+}
+
 double MsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
@@ -190,21 +199,32 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", benchThreads, "Worker threads (default 0: all cores)");
   bench->add_option("--frames", frames, "Timed frames (default 20)");
   bench->add_option("--warmup", warmup, "Untimed frames first (default 2)");
-  bench->add_flag("--json", json, "Machine-readable output (one JSON object)");
+  bench->add_flag("--json", json, "Machine-readable output (one JSON object per line)");
   bench->add_flag("--scalar-reference", benchScalar, "Use the scalar reference kernels instead of SIMD");
   bench->add_option("--tolerances", benchTolerances,
                     "With --method all: run the accelerated Phong methods at each of these tolerances, in 8-bit "
                     "levels (e.g. 1,2,4,8; default: --tolerance)");
-  bench->add_option("--plot", benchAll.plot,
-                    "With --method all: write the quality-speed plot (PNG: PSNR against exact over Mpixels/s)");
+  AddRemovedPlot(
+      bench,
+      "bench/plot_quality_speed.py draws the quality-speed plot from --json: fastshade bench ... "
+      "--method all --json > qs.json; python3 bench/plot_quality_speed.py qs.json -o qs.png");
   bench->add_option("--simd-target", benchTarget,
                     "Run the SIMD kernels of this target (AVX3, AVX2, SSE4, SSSE3, SCALAR; default: the best this CPU runs)");
 
   cli::BrdfOptions brdfOpts;
-  CLI::App* brdf = app.add_subcommand("brdf", "Error table and plots of the specular power evaluators");
-  brdf->add_flag("--csv", brdfOpts.csv, "Print the table as CSV");
-  brdf->add_option("--plot", brdfOpts.plot, "Write a plot (PNG): curves and error against the angle, max error against n");
-  brdf->add_option("--n", brdfOpts.plotN, "Exponent of the plot's curves (default 64)")->check(CLI::PositiveNumber);
+  CLI::App* brdf = app.add_subcommand(
+      "brdf", "Error table of the specular power evaluators, and the samples of its plots");
+  CLI::Option* csv = brdf->add_flag("--csv", brdfOpts.csv, "Print the table as CSV");
+  brdf->add_flag("--samples", brdfOpts.samples,
+                 "Print, as CSV, the curves at --n and the max error against n that "
+                 "bench/plot_brdf.py plots")
+      ->excludes(csv);
+  AddRemovedPlot(
+      brdf,
+      "bench/plot_brdf.py draws the plots from --samples: fastshade brdf --samples --n 64 > "
+      "samples.csv; python3 bench/plot_brdf.py samples.csv -o plot.png");
+  brdf->add_option("--n", brdfOpts.plotN, "Exponent of the sampled curves (default 64)")
+      ->check(CLI::PositiveNumber);
   brdf->add_option("--tolerance", brdfOpts.tolerance, "Tolerance for the parameter choices shown (default 1/255)")
       ->check(CLI::Range(1e-6, 1.0));
   brdf->add_option("--bench-ms", brdfOpts.benchMs, "Time spent timing each evaluator (ms; 0: no timing)")
@@ -255,9 +275,8 @@ int main(int argc, char** argv) {
           pos = comma + 1;
         }
       }
-      if ((!benchAll.plot.empty() || !benchTolerances.empty()) && benchOpts.method != "all")
-        throw cli::UsageError("--plot and --tolerances need --method all");
-      if (!benchAll.plot.empty()) cli::CheckOutputPath(benchAll.plot);
+      if (!benchTolerances.empty() && benchOpts.method != "all")
+        throw cli::UsageError("--tolerances needs --method all");
       return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
     }
     // The worker threads start on a thread of their own while this one checks the output
