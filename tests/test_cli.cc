@@ -142,6 +142,66 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
 }
 
+// Each option's CLI11 validator: a bad value is one line naming the option, exit status 2,
+// and no output file.
+TEST_F(CliTest, ValidatorsRejectBadValues) {
+  const std::string render =
+      "render " + Data("models/cube.obj") + " -o " + (dir_ / "out.png").string();
+  const std::string bench = "bench " + Data("models/cube.obj") + " --frames 1";
+  const std::pair<std::string, std::string> cases[] = {
+      {render + " --size 10x", "--size"},
+      {render + " --size 64x-4", "--size"},
+      {render + " --shading Phong", "--shading"},
+      {render + " --background 0.1,0.2", "--background"},
+      {render + " --background 0.1,0.2,0.3,0.4", "--background"},
+      {render + " --background 0,0,2", "--background"},
+      {render + " --background nan,0,0", "--background"},
+      {render + " --cull front", "--cull"},
+      {render + " --threads many", "--threads"},
+      {render + " --crease-angle 181", "--crease-angle"},
+      {render + " --crease-angle nan", "--crease-angle"},
+      {render + " --tolerance 1.5", "--tolerance"},
+      {render + " --specular-tolerance 0", "--specular-tolerance"},
+      {render + " --shininess -1", "--shininess"},
+      {render + " --max-triangles 0", "--max-triangles"},
+      {bench + " --threads -2", "--threads"},
+      {bench + " --warmup -1", "--warmup"},
+      {bench + " --frames x", "--frames"},
+      {bench + " --shading phong --method all --tolerances 0", "--tolerances"},
+      {bench + " --shading phong --method all --tolerances 1,256", "--tolerances"},
+      {"brdf --n 0", "--n"},
+      {"brdf --tolerance 2", "--tolerance"},
+      {"brdf --bench-ms -1", "--bench-ms"},
+      {"brdf --csv --samples", "--csv excludes --samples"},
+  };
+  for (const auto& [args, option] : cases) ExpectFailure(args, 2, {"fastshade: " + option});
+  EXPECT_FALSE(fs::exists(dir_ / "out.png"));
+}
+
+// What the validators accept reaches the scene: WIDTHxHEIGHT (either x), R,G,B, the cull
+// mode, and a model after the comma-separated options is still the input.
+TEST_F(CliTest, ValidatedValuesReachTheScene) {
+  const fs::path png = dir_ / "red.png";
+  ASSERT_EQ(Run("render --size 48X32 --background 1,0,0 --cull none --shading flat " +
+                Data("models/cube.obj") + " -o " + png.string())
+                .status,
+            0);
+  const Image image = ReadImage(png.string());
+  EXPECT_EQ(image.width, 48);
+  EXPECT_EQ(image.height, 32);
+  EXPECT_EQ(image.rgb[0], 255);  // the corner is background
+  EXPECT_EQ(image.rgb[1], 0);
+  EXPECT_EQ(image.rgb[2], 0);
+  std::string out;
+  ASSERT_EQ(Run("bench --shading phong --method all --tolerances 2,4 " + Data("models/cube.obj") +
+                    " --size 32x32 --frames 1 --warmup 0 --threads 1 --json",
+                &out)
+                .status,
+            0);
+  EXPECT_THAT(out, HasSubstr("\"variant\":\"slerp@4\""));
+  EXPECT_THAT(out, HasSubstr("cube.obj"));
+}
+
 // The plots are drawn by bench/plot_*.py now; --plot says so and writes nothing.
 TEST_F(CliTest, PlotOptionPointsToTheScripts) {
   const fs::path png = dir_ / "p.png";

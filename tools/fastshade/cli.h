@@ -12,15 +12,15 @@ namespace fastshade::cli {
 // Settings common to `render` and `bench` that override the scene.
 struct SceneOverrides {
   std::string input;  // SCENE.json, a model file, or empty for the built-in scene
-  std::string size;   // "WxH"
-  std::string shading;
+  int width = 0, height = 0;  // --size WIDTHxHEIGHT; 0: the scene's
+  std::optional<ShadingModel> shading;
   std::string method;
   std::string specular;                    // --specular NAME[:PARAM]
   std::optional<float> specularTolerance;  // --specular-tolerance
   std::optional<float> tolerance;          // --tolerance (Phong methods)
   std::optional<float> shininess;
-  std::string background;  // "R,G,B"
-  std::string cull;
+  std::vector<float> background;  // --background R,G,B; empty: the scene's
+  std::optional<CullMode> cull;
   bool twoSided = false;
   bool perspectiveCorrect = false;
   bool adaptive = false;  // --adaptive (METHODS.md §9)

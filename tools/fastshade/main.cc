@@ -2,19 +2,26 @@
 //   fastshade render [SCENE.json | MODEL] [-o out.png] [overrides]
 //   fastshade bench  [SCENE.json | MODEL] [--frames N] [--json] [overrides]
 //   fastshade brdf   [--csv | --samples [--n N]]
+// Every option's range or set is checked by its CLI11 validator, so that a bad value is a
+// parse error: one line, exit status 2, before any work.
 #include <CLI/CLI.hpp>
 
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <sstream>
+#include <limits>
+#include <map>
+#include <string_view>
 #include <system_error>
 #include <thread>
+#include <vector>
 
 #include "cli.h"
 #include "shade/specular.h"
@@ -25,27 +32,6 @@ namespace {
 std::string Lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-void ParseSize(const std::string& text, int* w, int* h) {
-  int a = 0, b = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X'))
-    throw UsageError("--size: expected WIDTHxHEIGHT, got '" + text + "'");
-  if (a < 1 || b < 1 || a > kMaxImageSide || b > kMaxImageSide)
-    throw UsageError("--size: " + text + " is out of range (1 to " + std::to_string(kMaxImageSide) + " per side)");
-  *w = a;
-  *h = b;
-}
-
-Vec3 ParseColor(const std::string& text) {
-  float v[3];
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%f,%f,%f%c", &v[0], &v[1], &v[2], &extra) != 3)
-    throw UsageError("--background: expected R,G,B with values in [0, 1], got '" + text + "'");
-  for (float c : v)
-    if (!(c >= 0.0f && c <= 1.0f)) throw UsageError("--background: values must be in [0, 1], got '" + text + "'");
-  return {v[0], v[1], v[2]};
 }
 
 }  // namespace
@@ -64,9 +50,8 @@ void CheckOutputPath(const std::string& output) {
   if (!fs::is_directory(dir, ec)) throw Error(output + ": cannot write: directory '" + dir.string() + "' does not exist");
 }
 
+// The ranges and names of the options were checked by their CLI11 validators (main below).
 Scene LoadSceneWithOverrides(const SceneOverrides& o) {
-  if (!(o.creaseAngle >= 0.0f && o.creaseAngle <= 180.0f))
-    throw UsageError("--crease-angle: must be in [0, 180] degrees, got " + std::to_string(o.creaseAngle));
   LoadOptions load;
   load.crease_angle_deg = o.creaseAngle;
   load.max_triangles = o.maxTriangles;
@@ -78,12 +63,14 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   } else {
     scene = SceneFromModel(o.input, load);
   }
-  if (!o.size.empty()) ParseSize(o.size, &scene.width, &scene.height);
-  if (!o.shading.empty()) {
-    const auto model = ParseShadingModel(o.shading);
-    if (!model) throw UsageError("--shading: expected flat, gouraud or phong, got '" + o.shading + "'");
-    if (*model != scene.shading.model) scene.shading.method.clear();  // the scene's method was for another model
-    scene.shading.model = *model;
+  if (o.width > 0) {
+    scene.width = o.width;
+    scene.height = o.height;
+  }
+  if (o.shading) {
+    if (*o.shading != scene.shading.model)
+      scene.shading.method.clear();  // the scene's method was for another model
+    scene.shading.model = *o.shading;
   }
   if (!o.method.empty()) scene.shading.method = o.method;
   if (!o.specular.empty()) {
@@ -94,25 +81,13 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
     }
     scene.shading.specular = o.specular;
   }
-  if (o.specularTolerance) {
-    if (!(*o.specularTolerance > 0.0f && *o.specularTolerance <= 1.0f))
-      throw UsageError("--specular-tolerance: must be in (0, 1]");
-    scene.shading.specular_tolerance = *o.specularTolerance;
-  }
-  if (o.tolerance) {
-    if (!(*o.tolerance > 0.0f && *o.tolerance <= 1.0f)) throw UsageError("--tolerance: must be in (0, 1]");
-    scene.shading.tolerance = *o.tolerance;
-  }
-  if (o.shininess) {
-    if (!(*o.shininess >= 0.0f)) throw UsageError("--shininess: must be >= 0");
+  if (o.specularTolerance) scene.shading.specular_tolerance = *o.specularTolerance;
+  if (o.tolerance) scene.shading.tolerance = *o.tolerance;
+  if (o.shininess)
     for (Model& m : scene.models) m.material.shininess = *o.shininess;
-  }
-  if (!o.background.empty()) scene.background = ParseColor(o.background);
-  if (!o.cull.empty()) {
-    if (o.cull == "back") scene.cull = CullMode::kBack;
-    else if (o.cull == "none") scene.cull = CullMode::kNone;
-    else throw UsageError("--cull: expected back or none, got '" + o.cull + "'");
-  }
+  if (o.background.size() == 3)
+    scene.background = {o.background[0], o.background[1], o.background[2]};
+  if (o.cull) scene.cull = *o.cull;
   if (o.twoSided) scene.two_sided = true;
   if (o.perspectiveCorrect) scene.shading.perspective_correct = true;
   if (o.adaptive) scene.shading.adaptive = true;
@@ -133,30 +108,108 @@ namespace {
 
 using namespace fastshade;
 
+// A CLI11 check with its rule in words: CLI::Range's own message prints the bounds with
+// std::to_string (for NonNegativeNumber all 309 digits of DBL_MAX), and NaN passes its
+// comparisons.
+CLI::Validator Rule(const CLI::Validator& check, const std::string& rule) {
+  return CLI::Validator(
+      [check, rule](std::string& input) {
+        if (std::isnan(std::strtod(input.c_str(), nullptr)) || !check(std::string(input)).empty())
+          return rule + ", got '" + input + "'";
+        return std::string();
+      },
+      "");
+}
+
+// In (0, 1] as a float: a positive value that rounds to a float 0 is refused too.
+const CLI::Range kUnitInterval(std::numeric_limits<float>::min(), 1.0f);
+
+// WIDTHxHEIGHT (or X), each side in [1, kMaxImageSide]: sets the sides and returns an empty
+// string, or returns what is wrong.
+std::string ParseImageSize(const std::string& text, int* width, int* height) {
+  const std::string_view all(text);
+  auto side = [](std::string_view digits, int* out) {
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), *out);
+    return ec == std::errc() && end == digits.data() + digits.size();
+  };
+  const size_t x = all.find_first_of("xX");
+  if (x == std::string_view::npos || !side(all.substr(0, x), width) ||
+      !side(all.substr(x + 1), height))
+    return "expected WIDTHxHEIGHT, got '" + text + "'";
+  if (*width < 1 || *height < 1 || *width > kMaxImageSide || *height > kMaxImageSide)
+    return text + " is out of range (1 to " + std::to_string(kMaxImageSide) + " per side)";
+  return "";
+}
+
+// The shading models' names for messages; what --shading accepts is ParseShadingModel's
+// decision.
+std::string ShadingModelNames() {
+  std::string names;
+  for (ShadingModel m : {ShadingModel::kFlat, ShadingModel::kGouraud, ShadingModel::kPhong})
+    names += (names.empty() ? "" : ", ") + std::string(ToString(m));
+  return names;
+}
+
+const std::map<std::string, CullMode> kCullModes{{"back", CullMode::kBack},
+                                                 {"none", CullMode::kNone}};
+
 void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
   cmd->add_option("input", o->input, "Scene file (.json) or model (.obj .ply .stl .gltf .glb); none: the built-in teapot scene");
-  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT");
-  cmd->add_option("--shading", o->shading, "Shading model: flat, gouraud or phong");
+  cmd->add_option_function<std::string>(
+         "--size", [o](const std::string& text) { ParseImageSize(text, &o->width, &o->height); },
+         "Image size WIDTHxHEIGHT")
+      ->type_name("WIDTHxHEIGHT")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            int w = 0, h = 0;
+            return ParseImageSize(text, &w, &h);
+          },
+          ""));
+  const std::string models = ShadingModelNames();
+  cmd->add_option_function<std::string>(
+         "--shading", [o](const std::string& name) { o->shading = ParseShadingModel(name); },
+         "Shading model: " + models)
+      ->check(CLI::Validator(
+          [models](std::string& name) {
+            return ParseShadingModel(name) ? std::string()
+                                           : "expected one of " + models + ", got '" + name + "'";
+          },
+          ""));
   cmd->add_option("--method", o->method, "Method of the shading model (see docs/scene-format.md); bench: all for every method");
-  cmd->add_option("--shininess", o->shininess, "Specular exponent for every material");
+  cmd->add_option("--shininess", o->shininess, "Specular exponent for every material")
+      ->check(Rule(CLI::NonNegativeNumber, "must be 0 or more"));
   cmd->add_option("--specular", o->specular,
                   "Specular power evaluator: exact, cosk, schlick, schlick-k, poly2, poly3, lyon (NAME:PARAM "
                   "fixes k or j, e.g. cosk:3, lyon:7) or auto (docs/SPECULAR.md)");
-  cmd->add_option("--specular-tolerance", o->specularTolerance,
-                  "Max abs error of the specular power for auto and a NAME without parameter (default 1/255)");
+  cmd->add_option(
+         "--specular-tolerance", o->specularTolerance,
+         "Max abs error of the specular power for auto and a NAME without parameter, in (0, 1] "
+         "(default 1/255)")
+      ->check(Rule(kUnitInterval, "must be in (0, 1]"));
   cmd->add_option("--tolerance", o->tolerance,
-                  "Max intensity error an accelerated Phong method (adaptive-normalize, slerp, hybrid) may add "
-                  "against exact (default 1/255; docs/PHONG.md)");
-  cmd->add_option("--background", o->background, "Background colour R,G,B in [0, 1]");
-  cmd->add_option("--cull", o->cull, "Face culling: back or none");
+                  "Max intensity error an accelerated Phong method (adaptive-normalize, slerp, "
+                  "hybrid) may add against exact, in (0, 1] (default 1/255; docs/PHONG.md)")
+      ->check(Rule(kUnitInterval, "must be in (0, 1]"));
+  // One argument split at the commas: a model after it stays the input.
+  cmd->add_option("--background", o->background, "Background colour R,G,B in [0, 1]")
+      ->delimiter(',')
+      ->expected(3)
+      ->allow_extra_args(false)
+      ->check(Rule(CLI::Range(0.0, 1.0), "values must be in [0, 1]"));
+  cmd->add_option_function<std::string>(
+         "--cull", [o](const std::string& name) { o->cull = kCullModes.at(name); }, "Face culling")
+      ->check(CLI::IsMember(kCullModes));
   cmd->add_flag("--two-sided", o->twoSided, "Light back faces with flipped normals");
   cmd->add_flag("--perspective-correct", o->perspectiveCorrect, "Interpolate perspective-correctly");
   cmd->add_flag("--adaptive", o->adaptive,
                 "Adaptive shading: the diffuse-only model where no highlight can show (at most 1 level off; "
                 "docs/HIGHLIGHTS.md)");
-  cmd->add_option("--crease-angle", o->creaseAngle, "Crease angle in degrees for computed normals (default 180: smooth)");
-  cmd->add_option("--max-triangles", o->maxTriangles, "Refuse models with more triangles than this, in all (default 50000000)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--crease-angle", o->creaseAngle,
+                  "Crease angle in degrees for computed normals (default 180: smooth)")
+      ->check(Rule(CLI::Range(0.0, 180.0), "must be in [0, 180] degrees"));
+  cmd->add_option("--max-triangles", o->maxTriangles,
+                  "Refuse models with more triangles than this, in all (default 50000000)")
+      ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
 }
 
 // The plots are drawn by bench/plot_*.py from what the commands print, so that the binary
@@ -178,6 +231,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "fastshade 0.1.0");
   app.require_subcommand(0, 1);
 
+  const CLI::Validator threadCount = Rule(CLI::NonNegativeNumber, "must be 0 (all cores) or more");
+
   cli::SceneOverrides renderOpts;
   std::string output = "fastshade.png";
   int renderThreads = 0;
@@ -185,25 +240,36 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "Render a scene or model to an image (PNG or PPM)");
   AddSceneOptions(render, &renderOpts);
   render->add_option("-o,--output", output, "Output image (.png or .ppm)");
-  render->add_option("--threads", renderThreads, "Worker threads (default 0: all cores)");
+  render->add_option("--threads", renderThreads, "Worker threads (default 0: all cores)")
+      ->check(threadCount);
   render->add_flag("--timings", timings, "Print load, render and encode times to stderr");
   render->add_flag("--scalar-reference", renderScalar, "Use the scalar reference kernels instead of SIMD");
 
   cli::SceneOverrides benchOpts;
   int benchThreads = 0, frames = 20, warmup = 2;
   bool json = false, benchScalar = false;
-  std::string benchTarget, benchTolerances;
+  std::string benchTarget;
+  std::vector<float> benchLevels;
   cli::BenchAllOptions benchAll;
   CLI::App* bench = app.add_subcommand("bench", "Render repeatedly and report frame time and throughput");
   AddSceneOptions(bench, &benchOpts);
-  bench->add_option("--threads", benchThreads, "Worker threads (default 0: all cores)");
-  bench->add_option("--frames", frames, "Timed frames (default 20)");
-  bench->add_option("--warmup", warmup, "Untimed frames first (default 2)");
+  bench->add_option("--threads", benchThreads, "Worker threads (default 0: all cores)")
+      ->check(threadCount);
+  bench->add_option("--frames", frames, "Timed frames (default 20)")
+      ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
+  bench->add_option("--warmup", warmup, "Untimed frames first (default 2)")
+      ->check(Rule(CLI::NonNegativeNumber, "must be 0 or more"));
   bench->add_flag("--json", json, "Machine-readable output (one JSON object per line)");
   bench->add_flag("--scalar-reference", benchScalar, "Use the scalar reference kernels instead of SIMD");
-  bench->add_option("--tolerances", benchTolerances,
-                    "With --method all: run the accelerated Phong methods at each of these tolerances, in 8-bit "
-                    "levels (e.g. 1,2,4,8; default: --tolerance)");
+  bench
+      ->add_option("--tolerances", benchLevels,
+                   "With --method all: run the accelerated Phong methods at each of these "
+                   "tolerances, in 8-bit levels (e.g. 1,2,4,8; default: --tolerance)")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->type_name("LEVELS")
+      ->check(Rule(CLI::Range(std::numeric_limits<float>::min(), 255.0f),
+                   "levels must be in (0, 255]"));
   AddRemovedPlot(
       bench,
       "bench/plot_quality_speed.py draws the quality-speed plot from --json: fastshade bench ... "
@@ -224,11 +290,13 @@ int main(int argc, char** argv) {
       "bench/plot_brdf.py draws the plots from --samples: fastshade brdf --samples --n 64 > "
       "samples.csv; python3 bench/plot_brdf.py samples.csv -o plot.png");
   brdf->add_option("--n", brdfOpts.plotN, "Exponent of the sampled curves (default 64)")
-      ->check(CLI::PositiveNumber);
-  brdf->add_option("--tolerance", brdfOpts.tolerance, "Tolerance for the parameter choices shown (default 1/255)")
-      ->check(CLI::Range(1e-6, 1.0));
-  brdf->add_option("--bench-ms", brdfOpts.benchMs, "Time spent timing each evaluator (ms; 0: no timing)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(Rule(CLI::PositiveNumber, "must be more than 0"));
+  brdf->add_option("--tolerance", brdfOpts.tolerance,
+                   "Tolerance for the parameter choices shown (default 1/255)")
+      ->check(Rule(CLI::Range(1e-6, 1.0), "must be in [1e-6, 1]"));
+  brdf->add_option("--bench-ms", brdfOpts.benchMs,
+                   "Time spent timing each evaluator (ms; 0: no timing)")
+      ->check(Rule(CLI::NonNegativeNumber, "must be 0 or more"));
 
   try {
     app.parse(argc, argv);
@@ -249,33 +317,15 @@ int main(int argc, char** argv) {
   }
 
   try {
-    auto threadsInRange = [](int threads) {
-      if (threads < 0) throw cli::UsageError("--threads: must be 0 (all cores) or more, got " + std::to_string(threads));
-    };
-    threadsInRange(renderThreads);
-    threadsInRange(benchThreads);
-    if (frames < 1) throw cli::UsageError("--frames: must be at least 1, got " + std::to_string(frames));
-    if (warmup < 0) throw cli::UsageError("--warmup: must be 0 or more, got " + std::to_string(warmup));
     if (*brdf) return cli::RunBrdf(brdfOpts);
     if (*bench && !benchTarget.empty()) cli::SelectSimdTarget(benchTarget);
     if (*bench) {
       benchAll.tolerances = {benchOpts.tolerance.value_or(1.0f / 255.0f)};
-      if (!benchTolerances.empty()) {
+      if (!benchLevels.empty()) {
         benchAll.tolerances.clear();
-        size_t pos = 0;
-        while (pos <= benchTolerances.size()) {
-          const size_t comma = std::min(benchTolerances.find(',', pos), benchTolerances.size());
-          const std::string item = benchTolerances.substr(pos, comma - pos);
-          char* endPtr = nullptr;
-          const float levels = std::strtof(item.c_str(), &endPtr);
-          if (item.empty() || *endPtr != '\0' || !(levels > 0.0f && levels <= 255.0f))
-            throw cli::UsageError("--tolerances: expected levels in (0, 255] separated by commas, got '" +
-                                  benchTolerances + "'");
-          benchAll.tolerances.push_back(levels / 255.0f);
-          pos = comma + 1;
-        }
+        for (float levels : benchLevels) benchAll.tolerances.push_back(levels / 255.0f);
       }
-      if (!benchTolerances.empty() && benchOpts.method != "all")
+      if (!benchLevels.empty() && benchOpts.method != "all")
         throw cli::UsageError("--tolerances needs --method all");
       return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
     }
