@@ -71,27 +71,24 @@ def main():
     xmax = max(r["mpixels_per_s"] for r in rows)
     fig, ax = plt.subplots(figsize=(11, 7.2), dpi=100)
     methods = list(dict.fromkeys(r["method"] for r in rows))
+    labels = []  # [x, y, [levels], colour]: a tolerant variant is "method@levels"
     for m, method in enumerate(methods):
         points = [r for r in rows if r["method"] == method]
         x = [r["mpixels_per_s"] for r in points]
         y = [top if r["psnr_db"] >= IDENTICAL_DB else r["psnr_db"] for r in points]
         color = COLORS[m % len(COLORS)]
         ax.plot(x, y, "-x", color=color, markersize=10, markeredgewidth=2, linewidth=1.5, label=method)
-        # A tolerant variant is "method@levels": the levels beside its point, one label for
-        # the points of a method that fall together ("1,2,4,8").
-        labels = []  # [x, y, [levels]]
+        mine = []  # the points of a method that fall together get one label ("1,2,4,8")
         for r, px, py in zip(points, x, y):
             variant = r.get("variant", method)
             if "@" not in variant:
                 continue
-            near = [l for l in labels if abs(l[0] - px) < 0.015 * xmax and abs(l[1] - py) < 0.012 * (top - low)]
+            near = [l for l in mine if abs(l[0] - px) < 0.015 * xmax and abs(l[1] - py) < 0.012 * (top - low)]
             if near:
                 near[0][2].append(variant.split("@", 1)[1])
             else:
-                labels.append([px, py, [variant.split("@", 1)[1]]])
-        for px, py, levels in labels:
-            ax.annotate(",".join(levels), (px, py), textcoords="offset points", xytext=(7, 4), fontsize=8,
-                        color=color)
+                mine.append([px, py, [variant.split("@", 1)[1]], color])
+        labels += mine
     ax.axhline(top, color="0.6", linestyle=":", linewidth=1)
     ax.annotate("identical to {}".format(methods[0]), (0, top), textcoords="offset points", xytext=(4, 4),
                 fontsize=9, color="0.35")
@@ -102,12 +99,38 @@ def main():
     ax.set_title(title)
     ax.grid(True, color="0.9")
     legend = ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1), title="method", frameon=True)
-    if any("@" in r.get("variant", "") for r in rows):
+    if labels:
         ax.text(1.02, 0.02, "numbers: tolerance\nin 8-bit levels", transform=ax.transAxes, fontsize=9,
                 color="0.35", va="bottom")
     fig.tight_layout()
+    place_labels(ax, labels, [(r["mpixels_per_s"], top if r["psnr_db"] >= IDENTICAL_DB else r["psnr_db"])
+                              for r in rows])
     fig.savefig(args.output, bbox_extra_artists=[legend])
 
+
+def place_labels(ax, labels, markers):
+    """Each label beside its point on the first side where it covers no other label and no
+    marker (the lines of a method run down to the right: up-right and down-left first)."""
+    to_points = 72 / ax.figure.dpi
+    def at(x, y):
+        px, py = ax.transData.transform((x, y))
+        return px * to_points, py * to_points
+    taken = [(mx - 6, my - 6, mx + 6, my + 6) for mx, my in (at(x, y) for x, y in markers)]
+    sides = [(7, 3, "left"), (-7, -12, "right"), (7, -12, "left"), (-7, 3, "right")]
+    for x, y, levels, color in labels:
+        text = ",".join(levels)
+        px, py = at(x, y)
+        width, height = 4.8 * len(text), 8
+        def box(side):
+            dx, dy, align = side
+            left = px + dx if align == "left" else px + dx - width
+            return (left, py + dy, left + width, py + dy + height)
+        def free(b):
+            return all(b[2] <= t[0] or b[0] >= t[2] or b[3] <= t[1] or b[1] >= t[3] for t in taken
+                       if t != (px - 6, py - 6, px + 6, py + 6))
+        side = next((s for s in sides if free(box(s))), sides[0])
+        taken.append(box(side))
+        ax.annotate(text, (x, y), textcoords="offset points", xytext=side[:2], ha=side[2], fontsize=8, color=color)
 
 if __name__ == "__main__":
     main()
