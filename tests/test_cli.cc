@@ -2,6 +2,7 @@
 // the problem, and never a partial or replaced output file on failure.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 
@@ -32,18 +33,35 @@ class CliTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
 
-  // Runs the CLI with `args` (shell words), stdout discarded, stderr captured.
-  Result Run(const std::string& args) {
-    const fs::path errFile = dir_ / "stderr.txt";
-    const std::string cmd = std::string(FASTSHADE_CLI) + " " + args + " >/dev/null 2>" + errFile.string();
+  // Runs the CLI with `args` (shell words), stderr captured; stdout into `out` where given,
+  // else discarded.
+  Result Run(const std::string& args, std::string* out = nullptr) {
+    const fs::path errFile = dir_ / "stderr.txt", outFile = dir_ / "stdout.txt";
+    const std::string cmd = std::string(FASTSHADE_CLI) + " " + args + " >" +
+                            (out ? outFile.string() : std::string("/dev/null")) + " 2>" +
+                            errFile.string();
     const int raw = std::system(cmd.c_str());
-    std::ifstream in(errFile);
+    if (out) *out = ReadText(outFile);
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ReadText(errFile)};
+  }
+
+  static std::string ReadText(const fs::path& path) {
+    std::ifstream in(path);
     std::stringstream ss;
     ss << in.rdbuf();
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+    return ss.str();
   }
 
   static std::string Data(const std::string& rel) { return std::string(FASTSHADE_TEST_DATA) + "/" + rel; }
+
+  // The python3 that imports matplotlib, or empty: Debian's python3-matplotlib is for
+  // /usr/bin/python3, and a python3 earlier on PATH (pyenv, a venv) may lack it.
+  static std::string PlotPython() {
+    for (const std::string python : {"python3", "/usr/bin/python3"})
+      if (std::system((python + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) == 0)
+        return python;
+    return "";
+  }
 
   // One failure: the given status, exactly one line on stderr containing every `parts`.
   void ExpectFailure(const std::string& args, int status, std::initializer_list<std::string> parts) {
@@ -115,13 +133,108 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
   ExpectFailure("render " + model + " --crease-angle -3", 2, {"--crease-angle"});
   ExpectFailure("render " + model + " --no-such-flag", 2, {"--no-such-flag"});
   ExpectFailure("render " + model + " --shading phong --method slerp --tolerance 0", 2, {"--tolerance"});
-  ExpectFailure("bench " + Data("models/cube.obj") + " --plot " + (dir_ / "p.png").string(), 2, {"--method all"});
+  ExpectFailure("bench " + Data("models/cube.obj") + " --tolerances 1,2", 2, {"--method all"});
   ExpectFailure("bench " + Data("models/cube.obj") + " --shading phong --method all --tolerances 1,x", 2,
                 {"--tolerances"});
   ExpectFailure("bench " + Data("models/cube.obj") + " --simd-target NEON", 2, {"--simd-target"});
   ExpectFailure("frobnicate", 2, {"frobnicate"});
   EXPECT_EQ(Run("").status, 2) << "no subcommand: help and a usage status";
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
+}
+
+// Each option's CLI11 validator: a bad value is one line naming the option, exit status 2,
+// and no output file.
+TEST_F(CliTest, ValidatorsRejectBadValues) {
+  const std::string render =
+      "render " + Data("models/cube.obj") + " -o " + (dir_ / "out.png").string();
+  const std::string bench = "bench " + Data("models/cube.obj") + " --frames 1";
+  const std::pair<std::string, std::string> cases[] = {
+      {render + " --size 10x", "--size"},
+      {render + " --size 64x-4", "--size"},
+      {render + " --shading Phong", "--shading"},
+      {render + " --background 0.1,0.2", "--background"},
+      {render + " --background 0.1,0.2,0.3,0.4", "--background"},
+      {render + " --background 0,0,2", "--background"},
+      {render + " --background nan,0,0", "--background"},
+      {render + " --cull front", "--cull"},
+      {render + " --threads many", "--threads"},
+      {render + " --crease-angle 181", "--crease-angle"},
+      {render + " --crease-angle nan", "--crease-angle"},
+      {render + " --tolerance 1.5", "--tolerance"},
+      {render + " --specular-tolerance 0", "--specular-tolerance"},
+      {render + " --shininess -1", "--shininess"},
+      {render + " --max-triangles 0", "--max-triangles"},
+      {bench + " --threads -2", "--threads"},
+      {bench + " --warmup -1", "--warmup"},
+      {bench + " --frames x", "--frames"},
+      {bench + " --shading phong --method all --tolerances 0", "--tolerances"},
+      {bench + " --shading phong --method all --tolerances 1,256", "--tolerances"},
+      {"brdf --n 0", "--n"},
+      {"brdf --tolerance 2", "--tolerance"},
+      {"brdf --bench-ms -1", "--bench-ms"},
+      {"brdf --csv --samples", "--csv excludes --samples"},
+  };
+  for (const auto& [args, option] : cases) ExpectFailure(args, 2, {"fastshade: " + option});
+  EXPECT_FALSE(fs::exists(dir_ / "out.png"));
+}
+
+// What the validators accept reaches the scene: WIDTHxHEIGHT (either x), R,G,B, the cull
+// mode, and a model after the comma-separated options is still the input.
+TEST_F(CliTest, ValidatedValuesReachTheScene) {
+  const fs::path png = dir_ / "red.png";
+  ASSERT_EQ(Run("render --size 48X32 --background 1,0,0 --cull none --shading flat " +
+                Data("models/cube.obj") + " -o " + png.string())
+                .status,
+            0);
+  const Image image = ReadImage(png.string());
+  EXPECT_EQ(image.width, 48);
+  EXPECT_EQ(image.height, 32);
+  EXPECT_EQ(image.rgb[0], 255);  // the corner is background
+  EXPECT_EQ(image.rgb[1], 0);
+  EXPECT_EQ(image.rgb[2], 0);
+  std::string out;
+  ASSERT_EQ(Run("bench --shading phong --method all --tolerances 2,4 " + Data("models/cube.obj") +
+                    " --size 32x32 --frames 1 --warmup 0 --threads 1 --json",
+                &out)
+                .status,
+            0);
+  EXPECT_THAT(out, HasSubstr("\"variant\":\"slerp@4\""));
+  EXPECT_THAT(out, HasSubstr("cube.obj"));
+}
+
+// The plots are drawn by bench/plot_*.py now; --plot says so and writes nothing.
+TEST_F(CliTest, PlotOptionPointsToTheScripts) {
+  const fs::path png = dir_ / "p.png";
+  ExpectFailure(
+      "bench " + Data("models/cube.obj") + " --shading phong --method all --plot " + png.string(),
+      2, {"--plot", "bench/plot_quality_speed.py"});
+  ExpectFailure("brdf --plot " + png.string(), 2, {"--plot", "bench/plot_brdf.py"});
+  EXPECT_FALSE(fs::exists(png));
+}
+
+// A path with a quote and a backslash is escaped in every JSON line bench prints, and each
+// line parses back to the same path.
+TEST_F(CliTest, BenchJsonEscapesThePath) {
+  const fs::path model = dir_ / "a \"quoted\" back\\slash.obj";
+  fs::copy_file(Data("models/cube.obj"), model);
+  const std::string common =
+      " '" + model.string() + "' --size 32x32 --frames 1 --warmup 0 --threads 1 --json";
+  for (const std::string& args :
+       {"bench" + common, "bench --shading phong --method all" + common}) {
+    SCOPED_TRACE(args);
+    std::string out;
+    ASSERT_EQ(Run(args, &out).status, 0);
+    std::istringstream lines(out);
+    int count = 0;
+    for (std::string line; std::getline(lines, line); ++count) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      ASSERT_FALSE(j.is_discarded()) << line;
+      EXPECT_EQ(j.at("input").get<std::string>(), model.string());
+      EXPECT_TRUE(j.at("median_ms").is_number());
+      EXPECT_TRUE(j.at("pixels_shaded").is_number_unsigned());
+    }
+    EXPECT_GE(count, 1);
+  }
 }
 
 TEST_F(CliTest, UnwritableOutputLeavesNothing) {
@@ -137,9 +250,7 @@ TEST_F(CliTest, FailureNeverReplacesAnExistingImage) {
   const fs::path out = dir_ / "keep.png";
   std::ofstream(out) << "previous contents";
   ExpectFailure("render " + Data("bad/garbage.obj") + " -o " + out.string(), 1, {"garbage.obj"});
-  std::ifstream in(out);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(text, "previous contents");
+  EXPECT_EQ(ReadText(out), "previous contents");
   // Nothing else (no temporary file) was left in the directory.
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir_)) files += e.path().filename() != "stderr.txt";
@@ -154,29 +265,53 @@ TEST_F(CliTest, BuiltinSceneAndBenchJson) {
   const std::string cmd = std::string(FASTSHADE_CLI) + " bench --size 160x90 --frames 3 --warmup 1 --json --threads 2 > " +
                           json.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::ifstream in(json);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = ReadText(json);
   EXPECT_THAT(text, HasSubstr("\"median_ms\":"));
   EXPECT_THAT(text, HasSubstr("\"threads\":2"));
   EXPECT_THAT(text, HasSubstr("\"simd_target\":"));
 }
 
-// Every Phong method in one run at two tolerances, each image compared with exact's, and the
-// quality-speed plot written.
-TEST_F(CliTest, BenchAllPhongMethodsWithPlot) {
-  const fs::path plot = dir_ / "quality_speed.png";
-  const fs::path json = dir_ / "all.json";
-  const std::string cmd = std::string(FASTSHADE_CLI) +
-                          " bench --size 200x150 --shading phong --method all --tolerances 1,4 --frames 2 --warmup 1 "
-                          "--threads 2 --json --plot " + plot.string() + " > " + json.string();
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::ifstream in(json);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// Every Phong method in one run at two tolerances, each image compared with exact's.
+TEST_F(CliTest, BenchAllPhongMethods) {
+  std::string text;
+  const std::string args =
+      "bench --size 200x150 --shading phong --method all --tolerances 1,4 --frames 2 --warmup 1 "
+      "--threads 2 --json";
+  ASSERT_EQ(Run(args, &text).status, 0);
   for (const char* method : {"exact", "fast-rsqrt", "adaptive-normalize", "slerp", "hybrid"})
     EXPECT_THAT(text, HasSubstr("\"method\":\"" + std::string(method) + "\"")) << method;
   EXPECT_THAT(text, HasSubstr("\"psnr_db\":"));
   EXPECT_THAT(text, HasSubstr("\"speedup_vs_fast_rsqrt\":"));
-  EXPECT_EQ(ReadImage(plot.string()).width, 1100);
+}
+
+// bench/plot_quality_speed.py on the JSON of `bench --method all`, and bench/plot_brdf.py on
+// `brdf --samples`: each writes a PNG, and refuses the other command's output in one line.
+TEST_F(CliTest, PlotScriptsDrawTheCommandsOutput) {
+  const std::string python = PlotPython();
+  if (python.empty())
+    GTEST_SKIP() << "no python3 with matplotlib (Debian: apt-get install python3-matplotlib)";
+  const std::string cli = FASTSHADE_CLI, dir = dir_.string();
+  const std::string qsPlot = python + " " FASTSHADE_BENCH_DIR "/plot_quality_speed.py ";
+  const std::string brdfPlot = python + " " FASTSHADE_BENCH_DIR "/plot_brdf.py ";
+  auto sh = [](const std::string& cmd) { return std::system(cmd.c_str()); };
+  const std::string all = dir + "/all.json", samples = dir + "/samples.csv";
+  ASSERT_EQ(sh(cli + " bench --size 96x64 --shading phong --method all --tolerances 1,4 " +
+               "--frames 1 --warmup 0 --threads 1 --json > " + all),
+            0);
+  ASSERT_EQ(sh(cli + " brdf --samples --n 100 > " + samples), 0);
+  ASSERT_EQ(sh(qsPlot + all + " -o " + dir + "/qs.png"), 0);
+  ASSERT_EQ(sh(brdfPlot + samples + " -o " + dir + "/curves.png"), 0);
+  const Image qs = ReadImage(dir + "/qs.png"), curves = ReadImage(dir + "/curves.png");
+  EXPECT_EQ(qs.width, 1100);
+  EXPECT_EQ(qs.height, 720);
+  EXPECT_EQ(curves.width, 1420);
+  EXPECT_EQ(curves.height, 1660);
+  const std::string wrong = " -o " + dir + "/wrong.png 2>" + dir + "/script_stderr.txt";
+  EXPECT_NE(sh(brdfPlot + all + wrong), 0);
+  EXPECT_THAT(ReadText(dir_ / "script_stderr.txt"), HasSubstr("brdf --samples"));
+  EXPECT_NE(sh(qsPlot + samples + wrong), 0);
+  EXPECT_THAT(ReadText(dir_ / "script_stderr.txt"), HasSubstr("not a JSON line"));
+  EXPECT_FALSE(fs::exists(dir_ / "wrong.png"));
 }
 
 }  // namespace
