@@ -3,7 +3,9 @@
 # `--shading phong` on the bunny, the 100k-triangle sphere and a scene of large smooth
 # triangles (the 960-triangle sphere filling the frame), 1920x1080, at 1 thread and at all
 # threads, on the best SIMD target and on SSE4; each with the default specular evaluator
-# (auto for the accelerated methods) and with exact pow for all; the quality-speed plots.
+# (auto for the accelerated methods) and with exact pow for all: each run's --json lines in
+# OUT_DIR and, with Debian's python3-matplotlib, its quality-speed plot
+# (bench/plot_quality_speed.py).
 #   bash bench/phong_methods.sh [BUILD_DIR] [OUT_DIR]     (defaults: build/release, out/phong)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,8 +23,13 @@ for input in bench/models/bunny.obj bench/models/sphere100k.obj bench/scenes/pho
       specOpt=()
       [ "$spec" = default ] || specOpt=(--specular exact)
       echo "== $name, SIMD $target, specular $spec"
+      base="$out/${name}_${target}_${spec}"
       "$fs" bench "$input" --size 1920x1080 --shading phong --method all --tolerances 1,2,4,8 \
-        --frames 20 --warmup 2 "${sel[@]}" "${specOpt[@]}" --plot "$out/${name}_${target}_${spec}.png"
+        --frames 20 --warmup 2 "${sel[@]}" "${specOpt[@]}" --json > "$base.json"
+      cat "$base.json"
+      if /usr/bin/python3 -c "import matplotlib" 2> /dev/null; then
+        /usr/bin/python3 bench/plot_quality_speed.py "$base.json" -o "$base.png"
+      fi
     done
   done
 done
