@@ -103,7 +103,7 @@ target_link_libraries(fastshade
   PUBLIC TBB::tbb)
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
 
-add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc
+add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc tools/fastshade/methods.cc
   tools/fastshade/huge_pages.cc)
 set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -50,6 +50,10 @@ struct BrdfOptions {
 };
 int RunBrdf(const BrdfOptions& options);
 
+// fastshade methods: the registry of shading methods as a table (markdown: the table of
+// docs/scene-format.md).
+int RunMethods(bool markdown);
+
 // Restricts the dynamic dispatch to the compiled target named `name` (bench --simd-target);
 // a usage error for a name this binary lacks or this CPU cannot run.
 void SelectSimdTarget(const std::string& name);

@@ -175,7 +175,8 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
                                            : "expected one of " + models + ", got '" + name + "'";
           },
           ""));
-  cmd->add_option("--method", o->method, "Method of the shading model (see docs/scene-format.md); bench: all for every method");
+  cmd->add_option("--method", o->method,
+                  "Method of the shading model (`fastshade methods` lists them); bench: all for every method");
   cmd->add_option("--shininess", o->shininess, "Specular exponent for every material")
       ->check(Rule(CLI::NonNegativeNumber, "must be 0 or more"));
   cmd->add_option("--specular", o->specular,
@@ -298,6 +299,10 @@ int main(int argc, char** argv) {
                    "Time spent timing each evaluator (ms; 0: no timing)")
       ->check(Rule(CLI::NonNegativeNumber, "must be 0 or more"));
 
+  bool methodsMarkdown = false;
+  CLI::App* methods = app.add_subcommand("methods", "List the shading methods of every shading model (--method)");
+  methods->add_flag("--markdown", methodsMarkdown, "As the markdown table of docs/scene-format.md");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -311,13 +316,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fastshade: %s (see fastshade --help)\n", e.what());
     return 2;
   }
-  if (!*render && !*bench && !*brdf) {
+  if (!*render && !*bench && !*brdf && !*methods) {
     std::fprintf(stderr, "%s", app.help().c_str());
     return 2;
   }
 
   try {
     if (*brdf) return cli::RunBrdf(brdfOpts);
+    if (*methods) return cli::RunMethods(methodsMarkdown);
     if (*bench && !benchTarget.empty()) cli::SelectSimdTarget(benchTarget);
     if (*bench) {
       benchAll.tolerances = {benchOpts.tolerance.value_or(1.0f / 255.0f)};
