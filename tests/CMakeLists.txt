@@ -32,6 +32,7 @@ fastshade_add_test(test_gouraud_methods test_gouraud_methods.cc)
 fastshade_add_test(test_highlights test_highlights.cc)
 add_dependencies(test_highlights fastshade_cli)
 fastshade_add_test(test_phong_methods test_phong_methods.cc)
+fastshade_add_test(test_methods test_methods.cc)
 # --- io (loaders, scene file, images, CLI errors) ---
 fastshade_add_test(test_loaders test_loaders.cc)
 fastshade_add_test(test_scene_json test_scene_json.cc)

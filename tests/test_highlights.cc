@@ -15,6 +15,7 @@
 #include "fastshade/fastshade.h"
 #include "highlight_scenes.h"
 #include "hwy/targets.h"
+#include "hwy/tests/hwy_gtest.h"
 #include "raster/setup.h"
 #include "render/frame.h"
 #include "render/renderer.h"
@@ -327,27 +328,41 @@ TEST(HighlightMethod, KeepsThePeakAndCutsTheErrorAgainstPhong) {
   }
 }
 
-TEST(HighlightMethod, SameBytesAtAnyThreadCountAndOnEveryTarget) {
+// The highlight method's scenes: an icosphere (triangles split at their highlights) and
+// a sphere on a plane, two-sided and with perspective, each with and without adaptive.
+std::vector<Scene> HighlightScenes() {
   std::vector<Scene> scenes = {scenes::IcosphereScene(1, 203, 151), scenes::SphereOnPlane(203, 151, ShadingModel::kGouraud)};
   scenes.push_back(scenes[1]);
   scenes.back().two_sided = true, scenes.back().cull = CullMode::kNone;
   scenes.push_back(scenes[0]);
   scenes.back().shading.perspective_correct = true;
+  std::vector<Scene> all;
   for (Scene& s : scenes) {
     s.shading.method = "highlight";
     for (bool adaptive : {false, true}) {
       s.shading.adaptive = adaptive;
-      RenderStats st;
-      const Image one = Render(s, {.threads = 1}, &st);
-      for (int threads : {2, 3, 8}) EXPECT_EQ(Render(s, {.threads = threads}).rgb, one.rgb) << threads << " threads";
-      EXPECT_EQ(Render(s, {.threads = 2, .scalar_reference = true}).rgb, one.rgb);
-      for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-        hwy::SetSupportedTargetsForTest(target);
-        EXPECT_EQ(Render(s, {.threads = 2}).rgb, one.rgb) << hwy::TargetName(target);
-      }
-      hwy::SetSupportedTargetsForTest(0);
+      all.push_back(s);
     }
   }
+  return all;
+}
+
+TEST(HighlightMethod, SameBytesAtAnyThreadCountAndAsTheScalarReference) {
+  for (const Scene& s : HighlightScenes()) {
+    const Image one = Render(s, {.threads = 1});
+    for (int threads : {2, 3, 8}) EXPECT_EQ(Render(s, {.threads = threads}).rgb, one.rgb) << threads << " threads";
+    EXPECT_EQ(Render(s, {.threads = 2, .scalar_reference = true}).rgb, one.rgb);
+  }
+}
+
+// Per compiled SIMD target (Highway's parametric tests: the target is set up and reset
+// around each test, whatever it asserts).
+class HighlightPerTarget : public hwy::TestWithParamTarget {};
+HWY_TARGET_INSTANTIATE_TEST_SUITE_P(HighlightPerTarget);
+
+TEST_P(HighlightPerTarget, WritesTheScalarReferencesBytes) {
+  for (const Scene& s : HighlightScenes())
+    EXPECT_EQ(Render(s, {.threads = 2}).rgb, Render(s, {.threads = 2, .scalar_reference = true}).rgb);
 }
 
 TEST(HighlightMethod, UnsplitTrianglesAreClassicGouraud) {

@@ -7,6 +7,7 @@
 
 #include <hwy/highway.h>
 #include <hwy/targets.h>
+#include <hwy/tests/hwy_gtest.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -831,7 +832,12 @@ TEST(FaceGeometry, CornerAngleIsAtan2WithinItsBound) {
 // ComputeFaceGeometry (SIMD) is FaceGeometryOf (scalar) bit for bit on every compiled
 // target this CPU runs: random triangles, slivers, right and obtuse corners, repeated
 // and collinear corners, and sizes whose cross product underflows or overflows.
-TEST(FaceGeometry, SimdMatchesTheScalarReferenceOnEveryTarget) {
+// Per compiled SIMD target (Highway's parametric tests: the target is set up and reset
+// around each test, whatever it asserts).
+class FaceGeometryPerTarget : public hwy::TestWithParamTarget {};
+HWY_TARGET_INSTANTIATE_TEST_SUITE_P(FaceGeometryPerTarget);
+
+TEST_P(FaceGeometryPerTarget, SimdMatchesTheScalarReference) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-1, 1);
   std::vector<Vec3> positions;
@@ -859,10 +865,7 @@ TEST(FaceGeometry, SimdMatchesTheScalarReferenceOnEveryTarget) {
     std::memcpy(&b, &f, sizeof b);
     return b;
   };
-  int targets = 0;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    ++targets;
+  {
     for (size_t first : {size_t{0}, size_t{1}, size_t{5}}) {  // unaligned starts, short tails
       std::vector<geometry::FaceGeometry> simd(count - first);
       geometry::ComputeFaceGeometry(positions.data(), indices.data() + 3 * first, count - first, simd.data());
@@ -870,7 +873,7 @@ TEST(FaceGeometry, SimdMatchesTheScalarReferenceOnEveryTarget) {
         const geometry::FaceGeometry want = geometry::FaceGeometryOf(
             positions[indices[3 * t]], positions[indices[3 * t + 1]], positions[indices[3 * t + 2]]);
         const geometry::FaceGeometry& got = simd[t - first];
-        SCOPED_TRACE(hwy::TargetName(target) + std::string(", triangle ") + std::to_string(t));
+        SCOPED_TRACE("triangle " + std::to_string(t));
         for (int k = 0; k < 3; ++k) {
           ASSERT_EQ(bits(got.normal[k]), bits(want.normal[k]));
           ASSERT_EQ(bits(got.weight[k]), bits(want.weight[k]));
@@ -878,8 +881,6 @@ TEST(FaceGeometry, SimdMatchesTheScalarReferenceOnEveryTarget) {
       }
     }
   }
-  hwy::SetSupportedTargetsForTest(0);
-  EXPECT_GE(targets, 2);
 }
 
 // --- ValidateMesh ---------------------------------------------------------------------

@@ -1,8 +1,9 @@
-// The Phong methods of METHODS.md §6–§8 (fast-rsqrt, adaptive-normalize, slerp, hybrid)
-// against `exact`: every pixel within the method's tolerance on the standard scenes, large
-// smooth triangles and an analytic sphere; SIMD targets against the scalar reference (for
-// slerp: the closed form); the recurrence's drift over 16384 pixels; degenerate normals;
-// the bounds that decide a block.
+// The accelerated Phong methods of METHODS.md §6–§8 (the registry's Phong methods after
+// exact): that they take their cheap form where they can, the default specular evaluator's
+// tolerance adding to theirs, SIMD targets against the scalar reference on large smooth
+// triangles (for slerp: the closed form), the recurrence's drift over 16384 pixels,
+// degenerate normals, and the bounds that decide a block. Each method's bound against exact
+// on the standard scenes: test_methods.cc.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +13,9 @@
 
 #include "fastshade/fastshade.h"
 #include "hwy/targets.h"
+#include "hwy/tests/hwy_gtest.h"
 #include "shade/lighting.h"
+#include "shade/methods.h"
 #include "shade/phong_blocks.h"
 #include "test_scenes.h"
 
@@ -24,36 +27,28 @@ using shade::Method;
 using scenes::MaxDiff;
 using scenes::Psnr;
 
-const std::vector<std::string> kMethods = {"fast-rsqrt", "adaptive-normalize", "slerp", "hybrid"};
+// The Phong methods measured against exact: all but the reference.
+std::vector<std::string> AcceleratedMethods() {
+  std::vector<std::string> names;
+  for (const shade::MethodInfo& m : shade::MethodsOf(ShadingModel::kPhong))
+    if (m.bound.kind != shade::ErrorBoundKind::kReference) names.emplace_back(m.name);
+  return names;
+}
+const std::vector<std::string> kMethods = AcceleratedMethods();
 
-double MeanDiff(const Image& a, const Image& b) {
-  double sum = 0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) sum += std::abs(int(a.rgb[i]) - int(b.rgb[i]));
-  return sum / double(a.rgb.size());
+// The blocked methods: those that spend the tolerance (the registry's kTolerance bound).
+std::vector<Method> BlockedMethods() {
+  std::vector<Method> methods;
+  for (const shade::MethodInfo& m : shade::MethodsOf(ShadingModel::kPhong))
+    if (m.bound.kind == shade::ErrorBoundKind::kTolerance) methods.push_back(m.id);
+  return methods;
 }
 
-// Large smooth triangles: a coarse sphere (960 triangles) filling the frame, and an
-// analytic one (exact normals, 16k triangles), both with a sharp highlight.
-std::vector<std::pair<std::string, Scene>> LargeTriangleScenes() {
-  std::vector<std::pair<std::string, Scene>> s;
-  for (auto [name, rings, segments] : {std::tuple{"coarse sphere", 16, 32}, std::tuple{"analytic sphere", 64, 128}}) {
-    Scene scene;
-    scene.width = 640, scene.height = 480;
-    scene.camera = Camera{{0, 0, 2.6f}, {0, 0, 0}, {0, 1, 0}, 45, 0.1f, 10};
-    scene.lights = {{{0.4f, 0.5f, 0.8f}, {1, 1, 1}}, {{-0.7f, -0.2f, 0.4f}, {0.3f, 0.3f, 0.45f}}};
-    scene.models = {scenes::MakeModel(scenes::UvSphere(rings, segments), name)};
-    scene.shading.model = ShadingModel::kPhong;
-    s.push_back({name, scene});
-  }
-  return s;
-}
+using scenes::LargeTriangleScenes;
 
 std::vector<std::pair<std::string, Scene>> AllScenes() {
   std::vector<std::pair<std::string, Scene>> s = scenes::StandardScenes();
   for (auto& named : LargeTriangleScenes()) s.push_back(named);
-  Scene sharp = LargeTriangleScenes()[0].second;
-  sharp.models[0].material.shininess = 512;
-  s.push_back({"coarse sphere n=512", sharp});
   return s;
 }
 
@@ -66,43 +61,20 @@ double CheapShare(const Scene& scene) {
   return all > 0 ? double(c.cheapPixels) / all : 0.0;
 }
 
-// With the specular power exact, each method's only error is its own: below 0.9·t in
-// intensity (the bounds' margin), so a byte is off by at most ceil(255·t) levels: 1 at the
-// default t = 1/255.
-TEST(PhongMethods, WithinToleranceOfExact) {
-  for (float tolerance : {1.0f / 255.0f, 4.0f / 255.0f}) {
-    const int allowed = int(std::ceil(255.0f * tolerance - 1e-3f));
-    for (auto& [name, base] : AllScenes()) {
-      Scene scene = base;
-      scene.shading.specular = "exact";
-      scene.shading.tolerance = tolerance;
-      scene.shading.method = "exact";
-      const Image exact = Render(scene, {.threads = 2});
-      for (const std::string& method : kMethods) {
-        scene.shading.method = method;
-        const Image img = Render(scene, {.threads = 2});
-        const int diff = MaxDiff(img, exact);
-        std::printf("tol %.4f %-20s %-18s max %d, mean %.4f, PSNR %6.2f dB, %5.1f%% from block ends\n", tolerance,
-                    name.c_str(), method.c_str(), diff, MeanDiff(img, exact), Psnr(img, exact),
-                    100.0 * CheapShare(scene));
-        EXPECT_LE(diff, allowed) << name << " " << method << " tolerance " << tolerance;
-      }
-    }
-  }
-}
-
 // The methods must actually take their cheap form where the surface is smooth, and more of
-// it as the tolerance grows; otherwise the comparison above tests `exact` against itself.
+// it as the tolerance grows; otherwise the bound of every method against its reference
+// (test_methods.cc, MethodBounds) would test `exact` against itself.
 TEST(PhongMethods, TakeTheCheapFormOnLargeSmoothTriangles) {
   Scene scene = LargeTriangleScenes()[0].second;
   scene.shading.specular = "exact";
-  for (const char* method : {"adaptive-normalize", "slerp", "hybrid"}) {
+  for (Method m : BlockedMethods()) {
+    const std::string method(shade::Info(m).name);
     scene.shading.method = method;
     scene.shading.tolerance = 1.0f / 255.0f;
     const double tight = CheapShare(scene);
     scene.shading.tolerance = 8.0f / 255.0f;
     const double loose = CheapShare(scene);
-    std::printf("%-18s cheap share %.1f%% at 1/255, %.1f%% at 8/255\n", method, 100 * tight, 100 * loose);
+    std::printf("%-18s cheap share %.1f%% at 1/255, %.1f%% at 8/255\n", method.c_str(), 100 * tight, 100 * loose);
     EXPECT_GT(tight, 0.2) << method;
     EXPECT_GE(loose, tight) << method;
   }
@@ -120,27 +92,25 @@ TEST(PhongMethods, DefaultSpecularAddsItsTolerance) {
   }
 }
 
-// Every compiled SIMD target against the scalar reference, which shades the same blocks one
-// pixel at a time (slerp by the closed form, so this also holds the recurrence to it).
-TEST(PhongMethods, SimdTargetsAgreeWithScalarReference) {
+// Per compiled SIMD target (Highway's parametric tests: the target is set up and reset
+// around each test, whatever it asserts).
+class PhongPerTarget : public hwy::TestWithParamTarget {};
+HWY_TARGET_INSTANTIATE_TEST_SUITE_P(PhongPerTarget);
+
+// Against the scalar reference, which shades the same blocks one pixel at a time (slerp by
+// the closed form, so this also holds the recurrence to it), on large smooth triangles.
+TEST_P(PhongPerTarget, AgreesWithScalarReference) {
   std::vector<std::pair<std::string, Scene>> scenes = LargeTriangleScenes();
   scenes.push_back({"sphere-on-plane", scenes::SphereOnPlane(320, 240, ShadingModel::kPhong)});
-  int targets = 0;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    ++targets;
-    for (auto& [name, base] : scenes)
-      for (const std::string& method : kMethods) {
-        Scene scene = base;
-        scene.shading.method = method;
-        scene.shading.specular = "exact";
-        const Image simd = Render(scene, {.threads = 2});
-        const Image scalar = Render(scene, {.threads = 2, .scalar_reference = true});
-        EXPECT_LE(MaxDiff(simd, scalar), 1) << name << " " << method << " " << hwy::TargetName(target);
-      }
-  }
-  hwy::SetSupportedTargetsForTest(0);
-  EXPECT_GE(targets, 1);
+  for (auto& [name, base] : scenes)
+    for (const std::string& method : kMethods) {
+      Scene scene = base;
+      scene.shading.method = method;
+      scene.shading.specular = "exact";
+      const Image simd = Render(scene, {.threads = 2});
+      const Image scalar = Render(scene, {.threads = 2, .scalar_reference = true});
+      EXPECT_LE(MaxDiff(simd, scalar), 1) << name << " " << method;
+    }
 }
 
 TEST(PhongMethods, SameBytesAtAnyThreadCount) {
@@ -167,15 +137,12 @@ PhongEnd UnitEnd(int x, Vec3 n, const shade::FrameLight& light) {
 
 // §8's recurrence over one 16384-pixel run, re-seeded at the interval the material's bounds
 // set, against the closed-form slerp: the shaded bytes within 1 on every target.
-TEST(SlerpRecurrence, DriftOver16384PixelsWithinOneLevel) {
+TEST_P(PhongPerTarget, SlerpRecurrenceDriftsLessThanOneLevelOver16384Pixels) {
   constexpr int kLength = 16384;
   const Vec3 L = Normalize({0.3f, 0.5f, 0.8f});
   const shade::FrameLight light{L, Normalize(L + Vec3{0, 0, 1}), {1, 1, 1}};
   std::vector<float> ndl(kLength + 64), ndh(kLength + 64);
-  int targets = 0;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    ++targets;
+  {
     for (float shininess : {1.0f, 64.0f, 1000.0f})
       for (Vec3 b : {Vec3{0.2f, 0.45f, 0.87f}, Vec3{-0.6f, 0.1f, 0.8f}, Vec3{0.3f, 0.5f, 0.8f}}) {
         const shade::FrameMaterial m{{0.1f, 0.1f, 0.1f}, {0.6f, 0.6f, 0.6f}, {0.4f, 0.4f, 0.4f}, shininess,
@@ -196,12 +163,10 @@ TEST(SlerpRecurrence, DriftOver16384PixelsWithinOneLevel) {
           ASSERT_TRUE(std::isfinite(ndl[t]) && std::isfinite(ndh[t])) << t;
         }
         std::printf("%-8s n=%-5g reseed every %4d steps: max dot error %.2e, max %d levels\n",
-                    hwy::TargetName(target), shininess, bounds.slerpReseedSteps, worstDot, worst);
-        EXPECT_LE(worst, 1) << hwy::TargetName(target) << " n=" << shininess;
+                    ActiveSimdTarget().c_str(), shininess, bounds.slerpReseedSteps, worstDot, worst);
+        EXPECT_LE(worst, 1) << " n=" << shininess;
       }
   }
-  hwy::SetSupportedTargetsForTest(0);
-  EXPECT_GE(targets, 1);
 }
 
 // Equal ends: the recurrence is constant (2·cos 0·x − x = x), no NaN from the zero angle.
@@ -236,7 +201,7 @@ TEST(PhongBlocks, BoundsRefuseWhatTheyCannotBound) {
   const shade::FrameMaterial m{{0.1f, 0.1f, 0.1f}, {0.6f, 0.6f, 0.6f}, {0.4f, 0.4f, 0.4f}, 64,
                                shade::MakeSpecular(shade::SpecularKind::kExact, 0, 64)};
   const shade::PhongMaterialBounds b = shade::MakePhongMaterialBounds(m, &light, 1, 1.0f / 255.0f);
-  for (Method method : {Method::kAdaptiveNormalize, Method::kSlerp, Method::kHybrid}) {
+  for (Method method : BlockedMethods()) {
     const shade::PhongSpanContext c = Context(method, m, b, &light);
     auto end = [&](int x, Vec3 n) { return shade::EvalPhongEnd(c, x, n); };
     // Equal normals: nothing to interpolate, any method is exact.
@@ -252,7 +217,7 @@ TEST(PhongBlocks, BoundsRefuseWhatTheyCannotBound) {
   }
   // A small turn far from the highlight and the light passes for every method.
   const Vec3 away = Normalize(Vec3{-1, -1, 0.2f});
-  for (Method method : {Method::kAdaptiveNormalize, Method::kSlerp, Method::kHybrid}) {
+  for (Method method : BlockedMethods()) {
     const shade::PhongSpanContext c = Context(method, m, b, &light);
     EXPECT_TRUE(shade::AcceptPhongBlock(c, shade::EvalPhongEnd(c, 0, away),
                                         shade::EvalPhongEnd(c, 63, Normalize(away + Vec3{0, 0, 0.01f}))))

@@ -17,12 +17,6 @@ using scenes::MakeModel;
 using scenes::SphereOnPlane;
 using scenes::UvSphere;
 
-int MaxDiff(const Image& a, const Image& b) {
-  int m = 0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) m = std::max(m, std::abs(int(a.rgb[i]) - int(b.rgb[i])));
-  return m;
-}
-
 // Sphere of radius 1 at the origin seen from +z; the analytic shading of the pixel whose
 // centre ray hits it, or false for a miss or a pixel near the silhouette.
 struct AnalyticSphere {
@@ -113,71 +107,8 @@ TEST(Analytic, PhongSphereMatchesClosedForm) {
   EXPECT_LE(err, 1.0) << "max error in 8-bit levels over " << counted << " pixels";
 }
 
-struct ModeCase {
-  ShadingModel model;
-  bool perspective;
-  bool twoSided;
-  const char* method = "";  // empty: the model's default
-  bool adaptive = false;    // adaptive shading (docs/HIGHLIGHTS.md)
-};
-
-class AllModes : public ::testing::TestWithParam<ModeCase> {
- protected:
-  Scene MakeScene() const {
-    Scene s = SphereOnPlane(203, 151, GetParam().model);  // not a multiple of the tile size
-    s.shading.perspective_correct = GetParam().perspective;
-    s.two_sided = GetParam().twoSided;
-    if (s.two_sided) s.cull = CullMode::kNone;
-    s.shading.method = GetParam().method;
-    s.shading.adaptive = GetParam().adaptive;
-    return s;
-  }
-};
-
-TEST_P(AllModes, SameBytesAtAnyThreadCount) {
-  const Scene s = MakeScene();
-  const Image one = Render(s, {.threads = 1});
-  for (int threads : {2, 3, 8}) {
-    const Image many = Render(s, {.threads = threads});
-    EXPECT_EQ(one.rgb, many.rgb) << threads << " threads";
-  }
-}
-
-TEST_P(AllModes, EverySimdTargetMatchesScalarReference) {
-  const Scene s = MakeScene();
-  const Image reference = Render(s, {.threads = 2, .scalar_reference = true});
-  // Flat and Gouraud are integer paths here (the same float operations in the same order,
-  // then one rounding): bytes must match. Phong's pow differs (exp/log vs std::pow).
-  const int allowed = GetParam().model == ShadingModel::kPhong ? 1 : 0;
-  int targets = 0;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    const std::string name = ActiveSimdTarget();
-    EXPECT_EQ(name, hwy::TargetName(target));
-    const Image simd = Render(s, {.threads = 2});
-    EXPECT_LE(MaxDiff(simd, reference), allowed) << name;
-    ++targets;
-  }
-  hwy::SetSupportedTargetsForTest(0);
-  EXPECT_GE(targets, 1);
-}
-
-INSTANTIATE_TEST_SUITE_P(Render, AllModes,
-                         ::testing::Values(ModeCase{ShadingModel::kFlat, false, false},
-                                           ModeCase{ShadingModel::kGouraud, false, false},
-                                           ModeCase{ShadingModel::kPhong, false, false},
-                                           ModeCase{ShadingModel::kGouraud, true, false},
-                                           ModeCase{ShadingModel::kPhong, true, false},
-                                           ModeCase{ShadingModel::kFlat, false, true},
-                                           ModeCase{ShadingModel::kGouraud, false, true},
-                                           ModeCase{ShadingModel::kPhong, false, true},
-                                           // METHODS.md §4 and §9 (docs/HIGHLIGHTS.md)
-                                           ModeCase{ShadingModel::kGouraud, false, false, "highlight"},
-                                           ModeCase{ShadingModel::kGouraud, true, true, "highlight", true},
-                                           ModeCase{ShadingModel::kFlat, false, true, "", true},
-                                           ModeCase{ShadingModel::kGouraud, false, true, "", true},
-                                           ModeCase{ShadingModel::kPhong, false, false, "", true},
-                                           ModeCase{ShadingModel::kPhong, true, true, "", true}));
+// Every method of every shading model under every option set, per SIMD target and at any
+// thread count: test_methods.cc.
 
 // One triangle in the plane z = zPlane facing +z (CCW seen from the camera on +z).
 Model FacingTriangle(float zPlane, float size, bool clockwise, Vec3 color) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -122,5 +123,25 @@ inline std::vector<std::pair<std::string, Scene>> StandardScenes() {
   return s;
 }
 #endif  // FASTSHADE_TEST_DATA
+
+// Large smooth triangles, where the blocked Phong methods take their cheap form: a coarse
+// sphere (960 triangles) filling the frame, the same with a sharp highlight (n = 512), and
+// an analytic one (exact normals, 16k triangles); Phong, method exact.
+inline std::vector<std::pair<std::string, Scene>> LargeTriangleScenes() {
+  std::vector<std::pair<std::string, Scene>> s;
+  for (auto [name, rings, segments] : {std::tuple{"coarse sphere", 16, 32}, std::tuple{"analytic sphere", 64, 128}}) {
+    Scene scene;
+    scene.width = 640, scene.height = 480;
+    scene.camera = Camera{{0, 0, 2.6f}, {0, 0, 0}, {0, 1, 0}, 45, 0.1f, 10};
+    scene.lights = {{{0.4f, 0.5f, 0.8f}, {1, 1, 1}}, {{-0.7f, -0.2f, 0.4f}, {0.3f, 0.3f, 0.45f}}};
+    scene.models = {MakeModel(UvSphere(rings, segments), name)};
+    scene.shading.model = ShadingModel::kPhong;
+    s.push_back({name, scene});
+  }
+  Scene sharp = s[0].second;
+  sharp.models[0].material.shininess = 512;
+  s.push_back({"coarse sphere n=512", sharp});
+  return s;
+}
 
 }  // namespace fastshade::scenes

@@ -15,6 +15,7 @@
 
 #include "fastshade/fastshade.h"
 #include "hwy/targets.h"
+#include "hwy/tests/hwy_gtest.h"
 #include "shade/specular.h"
 #include "test_scenes.h"
 
@@ -223,15 +224,18 @@ TEST(Specular, AutoNeverExceedsItsTolerance) {
   }
 }
 
-TEST(Specular, SimdMatchesScalarOnEveryTarget) {
+// Per compiled SIMD target (Highway's parametric tests: the target is set up and reset
+// around each test, whatever it asserts).
+class SpecularPerTarget : public hwy::TestWithParamTarget {};
+HWY_TARGET_INSTANTIATE_TEST_SUITE_P(SpecularPerTarget);
+
+TEST_P(SpecularPerTarget, SimdMatchesScalar) {
   std::vector<float> t;
   for (int i = 0; i <= 20000; ++i) t.push_back(float(std::cos(std::numbers::pi / 2 * i / 20000)));
   // Values just outside [0, 1] as rounding gives them, and exact 0 and 1.
   for (float v : {0.0f, 1.0f, 1.0000001f, -1e-7f, 0.5f}) t.push_back(v);
   std::vector<float> out(t.size());
-  int targets = 0;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
+  {
     double worst = 0;
     for (const Case& c : TableCases())
       for (double n : kTableN) {
@@ -240,14 +244,11 @@ TEST(Specular, SimdMatchesScalarOnEveryTarget) {
         for (size_t i = 0; i < t.size(); ++i) {
           const double d = std::abs(double(out[i]) - double(shade::EvalSpecular(e, t[i])));
           worst = std::max(worst, d);
-          ASSERT_LE(d, 1e-6) << hwy::TargetName(target) << " " << Name(c, n) << " t=" << t[i];
+          ASSERT_LE(d, 1e-6) << Name(c, n) << " t=" << t[i];
         }
       }
-    std::printf("%s: SIMD vs scalar max difference %.3g\n", hwy::TargetName(target), worst);
-    ++targets;
+    std::printf("%s: SIMD vs scalar max difference %.3g\n", ActiveSimdTarget().c_str(), worst);
   }
-  hwy::SetSupportedTargetsForTest(0);
-  EXPECT_GE(targets, 1);
 }
 
 TEST(Specular, ParsingAndDefaults) {
