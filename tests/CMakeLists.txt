@@ -47,3 +47,24 @@ add_subdirectory(llvmpipe)
 add_test(NAME install_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+# --- layers: util <- geometry <- raster <- shade <- render, io on geometry (tests/check_layers.py) ---
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(FASTSHADE_CHECK_LAYERS ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py)
+add_test(NAME LayerCheck.RepositoryIsClean COMMAND ${FASTSHADE_CHECK_LAYERS} ${PROJECT_SOURCE_DIR})
+add_test(NAME LayerCheck.GoodFixtureIsClean COMMAND ${FASTSHADE_CHECK_LAYERS} ${FASTSHADE_TEST_DATA}/layers/good)
+# The bad fixture must fail with the expected lines. A matched regex overrides the exit
+# status, so each also matches the summary the script prints only when it exits 1.
+add_test(NAME LayerCheck.FindsABackwardInclude COMMAND ${FASTSHADE_CHECK_LAYERS} ${FASTSHADE_TEST_DATA}/layers/bad)
+set_tests_properties(LayerCheck.FindsABackwardInclude PROPERTIES PASS_REGULAR_EXPRESSION
+  "(^|\n)src/geometry/a\\.h:3: geometry must not include render/x\\.h \\(render\\)\n(.*\n)?layer check failed: ")
+add_test(NAME LayerCheck.FindsEveryKindOfProblem COMMAND ${FASTSHADE_CHECK_LAYERS} ${FASTSHADE_TEST_DATA}/layers/bad)
+set_tests_properties(LayerCheck.FindsEveryKindOfProblem PROPERTIES PASS_REGULAR_EXPRESSION
+  "^src/misc/: not a known layer [^\n]*
+src/geometry/a\\.h:3: geometry must not include render/x\\.h \\(render\\)
+src/geometry/b\\.h:2: geometry must not include \\.\\./render/x\\.h \\(render\\)
+src/geometry/c\\.h:2: geometry must not include <render/x\\.h> \\(render\\)
+src/io/loader\\.cc:2: io must not include shade/s\\.h \\(shade\\)
+src/raster/stale\\.cc:1: stale include raster/gone\\.h \\(no such file src/raster/gone\\.h\\)
+include/fastshade/api\\.h:2: fastshade must not include util/u\\.h \\(util\\)
+layer check failed: 7 problem")

@@ -1,0 +1,3 @@
+#pragma once
+#include "geometry/g.h"
+#include "util/u.h"

@@ -1,0 +1,3 @@
+#pragma once
+#include "raster/r.h"
+#include "shade/reference/ref.h"
