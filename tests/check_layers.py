@@ -112,16 +112,9 @@ def strip_comments(text):
             j = n if end < 0 else end + len(delim) + 2
             out.append(re.sub(r"[^\n]", " ", text[i:j]))
             i = j
-        elif c == '"':
+        elif c == '"' or (c == "'" and not (i > 0 and text[i - 1].isalnum())):  # not a digit separator 1'000
             j = i + 1
-            while j < n and text[j] not in '"\n':
-                j += 2 if text[j] == "\\" else 1
-            j = min(j + 1, n)
-            out.append(text[i:j])
-            i = j
-        elif c == "'" and not (i > 0 and text[i - 1].isalnum()):  # not a digit separator 1'000
-            j = i + 1
-            while j < n and text[j] not in "'\n":
+            while j < n and text[j] not in c + "\n":
                 j += 2 if text[j] == "\\" else 1
             j = min(j + 1, n)
             out.append(text[i:j])

@@ -171,17 +171,12 @@ template <Method M>
 using GouraudStepShaderOf = GouraudStepShader<M == Method::kIncrements ? 1 : M == Method::kEvenOdd ? 2 : 0>;
 
 template <Method M>
-struct GouraudStepKernel {
+  requires(M == Method::kIncrements || M == Method::kEvenOdd || M == Method::kLanes)
+struct TileKernel<M> {
   static uint64_t Shade(const FrameShading&, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
     return ShadeTileSpans(tris, fb, GouraudStepShaderOf<M>());
   }
 };
-template <>
-struct TileKernel<Method::kIncrements> : GouraudStepKernel<Method::kIncrements> {};
-template <>
-struct TileKernel<Method::kEvenOdd> : GouraudStepKernel<Method::kEvenOdd> {};
-template <>
-struct TileKernel<Method::kLanes> : GouraudStepKernel<Method::kLanes> {};
 
 }  // namespace fastshade::shade::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();

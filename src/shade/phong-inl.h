@@ -134,8 +134,10 @@ class PhongShader {
 
 // exact and fast-rsqrt: the per-pixel shader, with the specular evaluator as a template
 // parameter (one switch per tile, none per pixel), affine or perspective-correct.
-template <bool kFastRsqrt>
-struct PhongPixelKernel {
+template <Method M>
+  requires(M == Method::kPhongExact || M == Method::kFastRsqrt)
+struct TileKernel<M> {
+  static constexpr bool kFastRsqrt = M == Method::kFastRsqrt;
   static uint64_t Shade(const FrameShading& s, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
     return WithSpecularKind(s.specular, [&](auto spec) -> uint64_t {
       constexpr SpecularKind kSpec = decltype(spec)::value;
@@ -148,10 +150,6 @@ struct PhongPixelKernel {
     });
   }
 };
-template <>
-struct TileKernel<Method::kPhongExact> : PhongPixelKernel<false> {};
-template <>
-struct TileKernel<Method::kFastRsqrt> : PhongPixelKernel<true> {};
 
 }  // namespace fastshade::shade::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();

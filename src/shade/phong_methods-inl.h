@@ -245,20 +245,15 @@ class PhongMethodShader {
 
 // The blocked methods' tile kernels: the specular evaluator a template parameter, one
 // switch per tile.
-template <Method kMethod>
-struct PhongBlockKernel {
+template <Method M>
+  requires(M == Method::kAdaptiveNormalize || M == Method::kSlerp || M == Method::kHybrid)
+struct TileKernel<M> {
   static uint64_t Shade(const FrameShading& s, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
     return WithSpecularKind(s.specular, [&](auto spec) -> uint64_t {
-      return ShadeTileSpans(tris, fb, PhongMethodShader<kMethod, decltype(spec)::value>(s));
+      return ShadeTileSpans(tris, fb, PhongMethodShader<M, decltype(spec)::value>(s));
     });
   }
 };
-template <>
-struct TileKernel<Method::kAdaptiveNormalize> : PhongBlockKernel<Method::kAdaptiveNormalize> {};
-template <>
-struct TileKernel<Method::kSlerp> : PhongBlockKernel<Method::kSlerp> {};
-template <>
-struct TileKernel<Method::kHybrid> : PhongBlockKernel<Method::kHybrid> {};
 
 }  // namespace fastshade::shade::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();

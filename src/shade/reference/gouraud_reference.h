@@ -119,7 +119,8 @@ inline uint64_t SpanStepped(Method method, const TriangleSetup& tri, const Fixed
 }
 
 template <Method M>
-struct SteppedReference {
+  requires(M == Method::kIncrements || M == Method::kEvenOdd || M == Method::kLanes)
+struct TileKernelReference<M> {
   static uint64_t Shade(const FrameShading&, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
     uint64_t shaded = 0;
     tris.ForEach([&](const TriangleSetup& tri, auto&& walk) {
@@ -129,12 +130,6 @@ struct SteppedReference {
     return shaded;
   }
 };
-template <>
-struct TileKernelReference<Method::kIncrements> : SteppedReference<Method::kIncrements> {};
-template <>
-struct TileKernelReference<Method::kEvenOdd> : SteppedReference<Method::kEvenOdd> {};
-template <>
-struct TileKernelReference<Method::kLanes> : SteppedReference<Method::kLanes> {};
 
 // Sierpinski: every pixel's value replayed from the T0 pixel it comes from; a triangle that
 // falls back is shaded as lanes.

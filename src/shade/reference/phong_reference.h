@@ -82,7 +82,8 @@ inline uint64_t PhongBlocksReference(const FrameShading& s, const PhongSpanConte
 }
 
 template <Method M>
-struct PhongBlocksKernelReference {
+  requires(M == Method::kAdaptiveNormalize || M == Method::kSlerp || M == Method::kHybrid)
+struct TileKernelReference<M> {
   static uint64_t Shade(const FrameShading& s, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
     PhongTileCells cells;
     return ForEachReferenceSpan(
@@ -119,11 +120,5 @@ struct PhongBlocksKernelReference {
         });
   }
 };
-template <>
-struct TileKernelReference<Method::kAdaptiveNormalize> : PhongBlocksKernelReference<Method::kAdaptiveNormalize> {};
-template <>
-struct TileKernelReference<Method::kSlerp> : PhongBlocksKernelReference<Method::kSlerp> {};
-template <>
-struct TileKernelReference<Method::kHybrid> : PhongBlocksKernelReference<Method::kHybrid> {};
 
 }  // namespace fastshade::shade::reference
