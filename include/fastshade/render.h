@@ -51,7 +51,7 @@ FrameCamera ComputeFrameCamera(const Scene& scene);
 
 // Starts the worker threads LoadModel and Render share, and returns when they are
 // started. Optional: the first parallel step of a process starts them otherwise, and
-// waits ~2 ms for that (on the dev VM). A program that loads or renders soon after it
+// waits for that on its own thread. A program that loads or renders soon after it
 // starts can call this on a thread of its own first, so that the start overlaps its
 // other work; `fastshade render` does.
 void StartWorkerThreads();

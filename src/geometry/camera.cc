@@ -35,11 +35,11 @@ Camera AutoCamera(const Scene& scene) {
   // Bounding sphere of all models in world space: centre of the world-space box, radius
   // the largest distance of a vertex from it (tight enough to frame, cheap to compute).
   // Both passes run over blocks of positions in parallel (a 1M-triangle STL with facet
-  // normals has 3M: ~12 ms on one thread), each block's box or radius merged in order.
-  // A model without a transform (every model file rendered on its own) skips the matrix:
-  // the identity's TransformPoint(p) is p + 0 bit for bit (1 * x is x, the products with
-  // 0 are zeros, and the last term added is +0, which only turns -0 into +0), so the box
-  // and the radius are the same bits at a third of the cost.
+  // normals has 3M, too many for one thread in a one-shot render), each block's box or
+  // radius merged in order. A model without a transform (every model file rendered on its
+  // own) skips the matrix: the identity's TransformPoint(p) is p + 0 bit for bit (1 * x
+  // is x, the products with 0 are zeros, and the last term added is +0, which only turns
+  // -0 into +0), so the box and the radius are the same bits without the 4x4 product.
   auto isIdentity = [](const Mat4& m) {
     const Mat4 identity = Mat4::Identity();
     return std::memcmp(&m, &identity, sizeof m) == 0;

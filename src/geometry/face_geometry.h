@@ -18,12 +18,12 @@ struct FaceGeometry {
   float weight[3] = {0.0f, 0.0f, 0.0f};  // corner angles in radians; zero when degenerate
 };
 
-// Cephes' atan (Moshier, double: a degree 4/5 rational on |t| <= 0.66 after reducing
-// by pi/4 or pi/2), as atan2 for y > 0: replaces std::atan2, which was a third of a
-// 1M-triangle mesh's smooth normals. Written branch-free (each select is a lane select
-// in the SIMD form). Max relative error against glibc's atan2 2.4e-16 over 20M random
-// (y, x) pairs with y in (0, 1e6], |x| <= 1e6 and x = +-0; rounded to float, every one
-// was the same float.
+// Cephes' atan (Moshier, double: a degree 4/5 rational on |t| <= 0.66 after reducing by
+// pi/4 or pi/2), as atan2 for y > 0: instead of std::atan2, a library call per corner
+// that would be a large share of a big mesh's smooth normals. Written branch-free (each
+// select is a lane select in the SIMD form). Max relative error against glibc's atan2
+// 2.4e-16 over 20M random (y, x) pairs with y in (0, 1e6], |x| <= 1e6 and x = +-0;
+// rounded to float, every one was the same float.
 namespace angle {
 constexpr double kP[5] = {-8.750608600031904122785e-1, -1.615753718733365076637e1,
                           -7.500855792314704667340e1, -1.228866684490136173410e2,

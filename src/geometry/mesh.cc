@@ -70,7 +70,7 @@ void SmoothFully(Mesh& mesh) {
     for (size_t t0 = 0; t0 < triangleCount; t0 += kBlock) {
       const size_t count = std::min(kBlock, triangleCount - t0);
       // Whether the block has an owned corner, as a count so that the loop vectorizes
-      // (with a bool it was one compare and branch a corner: ~1 ms a worker).
+      // (a bool would be one compare and branch a corner).
       uint32_t owned = 0;
       for (size_t i = 3 * t0; i < 3 * (t0 + count); ++i) owned += idx[i] - lo < hi - lo;
       if (owned == 0) continue;
@@ -291,8 +291,8 @@ namespace {
 
 // The first i in [0, n) with bad(i), or n: blocks in parallel, each first tested by a
 // branch-free pass (which the compiler vectorizes) and searched only when it has one.
-// ValidateMesh ran ~2.7 ms per 1M-triangle mesh on one thread, once in the loader and
-// once in the renderer; every mesh it passes has no bad item, so the fast pass is all.
+// ValidateMesh reads every index, position and normal of a mesh, in the loader and again
+// in the renderer; every mesh it passes has no bad item, so the fast pass is all.
 template <class Bad>
 size_t FirstBad(size_t n, const Bad& bad) {
   constexpr size_t kBlock = 16384;

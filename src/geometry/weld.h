@@ -27,8 +27,8 @@ namespace fastshade::detail {
 void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees);
 
 // Bit pattern of a float with -0 folded into +0. On the bits, so that it compiles to a
-// conditional move: a float compare with zero was a compare and two branches per word,
-// a fifth of the weld's first step.
+// conditional move: a float compare with zero is a compare and two branches per word,
+// in the weld's first step, which runs it for every word of every corner.
 inline uint32_t FoldedBits(float f) {
   uint32_t u;
   std::memcpy(&u, &f, sizeof u);
@@ -73,10 +73,10 @@ bool SameKey(const WeldKey<W>& a, const WeldKey<W>& b) {
 }
 
 // A cheap hash for WeldCorners' cache of recent keys: one multiply per pair of words, no
-// mixing rounds. Most corners hit that cache, so this runs once per corner; HashWeldKey's
-// two mixing rounds per corner were a quarter of the weld, and a multiply per word a
-// third of the cache step. Only the top bits are used: a product's top bits depend on
-// every bit of both factors, so every bit of the key reaches them.
+// mixing rounds. Most corners hit that cache, so this runs once per corner and every
+// operation in it counts: HashWeldKey's two mixing rounds per corner, or a multiply per
+// word, would be a large share of the weld. Only the top bits are used: a product's top
+// bits depend on every bit of both factors, so every bit of the key reaches them.
 template <size_t W>
 uint32_t RecentHash(const WeldKey<W>& k) {
   constexpr uint64_t kOdd[4] = {0x9e3779b97f4a7c15ull, 0xc2b2ae3d27d4eb4full,
@@ -90,9 +90,9 @@ uint32_t RecentHash(const WeldKey<W>& k) {
 }
 
 // An array filled by appending, of trivially copyable T: like a reserved std::vector
-// without the vector's bookkeeping in the loop that appends (its push_back was ~8% of the
-// weld's cache step) and without value-initializing what it reserves, so that only what
-// is written is faulted in.
+// without the vector's bookkeeping in the loop that appends (push_back's capacity check
+// is a noticeable share of the weld's cache step) and without value-initializing what it
+// reserves, so that only what is written is faulted in.
 template <class T>
 class AppendBuffer {
  public:
@@ -119,9 +119,9 @@ class AppendBuffer {
 // The weld's open-addressing table of a chunk's local vertices, 4 bytes a slot: id + 1 in
 // the low idBits (0: free), the hash's top bits above them as a tag that settles most
 // mismatches without fetching the key. Sized to be at most 0.7 full and not rounded up
-// to a power of two (the home slot is the hash's low half scaled to the size): for a
-// 1M-triangle STL the two chunks' tables were 4 MB each with 8-byte slots, and fresh
-// memory on the dev VMs at times costs ~1.5 ms a MB. The caller compares keys.
+// to a power of two (the home slot is the hash's low half scaled to the size): the
+// tables are fresh memory, whose page faults can cost more than the table's work, so
+// they are kept as small as the load factor allows. The caller compares keys.
 struct WeldTable {
   std::vector<uint32_t> slots;
   uint32_t idMask = UINT32_MAX;  // the id field
@@ -258,9 +258,9 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   // hits it takes the cached key's candidate, a corner that misses it becomes a candidate
   // and keeps its key (the first corner of every key is one, since its key cannot be
   // cached yet). index[c] holds corner c's candidate until step 4. The pieces go to the
-  // threads as they come free, each thread with one cache, cleared for every piece: a
-  // thread per chunk was as slow as the slower core, and on the dev VMs one core ran this
-  // step (file reads and all) ~25-50% slower than the other.
+  // threads as they come free, each thread with one cache, cleared for every piece: with
+  // a thread per chunk the step would be as slow as the slowest core, and the cores of a
+  // shared machine do not run it (file reads and all) at the same speed.
   std::atomic<size_t> nextPiece{0};
   std::vector<Worker> workers(
       std::min(pieces.size(), static_cast<size_t>(std::max(1, parallel::MaxConcurrency()))));
@@ -302,9 +302,9 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   // (b) Each chunk's candidates look up or insert their keys in the chunk's table, in
   // candidate order, which is corner order, so local vertices are numbered in order of
   // first corner. Splitting (a) from (b) is for speed: a table slot is a cache miss (the
-  // table is megabytes), and in one loop each of the ~10% of corners that missed the
-  // recent cache waited for it; (b) knows its keys ahead, so it prefetches their slots
-  // kAhead candidates early.
+  // table is megabytes), and in one loop each corner that missed the recent cache would
+  // wait for it; (b) knows its keys ahead, so it prefetches their slots kAhead
+  // candidates early.
   parallel::For(size_t{0}, chunks, [&](size_t j) {
     Chunk& part = parts[j];
     const size_t count = part.end - part.begin;
@@ -409,8 +409,8 @@ void WeldCornerStream(size_t n, const KeysOf& keysOf, uint32_t* index, Vertices&
   }
   // 3. Number the vertices seen first in each chunk and hand them out, then resolve the
   // links. The tables go first, so that the caller's vertex arrays can take their memory
-  // (memory a process frees and takes again is already faulted in; fresh memory on the
-  // dev VMs at times costs ~3 ms a 2 MiB page).
+  // (memory a process frees and takes again is already faulted in; fresh memory costs
+  // its page faults).
   for (Chunk& part : parts) part.table = {};
   vertices.Resize(total);
   // Chunk 0's local vertices are output vertices 0.. as they are (it has no links and

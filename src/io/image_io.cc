@@ -25,13 +25,12 @@
 namespace fastshade {
 namespace {
 
-// zlib level 1 and no row filter. Measured on a 1920x1080 render-like image (flat
-// background, shaded spheres): about 14-17 ms and 0.3-0.4 MB here, against 120-140 ms for
-// the libspng defaults (level 6, adaptive filter choice) that save only ~40% of the size.
-// The filter is left out because libspng's byte-at-a-time filter loop alone costs ~7 ms,
-// more than it saves zlib on renders, whose flat background already makes long matches.
-// What remains is zlib's deflate itself (compress2 at level 1 takes ~16 ms on the same
-// 6 MB), so a faster PNG would need a faster deflate or strips deflated in parallel.
+// zlib level 1 and no row filter: on a render (flat background, shaded surfaces) the
+// libspng defaults (level 6, adaptive filter choice) take several times as long and save
+// less than half of the size. The filter is left out because libspng's byte-at-a-time
+// filter loop costs more than it saves zlib on renders, whose flat background already
+// makes long matches. What remains is zlib's deflate itself, so a faster PNG would need
+// a faster deflate or strips deflated in parallel.
 constexpr int kPngCompressionLevel = 1;
 constexpr int kPngFilterChoice = SPNG_FILTER_CHOICE_NONE;
 

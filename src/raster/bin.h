@@ -17,7 +17,7 @@ namespace fastshade::raster {
 // The setup records of the chunks one thread set up in a frame, back to back: one dense
 // array, big enough for huge pages and reused from frame to frame, instead of a vector
 // per chunk reserved for all its input triangles and filled to a fraction (whose memory
-// came in blocks too small for huge pages; docs/PERFORMANCE.md).
+// would come in blocks too small for huge pages; docs/PERFORMANCE.md).
 struct SetupArena {
   std::vector<TriangleSetup> records;
 };

@@ -64,9 +64,9 @@ class PhongTileCells {
     if (c.state != 0) return c;
     c.x0 = std::max(x0_, tileX0_ + cx * kCell), c.x1 = std::min(x1_, tileX0_ + cx * kCell + kCell - 1);
     c.y0 = std::max(y0_, tileY0_ + cy * kCell), c.y1 = std::min(y1_, tileY0_ + cy * kCell + kCell - 1);
-    // Deciding a cell costs four exact ends and a bound (about as much as shading 100 pixels
-    // exactly): not worth it for a small rectangle, whose pixels take the blocks (or, in
-    // spans shorter than kPhongMinSpan, the exact shader).
+    // Deciding a cell costs four exact ends and a bound, about as much as shading a
+    // rectangle of kMinCellArea pixels exactly: not worth it for a smaller rectangle, whose
+    // pixels take the blocks (or, in spans shorter than kPhongMinSpan, the exact shader).
     if ((c.x1 - c.x0 + 1) * (c.y1 - c.y0 + 1) < kMinCellArea) {
       c.state = -1;
       return c;

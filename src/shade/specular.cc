@@ -302,9 +302,9 @@ double SpecularMaxError(const SpecularEval& e, double n, int intervals, double s
 }
 
 double SpecularCost(SpecularKind kind, int param) {
-  // ns per evaluation measured by `fastshade brdf` (AVX3 on the 2-core AMD EPYC of
-  // docs/SPECULAR.md), over exact's 0.98 ns: a base per form plus 0.02 per multiply
-  // (a cube is two). cosk includes γ = acos(t) (0.22 of it) and a cos.
+  // Each form's time per SIMD evaluation as `fastshade brdf` prints it, over exact's: a
+  // base per form plus a step per multiply (a cube is two), which orders the candidates
+  // for `auto` (docs/SPECULAR.md, "Cost"). cosk includes γ = acos(t) and a cos.
   int cube = 0, squarings = 0;
   switch (kind) {
     case SpecularKind::kExact: return 1.0;

@@ -114,8 +114,9 @@ SpecularErrors MeasureSpecularErrors(const SpecularEval& e, double n, int interv
 double SpecularMaxError(const SpecularEval& e, double n, int intervals, double stopAbove);
 
 // ---- choosing ----
-// Relative cost of one SIMD evaluation (exact = 1), measured with `fastshade brdf` on
-// AVX2 and ordered the same way on the other targets; cosk includes obtaining γ by acos.
+// Relative cost of one SIMD evaluation (exact = 1), from what `fastshade brdf` times
+// (docs/SPECULAR.md, "Cost"); one table for every target, since the forms rank alike on
+// each. `auto` orders its candidates by it. cosk includes obtaining γ by acos.
 double SpecularCost(SpecularKind kind, int param);
 
 // Candidate (kind, param) pairs that `auto` and a bare evaluator name choose among.

@@ -1,8 +1,8 @@
 #pragma once
-// Internal to the library: fresh memory, i.e. arrays a short process fills once. On the
-// dev VMs a fresh 4 KiB page costs ~13 us to fault in (memset of fresh memory ran at
-// ~300 MB/s) and a fresh 2 MiB page ~0.17 ms (~12 GB/s), so a one-shot render of a big
-// model is bound by its page faults unless its big arrays get transparent huge pages.
+// Internal to the library: fresh memory, i.e. arrays a short process fills once. Fresh
+// memory faulted in by 4 KiB pages costs far more than filling it, and by 2 MiB pages far
+// less than by 4 KiB ones, so a one-shot render of a big model is bound by its page
+// faults unless its big arrays get transparent huge pages.
 
 #include <sys/mman.h>
 
@@ -27,8 +27,8 @@ inline void AdviseHugePages(void* p, size_t bytes) {
   if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
 }
 
-// v.resize(n) for a vector about to be filled, with its fresh memory advised first: on
-// the dev VMs a 36 MB output array took longer to fault in than to fill.
+// v.resize(n) for a vector about to be filled, with its fresh memory advised first: a
+// big output array on small pages takes longer to fault in than to fill.
 template <class T>
 void ResizeFresh(std::vector<T>& v, size_t n, const T& value = T()) {
   v.clear();

@@ -121,8 +121,8 @@ void For(Index begin, Index end, const Body& body) {
 
 // Starts the default pool's worker threads and returns once they are asked for: the
 // first parallel loop of a process otherwise starts them itself, on the thread that
-// runs it (~2 ms on the dev VM: oneTBB loads libtbbmalloc, looks for libirml in some 25
-// directories and creates its threads). Called on a thread of its own at program start,
+// runs it, and waits while oneTBB loads libtbbmalloc, looks for libirml in some 25
+// directories and creates its threads. Called on a thread of its own at program start,
 // that overlaps the program's first sequential work (fastshade::StartWorkerThreads).
 // Nothing to do for the std backend, which starts threads per loop.
 void StartPool();

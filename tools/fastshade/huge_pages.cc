@@ -1,13 +1,13 @@
 // The command's operator new: blocks of 256 KiB and more come from their own mappings,
 // aligned to 2 MiB and rounded up to whole 2 MiB pages, with MADV_HUGEPAGE; smaller ones
 // from malloc as usual. (From 256 KiB, one 2 MiB page is cheaper to fault in than the
-// block's 64 or more small pages; the cost is resident memory, at most 2 MiB a block.) Why: `fastshade render` is a short process, and every big array
-// it has (the model file's mesh, the weld's tables, the renderer's vertex streams, setup
-// records and bins) is fresh memory touched once. On the VMs this runs on, a fresh 4 KiB
-// page costs ~13 us to fault in (memset of fresh memory: ~300 MB/s) and a 2 MiB page
-// ~0.17 ms (~12 GB/s); glibc's malloc puts big blocks at addresses 2 MiB pages cannot
-// cover whole, so even with transparent huge pages (in `madvise` mode here) the head and
-// tail of each block, up to 4 MiB, faulted in by 4 KiB pages. Nothing changes the
+// block's 64 or more small pages; the cost is resident memory, at most 2 MiB a block.)
+// Why: `fastshade render` is a short process, and every big array it has (the model
+// file's mesh, the weld's tables, the renderer's vertex streams, setup records and bins)
+// is fresh memory touched once. Faulting in fresh memory by 4 KiB pages costs many times
+// what it costs by 2 MiB pages; glibc's malloc puts big blocks at addresses 2 MiB pages
+// cannot cover whole, so even with transparent huge pages the head and tail of each
+// block, up to 4 MiB, would be faulted in by 4 KiB pages. Nothing changes the
 // output: memory is only placed differently. The library does not do this (replacing
 // operator new is the program's choice, not a library's); it advises the fresh buffers
 // it owns (detail::ResizeFresh). Under ASan and TSan their own allocators stay in charge.

@@ -330,8 +330,8 @@ int main(int argc, char** argv) {
       return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
     }
     // The worker threads start on a thread of their own while this one checks the output
-    // path and begins the load (the load's first parallel step waited ~2 ms for them).
-    // (Where no thread can be started, the load starts them as before.)
+    // path and begins the load, so that the load's first parallel step need not wait for
+    // them. (Where no thread can be started, the load's first parallel step starts them.)
     struct Starter {
       std::thread thread;
       Starter() {
