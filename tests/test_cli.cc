@@ -202,7 +202,7 @@ TEST_F(CliTest, ValidatedValuesReachTheScene) {
   EXPECT_THAT(out, HasSubstr("cube.obj"));
 }
 
-// The plots are drawn by bench/plot_*.py now; --plot says so and writes nothing.
+// The plots are drawn by bench/plot_*.py; --plot says so and writes nothing.
 TEST_F(CliTest, PlotOptionPointsToTheScripts) {
   const fs::path png = dir_ / "p.png";
   ExpectFailure(

@@ -354,8 +354,8 @@ TEST(FuzzRegressions, JsonNumberOverflowIsAnError) {
 
 TEST(FuzzRegressions, OverflowingLightingIsBlackOnEveryPath) {
   // fuzz_render (CI smoke run): finite but huge light colours and materials make
-  // inf + (-inf) = NaN in the lighting sum; the scalar reference converted NaN to a byte
-  // (undefined behaviour). Both paths now give black there, and the same bytes.
+  // inf + (-inf) = NaN in the lighting sum, and converting NaN to a byte is undefined
+  // behaviour. Both paths must give black there, and the same bytes.
   Scene scene = scenes::SphereOnPlane(64, 48, ShadingModel::kPhong);
   scene.lights = {{{0.3f, 0.8f, 0.6f}, {3e38f, 3e38f, 3e38f}}, {{0.3f, 0.8f, 0.6f}, {-3e38f, -3e38f, -3e38f}}};
   for (Model& m : scene.models) m.material.diffuse = {1e38f, 1e38f, 1e38f};
@@ -369,9 +369,9 @@ TEST(FuzzRegressions, OverflowingLightingIsBlackOnEveryPath) {
 
 TEST(FuzzRegressions, ClippingHugeCoordinatesNeverOverflowsSetup) {
   // fuzz_render: vertices near 1e20 seen from a camera 1e6 away. Clipping them against
-  // the guard band cancels catastrophically in float, so a clipped vertex landed far
-  // outside the band (or at inf/NaN) and the fixed-point edge setup overflowed int64 (UB,
-  // reported by UBSan). Such pieces are now dropped at setup.
+  // the guard band cancels catastrophically in float, so a clipped vertex can land far
+  // outside the band (or at inf/NaN), where the fixed-point edge setup would overflow
+  // int64 (UB, reported by UBSan). Setup must drop such pieces.
   Mesh mesh;
   mesh.positions = {{-0x1.5af1d8p+66f, 0x1p-1f, -0x1.e848p+19f}, {0x1.98c7e2p-5f, 0x1p+0f, -0x1.99999ap-5f},
                     {0x1.e848p+19f, 0x0p+0f, 0x1.98c7e2p-5f},    {0x1.e848p+19f, -0x1.5af1d8p+66f, -0x1p+1f},
