@@ -37,4 +37,20 @@ inline void CountCoverageTile(const TileContext& ctx, const raster::TileTriangle
               ctx.output.counts + size_t(y) * ctx.grid.width + r.x0);
 }
 
+// One tile's work around its kernel, the same for the SIMD tile worker and the scalar
+// reference: the buffer placed at the tile and cleared, then either the coverage counted or
+// shade(tris) (the pixels shaded) and resolve(rect) to the image.
+template <class ShadeFn, class ResolveFn>
+uint64_t RunTile(const TileContext& ctx, int tile, raster::TileBuffer* buffer, ShadeFn&& shade, ResolveFn&& resolve) {
+  const raster::TileTriangles tris = ctx.Triangles(tile);
+  buffer->Clear(tris.rect, ctx.ClearColor());
+  if (ctx.output.counts) {
+    CountCoverageTile(ctx, tris, buffer);
+    return 0;
+  }
+  const uint64_t shaded = shade(tris);
+  resolve(tris.rect);
+  return shaded;
+}
+
 }  // namespace fastshade::render

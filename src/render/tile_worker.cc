@@ -54,15 +54,10 @@ void ResolveRgb(const TileContext& ctx, const raster::TileRect& r, raster::TileB
 }
 
 uint64_t ShadeTileKernel(const TileContext& ctx, int tile, raster::TileBuffer* fb) {
-  const raster::TileTriangles tris = ctx.Triangles(tile);
-  fb->Clear(tris.rect, ctx.ClearColor());
-  if (ctx.output.counts) {
-    CountCoverageTile(ctx, tris, fb);
-    return 0;
-  }
-  const uint64_t shaded = kKernels[size_t(ctx.shading->method)](*ctx.shading, tris, fb);
-  ResolveRgb(ctx, tris.rect, fb);
-  return shaded;
+  return RunTile(
+      ctx, tile, fb,
+      [&](const raster::TileTriangles& tris) { return kKernels[size_t(ctx.shading->method)](*ctx.shading, tris, fb); },
+      [&](const raster::TileRect& r) { ResolveRgb(ctx, r, fb); });
 }
 
 const char* TargetNameKernel() { return hwy::TargetName(HWY_TARGET); }
@@ -83,15 +78,10 @@ uint64_t ShadeTile(const TileContext& ctx, int tile, raster::TileBuffer* buffer)
 }
 
 uint64_t ShadeTileReference(const TileContext& ctx, int tile, raster::TileBuffer* buffer) {
-  const raster::TileTriangles tris = ctx.Triangles(tile);
-  buffer->Clear(tris.rect, ctx.ClearColor());
-  if (ctx.output.counts) {
-    CountCoverageTile(ctx, tris, buffer);
-    return 0;
-  }
-  const uint64_t shaded = shade::ShadeTileReference(*ctx.shading, tris, buffer);
-  ResolveRgbScalar(ctx, tris.rect, buffer, tris.rect.x0);
-  return shaded;
+  return RunTile(
+      ctx, tile, buffer,
+      [&](const raster::TileTriangles& tris) { return shade::ShadeTileReference(*ctx.shading, tris, buffer); },
+      [&](const raster::TileRect& r) { ResolveRgbScalar(ctx, r, buffer, r.x0); });
 }
 
 }  // namespace fastshade::render

@@ -18,25 +18,12 @@ namespace fastshade::shade::HWY_NAMESPACE {
 template <bool kPerspective>
 class GouraudShader {
  public:
-  struct Row {
-    float r, g, b, q;
-  };
+  using Row = AttributeRow;  // r, g, b
   void BeginTriangle(const raster::TriangleSetup& tri) { tri_ = &tri; }
-  Row BeginRow(const raster::TriangleSetup& tri, int dy) const {
-    return {tri.planes[0].Row(dy), tri.planes[1].Row(dy), tri.planes[2].Row(dy),
-            kPerspective ? tri.planes[3].Row(dy) : 1.0f};
-  }
+  Row BeginRow(const raster::TriangleSetup& tri, int dy) const { return BeginAttributeRow<kPerspective>(tri, dy); }
   VU Shade(const Row& row, VF dx) const {
-    const raster::Plane* p = tri_->planes;
-    VF r = EvalPlane(row.r, p[0].ax, dx);
-    VF g = EvalPlane(row.g, p[1].ax, dx);
-    VF b = EvalPlane(row.b, p[2].ax, dx);
-    if constexpr (kPerspective) {
-      const VF q = EvalPlane(row.q, p[3].ax, dx);
-      r = hn::Div(r, q);
-      g = hn::Div(g, q);
-      b = hn::Div(b, q);
-    }
+    VF r, g, b;
+    EvalAttributes<kPerspective>(*tri_, row, dx, &r, &g, &b);
     return PackColor(r, g, b);
   }
 

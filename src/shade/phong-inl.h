@@ -93,9 +93,7 @@ HWY_INLINE VU ShadeUnitNormal(const FrameMaterial& m, const FrameLight* lights, 
 template <bool kPerspective, SpecularKind kSpecular = SpecularKind::kExact, bool kFastRsqrt = false>
 class PhongShader {
  public:
-  struct Row {
-    float nx, ny, nz, q;
-  };
+  using Row = AttributeRow;  // the world normal's x, y, z
   PhongShader(const FrameMaterial* materials, const FrameLight* lights, int numLights)
       : materials_(materials), lights_(lights), numLights_(numLights) {}
 
@@ -104,21 +102,10 @@ class PhongShader {
     material_ = &materials_[tri.material];
     specular_ = !(tri.flags & raster::kNoHighlight);  // adaptive shading: per triangle
   }
-  Row BeginRow(const raster::TriangleSetup& tri, int dy) const {
-    return {tri.planes[0].Row(dy), tri.planes[1].Row(dy), tri.planes[2].Row(dy),
-            kPerspective ? tri.planes[3].Row(dy) : 1.0f};
-  }
+  Row BeginRow(const raster::TriangleSetup& tri, int dy) const { return BeginAttributeRow<kPerspective>(tri, dy); }
   VU Shade(const Row& row, VF dx) const {
-    const raster::Plane* p = tri_->planes;
-    VF nx = EvalPlane(row.nx, p[0].ax, dx);
-    VF ny = EvalPlane(row.ny, p[1].ax, dx);
-    VF nz = EvalPlane(row.nz, p[2].ax, dx);
-    if constexpr (kPerspective) {
-      const VF q = EvalPlane(row.q, p[3].ax, dx);
-      nx = hn::Div(nx, q);
-      ny = hn::Div(ny, q);
-      nz = hn::Div(nz, q);
-    }
+    VF nx, ny, nz;
+    EvalAttributes<kPerspective>(*tri_, row, dx, &nx, &ny, &nz);
     NormalizeV<kFastRsqrt>(nx, ny, nz);
     return ShadeUnitNormal<kSpecular>(*material_, lights_, numLights_, specular_, nx, ny, nz);
   }

@@ -165,8 +165,8 @@ class PhongMethodShader {
         // The cell within the bound: the linear normal, unnormalized.
         shaded += Fill(span, px0, px1, [&](VF dx) {
           return ShadeUnitNormal<kSpecular>(*c.material, c.lights, c.numLights, c.specular,
-                                            EvalPlane(span.row.nx, p[0].ax, dx), EvalPlane(span.row.ny, p[1].ax, dx),
-                                            EvalPlane(span.row.nz, p[2].ax, dx));
+                                            EvalPlane(span.row.a[0], p[0].ax, dx), EvalPlane(span.row.a[1], p[1].ax, dx),
+                                            EvalPlane(span.row.a[2], p[2].ax, dx));
         });
       } else {
         // The cell within the bound: its corners' intensity, bilinearly.
@@ -191,7 +191,7 @@ class PhongMethodShader {
     auto normalAt = [&](int x) {
       ++ends_;
       const int dx = x - tri_->ox;
-      return Vec3{p[0].At(span.row.nx, dx), p[1].At(span.row.ny, dx), p[2].At(span.row.nz, dx)};
+      return Vec3{p[0].At(span.row.a[0], dx), p[1].At(span.row.a[1], dx), p[2].At(span.row.a[2], dx)};
     };
     ForEachPhongBlock(c, x0, x1, normalAt, [&](int px0, int px1, const PhongEnd* a, const PhongEnd* b) {
       (a ? cheapPixels_ : exactPixels_) += uint64_t(px1 - px0);

@@ -44,6 +44,34 @@ HWY_INLINE VU PackColor(VF r, VF g, VF b) {
   return hn::Or(hn::Or(ur, ug), hn::Or(ub, hn::Set(du, 0xFF000000u)));
 }
 
+// A row's values of the three attribute planes and, with perspective, of the 1/w plane.
+struct AttributeRow {
+  float a[3];
+  float q;
+};
+template <bool kPerspective>
+HWY_INLINE AttributeRow BeginAttributeRow(const raster::TriangleSetup& tri, int dy) {
+  return {{tri.planes[0].Row(dy), tri.planes[1].Row(dy), tri.planes[2].Row(dy)},
+          kPerspective ? tri.planes[3].Row(dy) : 1.0f};
+}
+
+// The three interpolated attributes of the vector at dx. Scalar meaning, per lane:
+//   a_k = planes[k].At(row.a[k], dx), divided by planes[3].At(row.q, dx) with perspective.
+template <bool kPerspective>
+HWY_INLINE void EvalAttributes(const raster::TriangleSetup& tri, const AttributeRow& row, VF dx, VF* a0, VF* a1,
+                               VF* a2) {
+  const raster::Plane* p = tri.planes;
+  *a0 = EvalPlane(row.a[0], p[0].ax, dx);
+  *a1 = EvalPlane(row.a[1], p[1].ax, dx);
+  *a2 = EvalPlane(row.a[2], p[2].ax, dx);
+  if constexpr (kPerspective) {
+    const VF q = EvalPlane(row.q, p[3].ax, dx);
+    *a0 = hn::Div(*a0, q);
+    *a1 = hn::Div(*a1, q);
+    *a2 = hn::Div(*a2, q);
+  }
+}
+
 // The depth test of the vector of pixels at x = xa + lane (xa aligned to the vector) of a
 // span given by lo = x0 − 1 and hi = x1 in every lane, and the stores of its visible
 // lanes; color(dx) gives their colours (dx = x − tri.ox) and is called only when a lane is
