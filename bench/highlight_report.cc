@@ -53,40 +53,9 @@ void Blit(const Image& src, int x0, int y0, Image* dst) {
   for (int y = 0; y < src.height; ++y) std::memcpy(dst->Pixel(x0, y0 + y), src.Pixel(0, y), size_t(src.width) * 3);
 }
 
-// The pixels where exact Phong's specular term adds at least 8 levels to some channel.
-std::vector<bool> HighlightRegion(Scene phong) {
-  phong.shading.model = ShadingModel::kPhong;
-  phong.shading.method = "exact";
-  const Image full = Render(phong);
-  for (Model& m : phong.models) m.material.specular = {0, 0, 0};
-  const Image diffuse = Render(phong);
-  std::vector<bool> region(full.rgb.size() / 3);
-  for (size_t p = 0; p < region.size(); ++p)
-    for (int k = 0; k < 3; ++k) region[p] = region[p] || int(full.rgb[p * 3 + k]) - int(diffuse.rgb[p * 3 + k]) >= 8;
-  return region;
-}
-
-struct Errors {
-  int pixels = 0, peak = 0, maxError = 0;
-  double rms = 0;
-};
-
-Errors ErrorIn(const Image& img, const Image& phong, const std::vector<bool>& region) {
-  Errors e;
-  double se = 0;
-  for (size_t p = 0; p < region.size(); ++p) {
-    if (!region[p]) continue;
-    ++e.pixels;
-    for (int k = 0; k < 3; ++k) {
-      const int d = int(img.rgb[p * 3 + k]) - int(phong.rgb[p * 3 + k]);
-      se += double(d) * d;
-      e.maxError = std::max(e.maxError, std::abs(d));
-      e.peak = std::max(e.peak, int(img.rgb[p * 3 + k]));
-    }
-  }
-  e.rms = e.pixels ? std::sqrt(se / (3.0 * e.pixels)) : 0;
-  return e;
-}
+using fastshade::scenes::ErrorIn;
+using fastshade::scenes::HighlightRegion;
+using Errors = fastshade::scenes::RegionError;
 
 // Median frame time (ms) of each scene, frames alternating between them; `ratio` (if
 // given): for each scene the median over the rounds of (scene 0's time / its time) in the

@@ -3,7 +3,9 @@
 // face and one on an edge, the bunny, and the standard scenes of adaptive shading.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -125,6 +127,48 @@ inline std::vector<std::pair<std::string, Scene>> AdaptiveStandardScenes(int wid
   if (width > 0)
     for (auto& [name, scene] : out) scene.width = width, scene.height = height;
   return out;
+}
+
+// The pixels where exact Phong's specular term adds at least 8 levels to some channel: where
+// the highlights are.
+inline std::vector<bool> HighlightRegion(const Scene& scene) {
+  Scene phong = scene;
+  phong.shading.model = ShadingModel::kPhong;
+  phong.shading.method = "exact";
+  phong.shading.adaptive = false;
+  const Image full = Render(phong, {.threads = 2});
+  for (Model& m : phong.models) m.material.specular = {0, 0, 0};
+  const Image diffuse = Render(phong, {.threads = 2});
+  std::vector<bool> region(size_t(scene.width) * scene.height);
+  for (size_t p = 0; p < region.size(); ++p)
+    for (int k = 0; k < 3; ++k)
+      if (int(full.rgb[p * 3 + k]) - int(diffuse.rgb[p * 3 + k]) >= 8) region[p] = true;
+  return region;
+}
+
+// The error of an image against exact Phong in a region (HighlightRegion).
+struct RegionError {
+  int pixels = 0;
+  double rms = 0;    // levels, all channels
+  int maxError = 0;  // levels
+  int peak = 0;      // brightest channel value in the region
+};
+
+inline RegionError ErrorIn(const Image& img, const Image& phong, const std::vector<bool>& region) {
+  RegionError e;
+  double se = 0;
+  for (size_t p = 0; p < region.size(); ++p) {
+    if (!region[p]) continue;
+    ++e.pixels;
+    for (int k = 0; k < 3; ++k) {
+      const int d = int(img.rgb[p * 3 + k]) - int(phong.rgb[p * 3 + k]);
+      se += double(d) * d;
+      e.maxError = std::max(e.maxError, std::abs(d));
+      e.peak = std::max(e.peak, int(img.rgb[p * 3 + k]));
+    }
+  }
+  e.rms = e.pixels ? std::sqrt(se / (3.0 * e.pixels)) : 0;
+  return e;
 }
 
 }  // namespace fastshade::scenes
