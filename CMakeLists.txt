@@ -73,6 +73,7 @@ add_library(fastshade STATIC
   src/shade/methods.cc
   src/shade/frame_shading.cc
   src/shade/specular.cc
+  src/shade/specular_error.cc
   src/shade/specular_simd.cc
   src/shade/highlight.cc
   src/shade/highlight_split.cc
