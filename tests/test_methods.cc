@@ -8,8 +8,8 @@
 
 #include <cctype>
 #include <cstdio>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "fastshade/fastshade.h"
@@ -89,7 +89,8 @@ TEST(Registry, FramesRunTheFallbacks) {
   int checked = 0;
   for (const MethodInfo& m : shade::kMethods) {
     if (m.perspectiveFallback != m.id) {
-      EXPECT_EQ(Render(WithMethod(perspective, m)).rgb, Render(WithMethod(perspective, Info(m.perspectiveFallback))).rgb)
+      EXPECT_EQ(Render(WithMethod(perspective, m)).rgb,
+                Render(WithMethod(perspective, Info(m.perspectiveFallback))).rgb)
           << m.name;
       ++checked;
     }

@@ -118,8 +118,7 @@ struct Plane {
 // written relative to point 0 (the same plane). In double: the planes of slivers have large
 // gradients whose cancellation float would lose. The caller passes invD because setup
 // has it exactly from the integer area, while a split piece's corners are not snapped.
-inline Plane PlaneThrough(const double px[3], const double py[3], double invD, const double a[3], int ox,
-                          int oy) {
+inline Plane PlaneThrough(const double px[3], const double py[3], double invD, const double a[3], int ox, int oy) {
   const double dx1 = px[1] - px[0], dy1 = py[1] - py[0];
   const double dx2 = px[2] - px[0], dy2 = py[2] - py[0];
   const double da1 = a[1] - a[0], da2 = a[2] - a[0];

@@ -20,9 +20,7 @@ namespace render {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
+double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 // More threads than cores are clamped to the cores (the image is the same either way).
 int ThreadCount(int requested) {
@@ -87,8 +85,8 @@ std::vector<uint32_t> CoverageCounts(const std::vector<raster::BinnedChunk>& chu
 void ValidateScene(const Scene& scene) {
   auto fail = [](const std::string& what) { throw Error("scene: " + what); };
   if (scene.width < 1 || scene.height < 1 || scene.width > kMaxImageSide || scene.height > kMaxImageSide)
-    fail("image size " + std::to_string(scene.width) + "x" + std::to_string(scene.height) +
-         " is out of range (1 to " + std::to_string(kMaxImageSide) + " per side)");
+    fail("image size " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " is out of range (1 to " +
+         std::to_string(kMaxImageSide) + " per side)");
   const std::vector<std::string> methods = SupportedMethods(scene.shading.model);
   if (!scene.shading.method.empty() &&
       std::find(methods.begin(), methods.end(), scene.shading.method) == methods.end()) {
@@ -162,12 +160,9 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     for (size_t m = 0; m < scene.models.size(); ++m) {
       const Model& model = scene.models[m];
       const Mat4 worldFromObject = model.transform.WorldFromObject();
-      const VertexLighting lighting{scene.shading.model,
-                                    scene.two_sided,
-                                    &shading.materials[m],
-                                    shading.lights.data(),
-                                    int(shading.lights.size()),
-                                    shading.CutoffsOf(m)};
+      const VertexLighting lighting{scene.shading.model,        scene.two_sided,
+                                    &shading.materials[m],      shading.lights.data(),
+                                    int(shading.lights.size()), shading.CutoffsOf(m)};
       transforms.emplace_back(clipFromWorld * worldFromObject, worldFromObject, lighting);
       const bool perCorner = TransformPerCorner(model.mesh);
       if (perCorner) {

@@ -3,13 +3,12 @@
 // the finished tile to the image; and the same with the scalar reference kernels.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/tile_worker.cc"
-#include "hwy/foreach_target.h"  // IWYU pragma: keep
-#include "hwy/highway.h"
-
 #include <array>
 #include <utility>
 
 #include "fastshade/render.h"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
 #include "render/frame.h"
 #include "render/tile_output.h"
 #include "shade/flat-inl.h"

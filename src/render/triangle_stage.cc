@@ -204,11 +204,12 @@ void Emit(const TriangleFrame& frame, const ModelInput& model, Assembly assembly
     const int nl = int(shading.lights.size());
     const float* cut = shading.CutoffsOf(model.material);
     frontColor = shade::PackColor(shade::ShadeBlinnPhong(n, mat, shading.lights.data(), nl, cut));
-    backColor = frame.twoSided ? shade::PackColor(shade::ShadeBlinnPhong(-n, mat, shading.lights.data(), nl, cut))
-                               : frontColor;
+    backColor =
+        frame.twoSided ? shade::PackColor(shade::ShadeBlinnPhong(-n, mat, shading.lights.data(), nl, cut)) : frontColor;
     if (cut) {
       adaptive.faceFull[0] = shade::SpecularKept(n, shading.lights.data(), nl, cut);
-      adaptive.faceFull[1] = frame.twoSided ? shade::SpecularKept(-n, shading.lights.data(), nl, cut) : adaptive.faceFull[0];
+      adaptive.faceFull[1] =
+          frame.twoSided ? shade::SpecularKept(-n, shading.lights.data(), nl, cut) : adaptive.faceFull[0];
     }
   } else {
     if (frame.adaptive || frame.splitAtHighlights) {
@@ -223,16 +224,16 @@ void Emit(const TriangleFrame& frame, const ModelInput& model, Assembly assembly
   if (assembly == Assembly::kInside) {
     for (int i = 0; i < 3; ++i) CopyAttributes(t->clip[i], &t->screen[i]);
     if (kModel == ShadingModel::kGouraud && frame.splitAtHighlights) {
-      out->setUp += shade::EmitHighlightTriangle(t->screen, adaptive.normal, frame.width, frame.height,
-                                                 frame.layout.setup, model.material, shading, &chunk->tris,
-                                                 &out->highlight);
+      out->setUp +=
+          shade::EmitHighlightTriangle(t->screen, adaptive.normal, frame.width, frame.height, frame.layout.setup,
+                                       model.material, shading, &chunk->tris, &out->highlight);
     } else {
       out->setUp += SetUpAndAppend(t->screen, frame, model.material, frontColor, backColor, chunk);
     }
     if (frame.adaptive)
-      out->fullModel += shade::MarkAdaptive(shading, adaptive, model.material, frame.twoSided, &chunk->tris, firstPiece,
-                                            frame.splitAtHighlights ? shade::AdaptiveCount::kInputTriangle
-                                                                    : shade::AdaptiveCount::kEachPiece);
+      out->fullModel += shade::MarkAdaptive(
+          shading, adaptive, model.material, frame.twoSided, &chunk->tris, firstPiece,
+          frame.splitAtHighlights ? shade::AdaptiveCount::kInputTriangle : shade::AdaptiveCount::kEachPiece);
     return;
   }
   // A clipped triangle is shaded unsplit by the highlight method (docs/HIGHLIGHTS.md).
@@ -314,8 +315,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const shade::Fr
                           const TriangleStageOptions& options, const raster::TileGrid& grid, SetupArenas* arenas,
                           std::vector<raster::BinnedChunk>* chunksOut, SetupStats* stats) {
   std::vector<size_t> firstTriangle(models.size() + 1, 0);
-  for (size_t m = 0; m < models.size(); ++m)
-    firstTriangle[m + 1] = firstTriangle[m] + models[m].mesh->TriangleCount();
+  for (size_t m = 0; m < models.size(); ++m) firstTriangle[m + 1] = firstTriangle[m] + models[m].mesh->TriangleCount();
   const size_t total = firstTriangle.back();
   const size_t numChunks = (total + kChunkTriangles - 1) / kChunkTriangles;
   std::vector<raster::BinnedChunk>& chunks = *chunksOut;
@@ -348,9 +348,15 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const shade::Fr
       if (runEnd <= g) continue;  // a model without triangles
       const size_t first = g - firstTriangle[m], last = runEnd - firstTriangle[m];
       switch (model) {
-        case ShadingModel::kFlat: SetUpRunOfModel<ShadingModel::kFlat>(frame, models[m], first, last, &out); break;
-        case ShadingModel::kGouraud: SetUpRunOfModel<ShadingModel::kGouraud>(frame, models[m], first, last, &out); break;
-        case ShadingModel::kPhong: SetUpRunOfModel<ShadingModel::kPhong>(frame, models[m], first, last, &out); break;
+        case ShadingModel::kFlat:
+          SetUpRunOfModel<ShadingModel::kFlat>(frame, models[m], first, last, &out);
+          break;
+        case ShadingModel::kGouraud:
+          SetUpRunOfModel<ShadingModel::kGouraud>(frame, models[m], first, last, &out);
+          break;
+        case ShadingModel::kPhong:
+          SetUpRunOfModel<ShadingModel::kPhong>(frame, models[m], first, last, &out);
+          break;
       }
       g = runEnd;
     }
@@ -374,11 +380,16 @@ std::vector<raster::BinnedChunk> SetupAndBinScreenTriangles(const std::vector<Sc
   const size_t numChunks = (total + kChunkTriangles - 1) / kChunkTriangles;
   std::vector<raster::BinnedChunk> chunks(numChunks);
   const shade::FrameShading unused;
-  const TriangleFrame frame{unused,      MakeLayout(ShadingModel::kFlat, false, cull == CullMode::kBack, false),
-                            {},          grid.width,
-                            grid.height, float(grid.width),
-                            float(grid.height), false,
-                            false,       false};
+  const TriangleFrame frame{unused,
+                            MakeLayout(ShadingModel::kFlat, false, cull == CullMode::kBack, false),
+                            {},
+                            grid.width,
+                            grid.height,
+                            float(grid.width),
+                            float(grid.height),
+                            false,
+                            false,
+                            false};
   const size_t threads = size_t(parallel::MaxConcurrency());
   arenas->BeginFrame(threads, ArenaRecords(total, threads));
   parallel::For(size_t(0), numChunks, [&](size_t c) {

@@ -28,8 +28,10 @@ uint64_t MarkAdaptive(const FrameShading& shading, const AdaptiveTriangle& t, ui
         keeps = known[side] != 0;
         break;
     }
-    if (keeps) full += 1;
-    else tri.flags |= raster::kNoHighlight;
+    if (keeps)
+      full += 1;
+    else
+      tri.flags |= raster::kNoHighlight;
   }
   return count == AdaptiveCount::kInputTriangle ? std::min<uint64_t>(full, 1) : full;
 }

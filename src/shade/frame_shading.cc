@@ -34,8 +34,8 @@ FrameShading ResolveFrameShading(const Scene& scene, Vec3 toViewer) {
     shading.materials.push_back({Mul(mat.ambient, scene.ambient), mat.diffuse, mat.specular, mat.shininess});
   }
   // The default evaluator is the requested method's (a fallback keeps it).
-  shading.specular = ResolveSpecular(scene.shading.specular, scene.shading.specular_tolerance,
-                                     Info(requested).specular, &shading.materials);
+  shading.specular = ResolveSpecular(scene.shading.specular, scene.shading.specular_tolerance, Info(requested).specular,
+                                     &shading.materials);
   // Adaptive shading (METHODS.md §9): the cutoffs need the resolved specular evaluators.
   shading.adaptive = scene.shading.adaptive;
   if (shading.adaptive) shading.specularCutoff = AdaptiveCutoffs(shading.materials, shading.lights);

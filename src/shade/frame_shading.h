@@ -35,9 +35,7 @@ struct FrameShading {
   uint32_t background = 0xFF000000u;
 
   // The adaptive cutoffs of material m (one per light), or null when adaptive shading is off.
-  const float* CutoffsOf(size_t m) const {
-    return adaptive ? specularCutoff.data() + m * lights.size() : nullptr;
-  }
+  const float* CutoffsOf(size_t m) const { return adaptive ? specularCutoff.data() + m * lights.size() : nullptr; }
 };
 
 // The frame's shading for `scene` (valid: ValidateScene) seen from direction toViewer (the

@@ -18,8 +18,8 @@ uint64_t ShadeOneSpan(SpanShader&& shader, const raster::TriangleSetup& tri, int
   return shader.ShadeSpan(y, x0, x1, color, depth);
 }
 
-uint64_t ShadeGouraudSpanKernel(Method method, const raster::TriangleSetup& tri, int y, int x0, int x1,
-                                uint32_t* color, float* depth) {
+uint64_t ShadeGouraudSpanKernel(Method method, const raster::TriangleSetup& tri, int y, int x0, int x1, uint32_t* color,
+                                float* depth) {
   switch (method) {
     case Method::kIncrements:
       return ShadeOneSpan(GouraudStepShaderOf<Method::kIncrements>(), tri, y, x0, x1, color, depth);

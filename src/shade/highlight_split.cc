@@ -378,8 +378,7 @@ void HighlightSplitter::SplitTriangle(const raster::ScreenVertex v[3], const Vec
     w.e[i] = LineThrough(w.v[(i + 1) % 3], w.v[(i + 2) % 3]);
     raster::EdgeSetup e;
     raster::StoreEdge(w.e[i], raster::TieRule::kTopLeft, i, &e);
-    same = same && e.e00[i] == tri.edges.e00[i] && e.stepX[i] == tri.edges.stepX[i] &&
-           e.stepY[i] == tri.edges.stepY[i];
+    same = same && e.e00[i] == tri.edges.e00[i] && e.stepX[i] == tri.edges.stepX[i] && e.stepY[i] == tri.edges.stepY[i];
   }
   if (!same) {  // cannot happen (the same arithmetic as setup); shade it unsplit then
     out_->push_back(tri);

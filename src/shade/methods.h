@@ -55,14 +55,17 @@ struct ErrorBound {
   // The bound for a frame of the given tolerance (ShadingOptions::tolerance); -1 for kNone.
   constexpr int LevelsAt(float tolerance) const {
     switch (kind) {
-      case ErrorBoundKind::kReference: return 0;
-      case ErrorBoundKind::kLevels: return levels;
+      case ErrorBoundKind::kReference:
+        return 0;
+      case ErrorBoundKind::kLevels:
+        return levels;
       case ErrorBoundKind::kTolerance: {
         const float scaled = 255.0f * tolerance - 1e-3f;  // ceil, robust to 1/255 · 255 = 1.0000001
         const int whole = int(scaled);
         return scaled > float(whole) ? whole + 1 : whole;
       }
-      case ErrorBoundKind::kNone: return -1;
+      case ErrorBoundKind::kNone:
+        return -1;
     }
     return -1;
   }
@@ -83,72 +86,133 @@ enum class DefaultSpecular : uint8_t {
 struct MethodInfo {
   Method id;
   ShadingModel model;
-  std::string_view name;     // `--method NAME`, "shading": {"method": NAME}
-  std::string_view section;  // where METHODS.md describes it
-  std::string_view summary;  // one line for tables and --help
+  std::string_view name;          // `--method NAME`, "shading": {"method": NAME}
+  std::string_view section = "";  // where METHODS.md describes it
+  std::string_view summary;       // one line for tables and --help
   ErrorBound bound;
-  std::string_view note;     // the error bound in words, and where it is derived and tested
+  std::string_view note;  // the error bound in words, and where it is derived and tested
   // Run instead when the frame interpolates perspective-correctly and this method steps
   // screen-linear values (itself when it handles perspective).
   Method perspectiveFallback;
-  // Run instead when the frame has more than maxLights lights (0: any number).
-  int maxLights;
-  Method manyLightsFallback;
-  TriangleStage triangleStage;
-  DefaultSpecular specular;
+  // Run instead of this method when the frame has more than maxLights lights (0: any
+  // number, and manyLightsFallback is not used).
+  int maxLights = 0;
+  Method manyLightsFallback = Method::kFace;
+  TriangleStage triangleStage = TriangleStage::kSetUp;
+  DefaultSpecular specular = DefaultSpecular::kExactPow;
 };
 
 // Lights the blocked Phong methods keep per-light state for on the stack.
 inline constexpr int kPhongMaxLights = 8;
 
 inline constexpr MethodInfo kMethods[kNumMethods] = {
-    {Method::kFace, ShadingModel::kFlat, "face", "", "one colour per triangle, lit once with the face normal",
-     {ErrorBoundKind::kReference}, "the reference of flat shading", Method::kFace, 0, Method::kFace,
-     TriangleStage::kSetUp, DefaultSpecular::kExactPow},
+    {.id = Method::kFace,
+     .model = ShadingModel::kFlat,
+     .name = "face",
+     .summary = "one colour per triangle, lit once with the face normal",
+     .bound = {ErrorBoundKind::kReference},
+     .note = "the reference of flat shading",
+     .perspectiveFallback = Method::kFace},
 
-    {Method::kGouraudReference, ShadingModel::kGouraud, "reference", "§1",
-     "the intensity plane evaluated per pixel in float", {ErrorBoundKind::kReference},
-     "the reference of Gouraud shading", Method::kGouraudReference, 0, Method::kGouraudReference,
-     TriangleStage::kSetUp, DefaultSpecular::kExactPow},
-    {Method::kIncrements, ShadingModel::kGouraud, "increments", "§1",
-     "fixed point, one serial add per pixel and channel", {ErrorBoundKind::kLevels, 1},
-     "the exact plane in 20-bit fixed point, so within 1 level of reference (shade/gouraud_fixed.h)",
-     Method::kGouraudReference, 0, Method::kIncrements, TriangleStage::kSetUp, DefaultSpecular::kExactPow},
-    {Method::kEvenOdd, ShadingModel::kGouraud, "evenodd", "§3",
-     "fixed point, two serial streams of even and odd pixels", {ErrorBoundKind::kLevels, 1},
-     "the same integers as increments", Method::kGouraudReference, 0, Method::kEvenOdd, TriangleStage::kSetUp,
-     DefaultSpecular::kExactPow},
-    {Method::kLanes, ShadingModel::kGouraud, "lanes", "§3", "fixed point, one stream per SIMD lane",
-     {ErrorBoundKind::kLevels, 1}, "the same integers as increments", Method::kGouraudReference, 0, Method::kLanes,
-     TriangleStage::kSetUp, DefaultSpecular::kExactPow},
-    {Method::kSierpinski, ShadingModel::kGouraud, "sierpinski", "§2",
-     "one traversal of a corner sub-triangle replayed onto four", {ErrorBoundKind::kLevels, 1},
-     "the same integers as increments, replayed (raster/sierpinski.h)", Method::kGouraudReference, 0,
-     Method::kSierpinski, TriangleStage::kSetUp, DefaultSpecular::kExactPow},
-    {Method::kHighlight, ShadingModel::kGouraud, "highlight", "§4",
-     "triangles split where Gouraud misses a highlight, pieces shaded as reference", {ErrorBoundKind::kNone},
-     "keeps the highlights reference loses: the same pixels and depths, measured against exact Phong "
-     "(docs/HIGHLIGHTS.md)",
-     Method::kHighlight, 0, Method::kHighlight, TriangleStage::kSplitAtHighlights, DefaultSpecular::kExactPow},
+    {.id = Method::kGouraudReference,
+     .model = ShadingModel::kGouraud,
+     .name = "reference",
+     .section = "§1",
+     .summary = "the intensity plane evaluated per pixel in float",
+     .bound = {ErrorBoundKind::kReference},
+     .note = "the reference of Gouraud shading",
+     .perspectiveFallback = Method::kGouraudReference},
+    {.id = Method::kIncrements,
+     .model = ShadingModel::kGouraud,
+     .name = "increments",
+     .section = "§1",
+     .summary = "fixed point, one serial add per pixel and channel",
+     .bound = {ErrorBoundKind::kLevels, 1},
+     .note = "the exact plane in 20-bit fixed point, so within 1 level of reference (shade/gouraud_fixed.h)",
+     .perspectiveFallback = Method::kGouraudReference},
+    {.id = Method::kEvenOdd,
+     .model = ShadingModel::kGouraud,
+     .name = "evenodd",
+     .section = "§3",
+     .summary = "fixed point, two serial streams of even and odd pixels",
+     .bound = {ErrorBoundKind::kLevels, 1},
+     .note = "the same integers as increments",
+     .perspectiveFallback = Method::kGouraudReference},
+    {.id = Method::kLanes,
+     .model = ShadingModel::kGouraud,
+     .name = "lanes",
+     .section = "§3",
+     .summary = "fixed point, one stream per SIMD lane",
+     .bound = {ErrorBoundKind::kLevels, 1},
+     .note = "the same integers as increments",
+     .perspectiveFallback = Method::kGouraudReference},
+    {.id = Method::kSierpinski,
+     .model = ShadingModel::kGouraud,
+     .name = "sierpinski",
+     .section = "§2",
+     .summary = "one traversal of a corner sub-triangle replayed onto four",
+     .bound = {ErrorBoundKind::kLevels, 1},
+     .note = "the same integers as increments, replayed (raster/sierpinski.h)",
+     .perspectiveFallback = Method::kGouraudReference},
+    {.id = Method::kHighlight,
+     .model = ShadingModel::kGouraud,
+     .name = "highlight",
+     .section = "§4",
+     .summary = "triangles split where Gouraud misses a highlight, pieces shaded as reference",
+     .bound = {ErrorBoundKind::kNone},
+     .note = "keeps the highlights reference loses: the same pixels and depths, measured against exact Phong "
+             "(docs/HIGHLIGHTS.md)",
+     .perspectiveFallback = Method::kHighlight,
+     .triangleStage = TriangleStage::kSplitAtHighlights},
 
-    {Method::kPhongExact, ShadingModel::kPhong, "exact", "",
-     "the normal interpolated, normalized per pixel, Blinn-Phong with exact pow", {ErrorBoundKind::kReference},
-     "the reference of Phong shading", Method::kPhongExact, 0, Method::kPhongExact, TriangleStage::kSetUp,
-     DefaultSpecular::kExactPow},
-    {Method::kFastRsqrt, ShadingModel::kPhong, "fast-rsqrt", "",
-     "exact with the hardware reciprocal square root and one Newton step", {ErrorBoundKind::kLevels, 1},
-     "normal relative error <= 2e-7 on x86 targets, so within 1 level of exact (docs/PHONG.md)",
-     Method::kFastRsqrt, 0, Method::kFastRsqrt, TriangleStage::kSetUp, DefaultSpecular::kAuto},
-    {Method::kAdaptiveNormalize, ShadingModel::kPhong, "adaptive-normalize", "§7",
-     "unit normals at block ends, linear and unnormalized in between", {ErrorBoundKind::kTolerance},
-     "each block within 0.9 x tolerance of exact by its bound (docs/PHONG.md)", Method::kPhongExact,
-     kPhongMaxLights, Method::kPhongExact, TriangleStage::kSetUp, DefaultSpecular::kAuto},
-    {Method::kSlerp, ShadingModel::kPhong, "slerp", "§8", "N.L and N.H by the cosine recurrence along the great arc",
-     {ErrorBoundKind::kTolerance}, "each block within 0.9 x tolerance of exact by its bound (docs/PHONG.md)",
-     Method::kPhongExact, kPhongMaxLights, Method::kPhongExact, TriangleStage::kSetUp, DefaultSpecular::kAuto},
-    {Method::kHybrid, ShadingModel::kPhong, "hybrid", "§6", "the full model at block ends, the intensity linear between",
-     {ErrorBoundKind::kTolerance}, "each block within 0.9 x tolerance of exact by its bound (docs/PHONG.md)",
-     Method::kPhongExact, kPhongMaxLights, Method::kPhongExact, TriangleStage::kSetUp, DefaultSpecular::kAuto},
+    {.id = Method::kPhongExact,
+     .model = ShadingModel::kPhong,
+     .name = "exact",
+     .summary = "the normal interpolated, normalized per pixel, Blinn-Phong with exact pow",
+     .bound = {ErrorBoundKind::kReference},
+     .note = "the reference of Phong shading",
+     .perspectiveFallback = Method::kPhongExact},
+    {.id = Method::kFastRsqrt,
+     .model = ShadingModel::kPhong,
+     .name = "fast-rsqrt",
+     .summary = "exact with the hardware reciprocal square root and one Newton step",
+     .bound = {ErrorBoundKind::kLevels, 1},
+     .note = "normal relative error <= 2e-7 on x86 targets, so within 1 level of exact (docs/PHONG.md)",
+     .perspectiveFallback = Method::kFastRsqrt,
+     .specular = DefaultSpecular::kAuto},
+    {.id = Method::kAdaptiveNormalize,
+     .model = ShadingModel::kPhong,
+     .name = "adaptive-normalize",
+     .section = "§7",
+     .summary = "unit normals at block ends, linear and unnormalized in between",
+     .bound = {ErrorBoundKind::kTolerance},
+     .note = "each block within 0.9 x tolerance of exact by its bound (docs/PHONG.md)",
+     .perspectiveFallback = Method::kPhongExact,
+     .maxLights = kPhongMaxLights,
+     .manyLightsFallback = Method::kPhongExact,
+     .specular = DefaultSpecular::kAuto},
+    {.id = Method::kSlerp,
+     .model = ShadingModel::kPhong,
+     .name = "slerp",
+     .section = "§8",
+     .summary = "N.L and N.H by the cosine recurrence along the great arc",
+     .bound = {ErrorBoundKind::kTolerance},
+     .note = "each block within 0.9 x tolerance of exact by its bound (docs/PHONG.md)",
+     .perspectiveFallback = Method::kPhongExact,
+     .maxLights = kPhongMaxLights,
+     .manyLightsFallback = Method::kPhongExact,
+     .specular = DefaultSpecular::kAuto},
+    {.id = Method::kHybrid,
+     .model = ShadingModel::kPhong,
+     .name = "hybrid",
+     .section = "§6",
+     .summary = "the full model at block ends, the intensity linear between",
+     .bound = {ErrorBoundKind::kTolerance},
+     .note = "each block within 0.9 x tolerance of exact by its bound (docs/PHONG.md)",
+     .perspectiveFallback = Method::kPhongExact,
+     .maxLights = kPhongMaxLights,
+     .manyLightsFallback = Method::kPhongExact,
+     .specular = DefaultSpecular::kAuto},
 };
 
 // The registry is indexed by id.

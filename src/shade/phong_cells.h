@@ -20,9 +20,9 @@ namespace fastshade::shade {
 class PhongTileCells {
  public:
   struct Cell {
-    int state = 0;  // 0: not decided yet; 1: passes; -1: fails
+    int state = 0;                       // 0: not decided yet; 1: passes; -1: fails
     int x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // the rectangle, inclusive
-    Vec3 intensity[4];  // hybrid: unclamped at (x0, y0), (x1, y0), (x0, y1), (x1, y1)
+    Vec3 intensity[4];                   // hybrid: unclamped at (x0, y0), (x1, y0), (x0, y1), (x1, y1)
   };
   static constexpr int kCell = kPhongCell;
   static constexpr int kCells = raster::kTileSize / kCell;

@@ -23,10 +23,17 @@ std::vector<double> Kinks(const SpecularEval& e, double n) {
       if (g > 0 && g < kHalfPi) k.push_back(g);
       return k;
     }
-    case SpecularKind::kPoly2: K = 2; break;
-    case SpecularKind::kPoly3: K = 3; break;
-    case SpecularKind::kLyon: K = std::ldexp(1.0, e.param); break;
-    default: return k;
+    case SpecularKind::kPoly2:
+      K = 2;
+      break;
+    case SpecularKind::kPoly3:
+      K = 3;
+      break;
+    case SpecularKind::kLyon:
+      K = std::ldexp(1.0, e.param);
+      break;
+    default:
+      return k;
   }
   const double t0 = 1 - K / n;
   if (t0 > 0 && t0 < 1) k.push_back(std::acos(t0));
@@ -126,10 +133,16 @@ SpecularErrors MeasureSpecularErrors(const SpecularEval& e, double n, int interv
   SpecularErrors r;
   const std::vector<double> g = Grid(e, n, intervals);
   r.maxAbs = MaxOnGrid(e, n, g, std::numeric_limits<double>::infinity(), &r.argMax);
-  const double sq = IntegrateGamma(e, n, [&](double x) { const double d = ErrorAt(e, n, x); return d * d; }, intervals);
+  const double sq = IntegrateGamma(
+      e, n,
+      [&](double x) {
+        const double d = ErrorAt(e, n, x);
+        return d * d;
+      },
+      intervals);
   r.rms = std::sqrt(sq / kHalfPi);
-  const double lobe = IntegrateGamma(e, n, [&](double x) { return EvalSpecularDouble(e, n, std::cos(x)) * std::sin(x); },
-                                     intervals);
+  const double lobe = IntegrateGamma(
+      e, n, [&](double x) { return EvalSpecularDouble(e, n, std::cos(x)) * std::sin(x); }, intervals);
   const double exactLobe = 1 / (n + 1);  // ∫ cos^n γ sin γ dγ over [0, π/2]
   r.integralRel = (lobe - exactLobe) / exactLobe;
   // Inside the half maximum of the exact lobe.

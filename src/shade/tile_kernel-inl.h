@@ -52,8 +52,7 @@ class PerPixel {
     const int dy = y - tri.oy;
     const typename PixelShader::Row row = shader_.BeginRow(tri, dy);
     return ShadeSpanVectors(
-        tri, tri.depth.Row(dy), x0, x1, colorRow, depthRow, [&](VF dx) { return shader_.Shade(row, dx); },
-        [](int) {});
+        tri, tri.depth.Row(dy), x0, x1, colorRow, depthRow, [&](VF dx) { return shader_.Shade(row, dx); }, [](int) {});
   }
 
  private:

@@ -1,20 +1,25 @@
 // fastshade methods: the registry of shading methods (src/shade/methods.h) as a table,
 // the one docs/scene-format.md shows (a test holds the two equal).
+#include "shade/methods.h"
+
 #include <cstdio>
 #include <string>
 
 #include "cli.h"
-#include "shade/methods.h"
 
 namespace fastshade::cli {
 namespace {
 
 std::string BoundText(const shade::MethodInfo& m) {
   switch (m.bound.kind) {
-    case shade::ErrorBoundKind::kReference: return "the reference";
-    case shade::ErrorBoundKind::kLevels: return "<= " + std::to_string(m.bound.levels) + " level";
-    case shade::ErrorBoundKind::kTolerance: return "<= ceil(255 x tolerance) levels";
-    case shade::ErrorBoundKind::kNone: return "none (on purpose)";
+    case shade::ErrorBoundKind::kReference:
+      return "the reference";
+    case shade::ErrorBoundKind::kLevels:
+      return "<= " + std::to_string(m.bound.levels) + " level";
+    case shade::ErrorBoundKind::kTolerance:
+      return "<= ceil(255 x tolerance) levels";
+    case shade::ErrorBoundKind::kNone:
+      return "none (on purpose)";
   }
   return "?";
 }
@@ -26,7 +31,9 @@ std::string BoundWithNote(const shade::MethodInfo& m) {
 }
 
 // "§N " or three spaces: the column of the plain table (§ is two bytes of UTF-8).
-std::string SectionColumn(const shade::MethodInfo& m) { return m.section.empty() ? "   " : std::string(m.section) + " "; }
+std::string SectionColumn(const shade::MethodInfo& m) {
+  return m.section.empty() ? "   " : std::string(m.section) + " ";
+}
 
 std::string FallbackText(const shade::MethodInfo& m, shade::Method fallback) {
   return fallback == m.id ? std::string("itself") : std::string(shade::Info(fallback).name);
@@ -36,8 +43,9 @@ std::string FallbackText(const shade::MethodInfo& m, shade::Method fallback) {
 
 int RunMethods(bool markdown) {
   if (markdown) {
-    std::printf("| shading | method | METHODS.md | what it does | error against the model's reference | "
-                "with perspective | with more lights |\n|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| shading | method | METHODS.md | what it does | error against the model's reference | "
+        "with perspective | with more lights |\n|---|---|---|---|---|---|---|\n");
   }
   for (const shade::MethodInfo& m : shade::kMethods) {
     const std::string manyLights =

@@ -16,10 +16,11 @@ namespace fastshade::shade::reference {
 template <>
 struct TileKernelReference<Method::kFace> {
   static uint64_t Shade(const FrameShading&, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
-    return ForEachReferenceSpan(tris, fb, [](const TriangleSetup&) {},
-                                [](const ReferenceSpan& span, int x0, int x1) {
-                                  return span.Fill(x0, x1, [&](int) { return span.tri->flatColor; });
-                                });
+    return ForEachReferenceSpan(
+        tris, fb, [](const TriangleSetup&) {},
+        [](const ReferenceSpan& span, int x0, int x1) {
+          return span.Fill(x0, x1, [&](int) { return span.tri->flatColor; });
+        });
   }
 };
 
@@ -28,13 +29,14 @@ template <>
 struct TileKernelReference<Method::kGouraudReference> {
   static uint64_t Shade(const FrameShading& s, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
     const bool persp = s.perspectiveCorrect;
-    return ForEachReferenceSpan(tris, fb, [](const TriangleSetup&) {},
-                                [&](const ReferenceSpan& span, int x0, int x1) {
-                                  return span.Fill(x0, x1, [&](int x) {
-                                    return PackColor(ToByte(span.Attr(0, x, persp)), ToByte(span.Attr(1, x, persp)),
-                                                     ToByte(span.Attr(2, x, persp)));
-                                  });
-                                });
+    return ForEachReferenceSpan(
+        tris, fb, [](const TriangleSetup&) {},
+        [&](const ReferenceSpan& span, int x0, int x1) {
+          return span.Fill(x0, x1, [&](int x) {
+            return PackColor(ToByte(span.Attr(0, x, persp)), ToByte(span.Attr(1, x, persp)),
+                             ToByte(span.Attr(2, x, persp)));
+          });
+        });
   }
 };
 template <>
@@ -61,7 +63,8 @@ inline uint64_t SpanIncrements(const TriangleSetup& tri, const Fixed3& f, int y,
   for (int k = 0; k < 3; ++k) v[k] = FixedAt(f.p[k], x0 - tri.ox, y - tri.oy);
   uint64_t shaded = 0;
   for (int x = x0; x < x1; ++x) {
-    shaded += DepthTestAndWrite(tri, zRow, x, [&] { return FixedColor(v); }, color, depth);
+    shaded += DepthTestAndWrite(
+        tri, zRow, x, [&] { return FixedColor(v); }, color, depth);
     for (int k = 0; k < 3; ++k) v[k] += f.p[k].ax;
   }
   return shaded;
@@ -78,8 +81,11 @@ inline uint64_t SpanEvenOdd(const TriangleSetup& tri, const Fixed3& f, int y, in
   }
   uint64_t shaded = 0;
   for (int x = x0; x < x1; x += 2) {
-    shaded += DepthTestAndWrite(tri, zRow, x, [&] { return FixedColor(e); }, color, depth);
-    if (x + 1 < x1) shaded += DepthTestAndWrite(tri, zRow, x + 1, [&] { return FixedColor(o); }, color, depth);
+    shaded += DepthTestAndWrite(
+        tri, zRow, x, [&] { return FixedColor(e); }, color, depth);
+    if (x + 1 < x1)
+      shaded += DepthTestAndWrite(
+          tri, zRow, x + 1, [&] { return FixedColor(o); }, color, depth);
     for (int k = 0; k < 3; ++k) {
       e[k] += 2 * f.p[k].ax;
       o[k] += 2 * f.p[k].ax;
@@ -102,7 +108,9 @@ inline uint64_t SpanLanes(const TriangleSetup& tri, const Fixed3& f, int y, int 
   for (int xv = xa; xv < x1; xv += W)
     for (int i = 0; i < W; ++i) {
       const int x = xv + i;
-      if (x >= x0 && x < x1) shaded += DepthTestAndWrite(tri, zRow, x, [&] { return FixedColor(lane[i]); }, color, depth);
+      if (x >= x0 && x < x1)
+        shaded += DepthTestAndWrite(
+            tri, zRow, x, [&] { return FixedColor(lane[i]); }, color, depth);
       for (int k = 0; k < 3; ++k) lane[i][k] += uint32_t(W) * f.p[k].ax;
     }
   return shaded;
@@ -112,20 +120,24 @@ inline uint64_t SpanLanes(const TriangleSetup& tri, const Fixed3& f, int y, int 
 inline uint64_t SpanStepped(Method method, const TriangleSetup& tri, const Fixed3& f, int y, int x0, int x1,
                             uint32_t* color, float* depth) {
   switch (method) {
-    case Method::kIncrements: return SpanIncrements(tri, f, y, x0, x1, color, depth);
-    case Method::kEvenOdd: return SpanEvenOdd(tri, f, y, x0, x1, color, depth);
-    default: return SpanLanes(tri, f, y, x0, x1, color, depth);
+    case Method::kIncrements:
+      return SpanIncrements(tri, f, y, x0, x1, color, depth);
+    case Method::kEvenOdd:
+      return SpanEvenOdd(tri, f, y, x0, x1, color, depth);
+    default:
+      return SpanLanes(tri, f, y, x0, x1, color, depth);
   }
 }
 
 template <Method M>
-  requires(M == Method::kIncrements || M == Method::kEvenOdd || M == Method::kLanes)
-struct TileKernelReference<M> {
+requires(M == Method::kIncrements || M == Method::kEvenOdd || M == Method::kLanes) struct TileKernelReference<M> {
   static uint64_t Shade(const FrameShading&, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
     uint64_t shaded = 0;
     tris.ForEach([&](const TriangleSetup& tri, auto&& walk) {
       const Fixed3 f(tri);
-      walk([&](int y, int x0, int x1) { shaded += SpanStepped(M, tri, f, y, x0, x1, fb->ColorRow(y), fb->DepthRow(y)); });
+      walk([&](int y, int x0, int x1) {
+        shaded += SpanStepped(M, tri, f, y, x0, x1, fb->ColorRow(y), fb->DepthRow(y));
+      });
     });
     return shaded;
   }
@@ -145,18 +157,19 @@ struct TileKernelReference<Method::kSierpinski> {
         walk([&](int y, int x0, int x1) { shaded += SpanLanes(tri, f, y, x0, x1, fb->ColorRow(y), fb->DepthRow(y)); });
         return;
       }
-      raster::ForEachSierpinskiSpan<raster::kTileSize>(tri, split, r.x0, r.y0, r.x1, r.y1,
-                                                       [&](int y, int x0, int x1, int piece, int) {
-        uint32_t* color = fb->ColorRow(y);
-        float* depth = fb->DepthRow(y);
-        const float zRow = tri.depth.Row(y - tri.oy);
-        for (int x = x0; x < x1; ++x) {
-          const uint32_t v[3] = {SierpinskiValue(f.p[0], split, tri.ox, tri.oy, piece, x, y),
-                                 SierpinskiValue(f.p[1], split, tri.ox, tri.oy, piece, x, y),
-                                 SierpinskiValue(f.p[2], split, tri.ox, tri.oy, piece, x, y)};
-          shaded += DepthTestAndWrite(tri, zRow, x, [&] { return FixedColor(v); }, color, depth);
-        }
-      });
+      raster::ForEachSierpinskiSpan<raster::kTileSize>(
+          tri, split, r.x0, r.y0, r.x1, r.y1, [&](int y, int x0, int x1, int piece, int) {
+            uint32_t* color = fb->ColorRow(y);
+            float* depth = fb->DepthRow(y);
+            const float zRow = tri.depth.Row(y - tri.oy);
+            for (int x = x0; x < x1; ++x) {
+              const uint32_t v[3] = {SierpinskiValue(f.p[0], split, tri.ox, tri.oy, piece, x, y),
+                                     SierpinskiValue(f.p[1], split, tri.ox, tri.oy, piece, x, y),
+                                     SierpinskiValue(f.p[2], split, tri.ox, tri.oy, piece, x, y)};
+              shaded += DepthTestAndWrite(
+                  tri, zRow, x, [&] { return FixedColor(v); }, color, depth);
+            }
+          });
     });
     return shaded;
   }

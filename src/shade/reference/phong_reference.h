@@ -17,10 +17,11 @@ namespace fastshade::shade::reference {
 template <>
 struct TileKernelReference<Method::kPhongExact> {
   static uint64_t Shade(const FrameShading& s, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
-    return ForEachReferenceSpan(tris, fb, [](const TriangleSetup&) {},
-                                [&](const ReferenceSpan& span, int x0, int x1) {
-                                  return span.Fill(x0, x1, [&](int x) { return PhongPixel(s, span, x); });
-                                });
+    return ForEachReferenceSpan(
+        tris, fb, [](const TriangleSetup&) {},
+        [&](const ReferenceSpan& span, int x0, int x1) {
+          return span.Fill(x0, x1, [&](int x) { return PhongPixel(s, span, x); });
+        });
   }
 };
 template <>
@@ -82,8 +83,7 @@ inline uint64_t PhongBlocksReference(const FrameShading& s, const PhongSpanConte
 }
 
 template <Method M>
-  requires(M == Method::kAdaptiveNormalize || M == Method::kSlerp || M == Method::kHybrid)
-struct TileKernelReference<M> {
+requires(M == Method::kAdaptiveNormalize || M == Method::kSlerp || M == Method::kHybrid) struct TileKernelReference<M> {
   static uint64_t Shade(const FrameShading& s, const raster::TileTriangles& tris, raster::TileBuffer* fb) {
     PhongTileCells cells;
     return ForEachReferenceSpan(

@@ -62,7 +62,9 @@ struct ReferenceSpan {
   template <class ColorAt>
   uint64_t Fill(int px0, int px1, ColorAt&& colorAt) const {
     uint64_t shaded = 0;
-    for (int x = px0; x < px1; ++x) shaded += DepthTestAndWrite(*tri, zRow, x, [&] { return colorAt(x); }, colorRow, depthRow);
+    for (int x = px0; x < px1; ++x)
+      shaded += DepthTestAndWrite(
+          *tri, zRow, x, [&] { return colorAt(x); }, colorRow, depthRow);
     return shaded;
   }
 };
@@ -85,8 +87,8 @@ uint64_t ForEachReferenceSpan(const raster::TileTriangles& tris, raster::TileBuf
 inline uint32_t PhongPixel(const FrameShading& s, const ReferenceSpan& span, int x) {
   const bool persp = s.perspectiveCorrect;
   const Vec3 n = Normalize(Vec3{span.Attr(0, x, persp), span.Attr(1, x, persp), span.Attr(2, x, persp)});
-  return PackColor(ShadeBlinnPhong(n, s.materials[span.tri->material], s.lights.data(), int(s.lights.size()),
-                                   nullptr, !(span.tri->flags & raster::kNoHighlight)));
+  return PackColor(ShadeBlinnPhong(n, s.materials[span.tri->material], s.lights.data(), int(s.lights.size()), nullptr,
+                                   !(span.tri->flags & raster::kNoHighlight)));
 }
 
 }  // namespace fastshade::shade::reference
