@@ -21,6 +21,7 @@
 #include "render/frame.h"
 #include "shade/gouraud_fixed.h"
 #include "shade/methods.h"
+#include "screen_meshes.h"
 #include "test_scenes.h"
 
 namespace fastshade {
@@ -226,27 +227,11 @@ TEST_P(GouraudPerTarget, TileKernelsMatchScalarReference) {
     }
 }
 
-// A grid of points, interior ones jittered, two triangles per cell: edges shared exactly.
-std::vector<ScreenVertex> JitteredGrid(int cols, int rows, double x0, double y0, double x1, double y1,
-                                       double jitter, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-jitter, jitter);
-  const double cw = (x1 - x0) / cols, ch = (y1 - y0) / rows;
-  std::vector<ScreenVertex> pts;
-  for (int j = 0; j <= rows; ++j)
-    for (int i = 0; i <= cols; ++i) {
-      const bool border = i == 0 || j == 0 || i == cols || j == rows;
-      pts.push_back(V(x0 + i * cw + (border ? 0 : u(rng) * cw), y0 + j * ch + (border ? 0 : u(rng) * ch), 0.5f, rng));
-    }
-  std::vector<ScreenVertex> tris;
-  auto P = [&](int i, int j) { return pts[size_t(j) * (cols + 1) + i]; };
-  for (int j = 0; j < rows; ++j)
-    for (int i = 0; i < cols; ++i) {
-      const int a[2][6][2] = {{{0, 0}, {1, 0}, {0, 1}, {1, 0}, {1, 1}, {0, 1}},
-                              {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}};
-      for (const auto& c : a[(i + j) % 2]) tris.push_back(P(i + c[0], j + c[1]));
-    }
-  return tris;
+// A jittered grid (screen_meshes.h) whose vertices carry random colours.
+std::vector<ScreenVertex> JitteredGrid(int cols, int rows, double x0, double y0, double x1, double y1, double jitter,
+                                       uint32_t seed) {
+  return scenes::JitteredGrid(cols, rows, x0, y0, x1, y1, jitter, seed,
+                              [](double x, double y, std::mt19937& rng) { return V(x, y, 0.5f, rng); });
 }
 
 // The mesh covers the image; each triangle is nearer than the one before, so every write

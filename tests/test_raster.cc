@@ -13,6 +13,7 @@
 #include "raster/setup.h"
 #include "raster/span_walker.h"
 #include "render/renderer.h"
+#include "screen_meshes.h"
 
 namespace fastshade {
 namespace {
@@ -34,34 +35,10 @@ void AddTri(std::vector<ScreenVertex>* out, ScreenVertex a, ScreenVertex b, Scre
   out->push_back(c);
 }
 
-// A grid of (cols+1) x (rows+1) points over [x0, x1] x [y0, y1], interior points jittered
-// by up to `jitter` of a cell, each cell split into two triangles along an alternating
-// diagonal. Edges shared by two cells are the same points, so the mesh is watertight; a
-// jitter below 1/4 keeps every cell convex, so no triangle folds over its neighbour.
-std::vector<ScreenVertex> JitteredGrid(int cols, int rows, float x0, float y0, float x1, float y1,
-                                       float jitter, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-jitter, jitter);
-  const float cw = (x1 - x0) / cols, ch = (y1 - y0) / rows;
-  std::vector<ScreenVertex> pts;
-  for (int j = 0; j <= rows; ++j)
-    for (int i = 0; i <= cols; ++i) {
-      const bool border = i == 0 || j == 0 || i == cols || j == rows;
-      pts.push_back(V(x0 + i * cw + (border ? 0 : u(rng) * cw), y0 + j * ch + (border ? 0 : u(rng) * ch)));
-    }
-  std::vector<ScreenVertex> tris;
-  auto P = [&](int i, int j) { return pts[size_t(j) * (cols + 1) + i]; };
-  for (int j = 0; j < rows; ++j)
-    for (int i = 0; i < cols; ++i) {
-      if ((i + j) % 2) {
-        AddTri(&tris, P(i, j), P(i + 1, j), P(i + 1, j + 1));
-        AddTri(&tris, P(i, j), P(i + 1, j + 1), P(i, j + 1));
-      } else {
-        AddTri(&tris, P(i, j), P(i + 1, j), P(i, j + 1));
-        AddTri(&tris, P(i + 1, j), P(i + 1, j + 1), P(i, j + 1));
-      }
-    }
-  return tris;
+std::vector<ScreenVertex> JitteredGrid(int cols, int rows, float x0, float y0, float x1, float y1, float jitter,
+                                       uint32_t seed) {
+  return scenes::JitteredGrid(cols, rows, x0, y0, x1, y1, jitter, seed,
+                              [](double x, double y, std::mt19937&) { return V(float(x), float(y)); });
 }
 
 // Expects every pixel of the image to be covered exactly once; reports the first few
