@@ -71,6 +71,37 @@ TEST(FloorStepper, MatchesDivisionEveryRow) {
   }
 }
 
+// The two row steps of RowSpans give the same run on every row, and the run is exactly the
+// pixels the inside test (raster::Covers) accepts, for random triangles of every size
+// and both windings, inside windows that cut them anywhere.
+TEST(RowSpans, BothRowStepsGiveTheInsideTestsRuns) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> pos(-40.0f, 240.0f), size(0.2f, 120.0f), u(0.0f, 1.0f);
+  int rows = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const float x = pos(rng), y = pos(rng), s = size(rng);
+    const ScreenVertex v[3] = {V(x, y), V(x + s * u(rng), y + s * (u(rng) - 0.5f)), V(x + s * (u(rng) - 0.5f), y + s * u(rng))};
+    raster::TriangleSetup tri;
+    if (raster::SetupTriangle(v, 200, 200, raster::SetupOptions{}, &tri) != raster::SetupResult::kOk) continue;
+    const int x0 = tri.minX + int(u(rng) * 3), y0 = tri.minY, width = std::max(1, tri.maxX - x0);
+    raster::RowSpans<raster::RowStep::kBranchFree> branchFree(tri.edges, x0, y0, width);
+    raster::RowSpans<raster::RowStep::kByKind> byKind(tri.edges, x0, y0, width);
+    for (int row = y0; row < tri.maxY; ++row, ++rows) {
+      int lo1, hi1, lo2, hi2;
+      branchFree.Next(&lo1, &hi1);
+      byKind.Next(&lo2, &hi2);
+      if (lo1 >= hi1) lo1 = hi1 = 0;  // empty runs may say so differently
+      if (lo2 >= hi2) lo2 = hi2 = 0;
+      ASSERT_EQ(lo1, lo2) << "triangle " << n << " row " << row;
+      ASSERT_EQ(hi1, hi2) << "triangle " << n << " row " << row;
+      for (int px = x0; px < x0 + width; ++px)
+        ASSERT_EQ(raster::Covers(tri.edges, px, row), px >= lo1 && px < hi1)
+            << "triangle " << n << " pixel " << px << "," << row;
+    }
+  }
+  EXPECT_GT(rows, 10000);
+}
+
 TEST(Watertight, JitteredGridsCoverEveryPixelOnce) {
   // Grids larger than the image (the border is outside) at several densities, including
   // cells smaller than a pixel.

@@ -43,12 +43,12 @@
 namespace fastshade::raster {
 
 struct SierpinskiSplit {
-  int tx[3], ty[3];       // piece k = 0, 1, 2: T0 pixel (x, y) -> (x + tx[k], y + ty[k])
-  int cx, cy;             // piece 3: T0 pixel (x, y) -> (cx - 1 - x, cy - 1 - y)
-  EdgeSetup t0;           // T0, top-left rule (pieces 0..2)
-  EdgeSetup t0Turned;     // T0, opposite tie rule (piece 3)
-  EdgeSetup whole;        // T', the union of the pieces, top-left rule
-  int t0Box[4];           // T0's pixel bounding box [x0, x1) x [y0, y1)
+  int tx[3], ty[3];    // piece k = 0, 1, 2: T0 pixel (x, y) -> (x + tx[k], y + ty[k])
+  int cx, cy;          // piece 3: T0 pixel (x, y) -> (cx - 1 - x, cy - 1 - y)
+  EdgeSetup t0;        // T0, top-left rule (pieces 0..2)
+  EdgeSetup t0Turned;  // T0, opposite tie rule (piece 3)
+  EdgeSetup whole;     // T', the union of the pieces, top-left rule
+  int t0Box[4];        // T0's pixel bounding box [x0, x1) x [y0, y1)
 };
 
 // Edge functions of a triangle with vertices in 1/256 pixel, ordered as setup orders them
@@ -125,8 +125,8 @@ inline bool MakeSierpinskiSplit(const TriangleSetup& tri, SierpinskiSplit* s) {
 //   piece 4:    leftover run (in the triangle, not in T'), srcY = y.
 // Returns the rows of T0 walked (the traversal's cost).
 template <int kMaxRows, class SpanFn>
-int ForEachSierpinskiSpan(const TriangleSetup& tri, const SierpinskiSplit& s, int rx0, int ry0, int rx1,
-                          int ry1, SpanFn&& span) {
+int ForEachSierpinskiSpan(const TriangleSetup& tri, const SierpinskiSplit& s, int rx0, int ry0, int rx1, int ry1,
+                          SpanFn&& span) {
   const int x0 = std::max<int>(rx0, tri.minX), x1 = std::min<int>(rx1, tri.maxX);
   const int y0 = std::max<int>(ry0, tri.minY), y1 = std::min<int>(ry1, tri.maxY);
   if (x0 >= x1 || y0 >= y1) return 0;
@@ -134,7 +134,7 @@ int ForEachSierpinskiSpan(const TriangleSetup& tri, const SierpinskiSplit& s, in
   // The triangle's own runs and T''s, row by row.
   int lo[kMaxRows], hi[kMaxRows];
   {
-    RowSpans own(tri.edges, x0, y0, x1 - x0), whole(s.whole, x0, y0, x1 - x0);
+    RowSpans<RowStep::kByKind> own(tri.edges, x0, y0, x1 - x0), whole(s.whole, x0, y0, x1 - x0);
     for (int j = 0; j < rows; ++j) {
       int wlo, whi;
       own.Next(&lo[j], &hi[j]);
@@ -187,7 +187,7 @@ int ForEachSierpinskiSpan(const TriangleSetup& tri, const SierpinskiSplit& s, in
   int walked = 0;
   if (int64_t(u[2] - u[0]) * (u[3] - u[1]) <= sumArea) {
     // One traversal of T0 for all four pieces (both tie rules stepped together).
-    RowSpans tl(s.t0, u[0], u[1], u[2] - u[0]), turned(s.t0Turned, u[0], u[1], u[2] - u[0]);
+    RowSpans<RowStep::kByKind> tl(s.t0, u[0], u[1], u[2] - u[0]), turned(s.t0Turned, u[0], u[1], u[2] - u[0]);
     for (int sy = u[1]; sy < u[3]; ++sy, ++walked) {
       int a, b, c, d;
       tl.Next(&a, &b);
@@ -202,7 +202,7 @@ int ForEachSierpinskiSpan(const TriangleSetup& tri, const SierpinskiSplit& s, in
   for (int k = 0; k < 4; ++k) {
     const int* p = pre[k];
     if (p[0] >= p[2]) continue;
-    RowSpans walk(k < 3 ? s.t0 : s.t0Turned, p[0], p[1], p[2] - p[0]);
+    RowSpans<RowStep::kByKind> walk(k < 3 ? s.t0 : s.t0Turned, p[0], p[1], p[2] - p[0]);
     for (int sy = p[1]; sy < p[3]; ++sy, ++walked) {
       int a, b;
       walk.Next(&a, &b);

@@ -42,6 +42,13 @@ class FloorStepper {
   int64_t q_ = 0, r_ = 0, d_ = 1, qStep_ = 0, rStep_ = 0;
 };
 
+// How RowSpans steps to the next row; the same runs either way. kBranchFree takes every
+// edge through selects, so no data-dependent branch mispredicts: the span walker's, where a
+// tile sees many triangles of a few rows each. kByKind runs over the edges grouped by
+// kind, two or three short loops: long walks of large triangles (the Sierpinski
+// traversal), where those loops predict well and the selects would be the extra work.
+enum class RowStep : uint8_t { kBranchFree, kByKind };
+
 // The covered run of each row of a triangle, given by its edge functions, inside the
 // columns [x0, x0 + width), row after row from row y0.
 //
@@ -50,49 +57,68 @@ class FloorStepper {
 //   stepX < 0:  k <= floor(E0 / -stepX)                                      (upper bound)
 //   stepX == 0: the whole row or nothing, by the sign of E0 (a stepper of d = 1 that
 //               tracks E0 itself: its value is E0, its remainder stays 0).
-// The row step is branch-free over all three edges, so that the steppers stay in
-// registers and no data-dependent branch mispredicts (triangles of a few rows each are
-// most of a dense mesh); its scalar meaning per edge:
+// Per edge and row, in scalar form:
 //   lower: kLo = max(kLo, value);  upper: kHi = min(kHi, value + 1);
 //   flat:  if (value < 0) kHi = 0.
+template <RowStep kStep = RowStep::kBranchFree>
 class RowSpans {
  public:
   RowSpans(const EdgeSetup& e, int x0, int y0, int width) : x0_(x0), width_(width) {
     for (int i = 0; i < 3; ++i) {
       const int64_t e0 = e.e00[i] + e.stepX[i] * x0 + e.stepY[i] * y0;
       const int64_t sx = e.stepX[i], sy = e.stepY[i];
-      if (sx > 0) {
-        edge_[i] = FloorStepper(-e0 + sx - 1, sx, -sy);
-        kind_[i] = 1;
-      } else if (sx < 0) {
-        edge_[i] = FloorStepper(e0, -sx, sy);
-        kind_[i] = -1;
+      const int kind = sx > 0 ? kLower : sx < 0 ? kUpper : kFlat;
+      const FloorStepper stepper = kind == kLower   ? FloorStepper(-e0 + sx - 1, sx, -sy)
+                                   : kind == kUpper ? FloorStepper(e0, -sx, sy)
+                                                    : FloorStepper(e0, 1, sy);  // its value is E0
+      if constexpr (kStep == RowStep::kBranchFree) {
+        edge_[i] = stepper;
+        kind_[i] = kind;
+      } else if (kind == kLower) {
+        lower_[numLower_++] = stepper;
+      } else if (kind == kUpper) {
+        upper_[numUpper_++] = stepper;
       } else {
-        edge_[i] = FloorStepper(e0, 1, sy);
-        kind_[i] = 0;
+        flatE_[numFlat_] = e0;  // a flat edge's value is E0 itself, stepped by stepY
+        flatStep_[numFlat_++] = sy;
       }
     }
   }
   // The current row's run [*lo, *hi) (empty where *lo >= *hi), then a step to the next row.
   void Next(int* lo, int* hi) {
     int64_t kLo = 0, kHi = width_;
-    for (int i = 0; i < 3; ++i) {
-      const int64_t v = edge_[i].value();
-      const int64_t l = kind_[i] > 0 ? v : int64_t{0};
-      const int64_t h = kind_[i] < 0 ? v + 1 : (kind_[i] == 0 && v < 0 ? int64_t{0} : width_);
-      kLo = std::max(kLo, l);
-      kHi = std::min(kHi, h);
-      edge_[i].Step();
+    if constexpr (kStep == RowStep::kBranchFree) {
+      for (int i = 0; i < 3; ++i) {
+        const int64_t v = edge_[i].value();
+        const int64_t l = kind_[i] == kLower ? v : int64_t{0};
+        const int64_t h = kind_[i] == kUpper ? v + 1 : (kind_[i] == kFlat && v < 0 ? int64_t{0} : width_);
+        kLo = std::max(kLo, l);
+        kHi = std::min(kHi, h);
+        edge_[i].Step();
+      }
+    } else {
+      for (int i = 0; i < numLower_; ++i) kLo = std::max(kLo, lower_[i].value()), lower_[i].Step();
+      for (int i = 0; i < numUpper_; ++i) kHi = std::min(kHi, upper_[i].value() + 1), upper_[i].Step();
+      for (int i = 0; i < numFlat_; ++i) {
+        if (flatE_[i] < 0) kHi = 0;
+        flatE_[i] += flatStep_[i];
+      }
     }
     *lo = x0_ + int(kLo);
     *hi = x0_ + int(kHi);
   }
 
  private:
+  enum Kind { kLower, kUpper, kFlat };
   int x0_;
   int64_t width_;
+  // kBranchFree: the three edges and their kinds.
   FloorStepper edge_[3];
-  int kind_[3];  // +1 lower bound, -1 upper bound, 0 flat
+  int kind_[3] = {};
+  // kByKind: the edges grouped (a flat edge is its E0, stepped by stepY).
+  FloorStepper lower_[3], upper_[3];
+  int numLower_ = 0, numUpper_ = 0, numFlat_ = 0;
+  int64_t flatE_[3] = {}, flatStep_[3] = {};
 };
 
 // Calls span(y, x0, x1) for every row y in [y0, y1) of the rectangle [rx0, rx1) x [ry0,
@@ -102,7 +128,7 @@ inline void WalkSpans(const TriangleSetup& tri, int rx0, int ry0, int rx1, int r
   const int x0 = std::max<int>(rx0, tri.minX), x1 = std::min<int>(rx1, tri.maxX);
   const int y0 = std::max<int>(ry0, tri.minY), y1 = std::min<int>(ry1, tri.maxY);
   if (x0 >= x1 || y0 >= y1) return;
-  RowSpans rows(tri.edges, x0, y0, x1 - x0);
+  RowSpans<RowStep::kBranchFree> rows(tri.edges, x0, y0, x1 - x0);
   for (int y = y0; y < y1; ++y) {
     int lo, hi;
     rows.Next(&lo, &hi);
