@@ -80,7 +80,13 @@ TEST(RowSpans, BothRowStepsGiveTheInsideTestsRuns) {
   int rows = 0;
   for (int n = 0; n < 3000; ++n) {
     const float x = pos(rng), y = pos(rng), s = size(rng);
-    const ScreenVertex v[3] = {V(x, y), V(x + s * u(rng), y + s * (u(rng) - 0.5f)), V(x + s * (u(rng) - 0.5f), y + s * u(rng))};
+    float px[3] = {x, x + s * u(rng), x + s * (u(rng) - 0.5f)}, py[3] = {y, y + s * (u(rng) - 0.5f), y + s * u(rng)};
+    // Horizontal edges (the flat kind) and vertices on pixel centres (ties) in a third each.
+    const float kind = u(rng);
+    if (kind < 0.33f) py[1] = py[0];
+    if (kind > 0.66f || kind < 0.15f)
+      for (int i = 0; i < 3; ++i) px[i] = std::floor(px[i]) + 0.5f, py[i] = std::floor(py[i]) + 0.5f;
+    const ScreenVertex v[3] = {V(px[0], py[0]), V(px[1], py[1]), V(px[2], py[2])};
     raster::TriangleSetup tri;
     if (raster::SetupTriangle(v, 200, 200, raster::SetupOptions{}, &tri) != raster::SetupResult::kOk) continue;
     const int x0 = tri.minX + int(u(rng) * 3), y0 = tri.minY, width = std::max(1, tri.maxX - x0);
