@@ -28,18 +28,20 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
   grep -q '^FASTSHADE_STD_THREADS:BOOL=ON$' "$dir/CMakeCache.txt" ||
     { echo "sanitize.sh tsan: $dir is not configured with FASTSHADE_STD_THREADS=ON" >&2; exit 1; }
   # Only what the TSan run needs: the library and the multithreaded tests.
-  cmake --build "$dir" -j"$jobs" --target test_parallel test_render test_robustness test_loaders \
+  cmake --build "$dir" -j"$jobs" --target test_parallel test_render test_methods test_robustness test_loaders \
     test_phong_methods test_highlights
   export TSAN_OPTIONS="suppressions=$PWD/tests/tsan.supp halt_on_error=1 second_deadlock_stack=1 report_signal_unsafe=0"
   # test_parallel: the loop layer itself (every index once, limits, exceptions, nesting);
-  # test_render: every mode at 1, 2, 3 and 8 threads (the same bytes), the SIMD targets
-  # against the scalar reference; test_robustness: the hard cases at 2 threads;
+  # test_render: the whole pipeline at the default thread count; test_methods: every method
+  # of the registry under every option set at 1, 2, 3 and 8 threads (the same bytes), and
+  # its fallbacks; test_robustness: the hard cases at 2 threads;
   # test_loaders: the parallel weld and smoothing of the binary STL reader and
   # ComputeSmoothNormals (1 to 64 chunks); test_phong_methods and test_highlights: the
   # Phong methods' per-tile cells and the highlight splitting at 2 threads, with their
   # thread-count tests.
   "$dir/tests/test_parallel"
   "$dir/tests/test_render"
+  "$dir/tests/test_methods" --gtest_filter='MethodThreads.*:Registry.*'
   "$dir/tests/test_robustness" --gtest_filter='Robustness.*:Limits.*'
   "$dir/tests/test_loaders" --gtest_filter='BinaryStl.*:WeldCorners.*:ComputeSmoothNormals.*'
   "$dir/tests/test_phong_methods"
