@@ -29,7 +29,7 @@ struct TriangleSetup {
 inline constexpr uint16_t kBackFacing = 1;
 // Adaptive shading (METHODS.md §9, shade/highlight.h): no light's specular term can reach
 // half an 8-bit level anywhere on this triangle, so the span shaders take the diffuse-only
-// model (one branch per triangle). Set by frame setup with ShadingOptions::adaptive.
+// model (one branch per triangle). Set by the triangle stage with ShadingOptions::adaptive.
 inline constexpr uint16_t kNoHighlight = 2;
 
 // One projected vertex ready for setup: screen position in pixels (x right, y down),

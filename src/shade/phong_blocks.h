@@ -102,7 +102,7 @@ bool AcceptPhongBlock(const PhongSpanContext& c, const PhongEnd& a, const PhongE
 bool AcceptPhongPatch(const PhongSpanContext& c, const PhongEnd corners[4]);
 
 // Side of the square cells of a tile in which a triangle's bounding box is cut into the
-// rectangles AcceptPhongPatch decides (render/tile_loop.h, PhongTileCells): a multiple of
+// rectangles AcceptPhongPatch decides (shade/phong_cells.h, PhongTileCells): a multiple of
 // the widest vector, so a vector never straddles two cells.
 inline constexpr int kPhongCell = 16;
 
