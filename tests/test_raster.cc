@@ -100,9 +100,9 @@ TEST(RowSpans, BothRowStepsGiveTheInsideTestsRuns) {
       if (lo2 >= hi2) lo2 = hi2 = 0;
       ASSERT_EQ(lo1, lo2) << "triangle " << n << " row " << row;
       ASSERT_EQ(hi1, hi2) << "triangle " << n << " row " << row;
-      for (int px = x0; px < x0 + width; ++px)
-        ASSERT_EQ(raster::Covers(tri.edges, px, row), px >= lo1 && px < hi1)
-            << "triangle " << n << " pixel " << px << "," << row;
+      for (int col = x0; col < x0 + width; ++col)
+        ASSERT_EQ(raster::Covers(tri.edges, col, row), col >= lo1 && col < hi1)
+            << "triangle " << n << " pixel " << col << "," << row;
     }
   }
   EXPECT_GT(rows, 10000);
