@@ -241,8 +241,11 @@ int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmu
   const double mpix = double(stats.pixels_shaded) / (median * 1e3);
   const double mtri = double(stats.triangles_in) / (median * 1e3);
   const std::string target = scalarReference ? std::string("scalar-reference") : ActiveSimdTarget();
-  const char* method = scene.shading.method.empty() ? SupportedMethods(scene.shading.model)[0].c_str()
-                                                    : scene.shading.method.c_str();
+  // The method the scene names, or its model's default (the registry's first).
+  const std::string methodName = scene.shading.method.empty()
+                                     ? std::string(shade::Info(shade::DefaultMethod(scene.shading.model)).name)
+                                     : scene.shading.method;
+  const char* method = methodName.c_str();
   if (json) {
     PrintJsonLine({{"input", overrides.input.empty() ? "builtin" : overrides.input},
                    {"width", scene.width},
