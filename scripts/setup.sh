@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # One-step set-up on Debian 12: installs every dependency from Debian's packages, builds
-# fastshade in release mode and renders the built-in scene to fastshade.png.
+# fastshade in release mode, installs it into /usr/local (the command, the library with its
+# headers and CMake package, the plot scripts) and renders the built-in scene to
+# fastshade.png with the installed command.
 #   bash scripts/setup.sh            # deps + build + render
 #   bash scripts/setup.sh --deps     # only the packages (what CI and the tests need)
 set -euo pipefail
@@ -36,5 +38,6 @@ fi
 
 cmake --preset release
 cmake --build --preset release -j"$(nproc)"
-./build/release/fastshade render -o fastshade.png
-echo "Rendered the built-in scene to $(pwd)/fastshade.png"
+$SUDO cmake --install build/release --prefix /usr/local
+/usr/local/bin/fastshade render -o fastshade.png
+echo "Installed fastshade into /usr/local; rendered the built-in scene to $(pwd)/fastshade.png"
