@@ -28,6 +28,9 @@ find_package(Threads REQUIRED)
 find_package(assimp REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# The glTF reader: its JSON (simdjson) and KHR_draco_mesh_compression (draco).
+find_package(simdjson REQUIRED)
+find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 
@@ -88,6 +91,7 @@ add_library(fastshade STATIC
   src/render/renderer.cc
   src/io/model_loader.cc src/io/reader_util.cc src/io/assimp_reader.cc src/io/obj_reader.cc
   src/io/ply_reader.cc src/io/stl_reader.cc src/io/gltf_reader.cc
+  src/io/gltf_mesh.cc src/io/gltf_draco.cc
   src/io/scene_json.cc
   src/io/image_io.cc
   src/io/read_file.cc
@@ -100,6 +104,7 @@ target_include_directories(fastshade
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade
   PRIVATE $<BUILD_INTERFACE:fastshade_flags> hwy::hwy hwy::hwy_contrib assimp::assimp tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::SPNG
+    simdjson::simdjson draco::draco
   PRIVATE Threads::Threads  # the std::thread backend of src/util/parallel.cc
   PUBLIC TBB::tbb)
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")

@@ -14,6 +14,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   build-essential cmake pkg-config git
   libhwy-dev libtbb-dev libassimp-dev libtinyobjloader-dev libspng-dev nlohmann-json3-dev libcli11-dev
+  libsimdjson-dev libdraco-dev  # the glTF reader: its JSON, and KHR_draco_mesh_compression
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libgl-dev
   hyperfine

@@ -2,7 +2,8 @@
 // itself, but a cut-off file only gets "no suitable reader found" (its glTF readers refuse
 // it in their format sniffing), so the precheck checks the container for a message that
 // says what is wrong, and what assimp's importer would trust (buffer URIs, the accessors
-// of every primitive). assimp then reads the file.
+// of every primitive). Then the file is read directly (detail::LoadGltf, io/gltf_mesh.cc);
+// only a file that is not glTF 2 (glTF 1.0) goes on to assimp.
 
 #include <cstdint>
 #include <cstring>
@@ -75,7 +76,12 @@ void CheckPrimitives(const std::string& path, const nlohmann::json& doc) {
   }
 }
 
-Prechecked PrecheckGlb(const std::string& path, const LoadOptions&) {
+// The direct read; it hands back to assimp what is not glTF 2.
+Prechecked ReadDirectly(const std::string& path, const LoadOptions& options) {
+  return {[path, options] { return detail::LoadGltf(path, options); }};
+}
+
+Prechecked PrecheckGlb(const std::string& path, const LoadOptions& options) {
   const uint64_t size = std::filesystem::file_size(path);
   const std::string head = ReadBytes(path, 12);
   if (head.size() < 12 || head.compare(0, 4, "glTF") != 0) {
@@ -98,17 +104,17 @@ Prechecked PrecheckGlb(const std::string& path, const LoadOptions&) {
     CheckBufferUris(path, doc);
     CheckPrimitives(path, doc);
   }
-  return {};
+  return ReadDirectly(path, options);
 }
 
-Prechecked PrecheckGltf(const std::string& path, const LoadOptions&) {
+Prechecked PrecheckGltf(const std::string& path, const LoadOptions& options) {
   const std::string text = ReadBytes(path);
   // accept() validates without building a document; parse() only to explain a failure.
   if (nlohmann::json::accept(text)) {
     const nlohmann::json doc = nlohmann::json::parse(text);
     CheckBufferUris(path, doc);
     CheckPrimitives(path, doc);
-    return {};
+    return ReadDirectly(path, options);
   }
   try {
     [[maybe_unused]] const auto doc = nlohmann::json::parse(text);

@@ -85,6 +85,15 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
 std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::string& data,
                                        const LoadOptions& options);
 
+// Loads a glTF 2.0 file (.gltf or .glb) that the glTF precheck has passed: the default
+// scene's triangles with their node transforms, its accessors read in place and checked
+// against the bytes that are there (io/gltf_mesh.cc); throws Error ("PATH: problem").
+// Gives the mesh the assimp path gives for the file, bit for bit, where both read it the
+// same way. Returns nullopt for a file that is not glTF 2 (asset.version other than 2.x,
+// a version 1 GLB): assimp's glTF 1 importer reads those, and LoadModelWithAssimp every
+// glTF file.
+std::optional<Mesh> LoadGltf(const std::string& path, const LoadOptions& options);
+
 // LoadModel without the direct readers (binary STL, plain OBJ): every format goes
 // through assimp, after the same prechecks.
 Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options = {});

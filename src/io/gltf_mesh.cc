@@ -1,0 +1,1066 @@
+// glTF 2.0 read directly (.gltf and .glb), after the prechecks of io/gltf_reader.cc:
+// detail::LoadGltf. assimp's glTF 2 importer trusts what it reads (it reads past a heap
+// buffer on an accessor whose byteOffset pushes it over its bufferView's end, writes past
+// one on a sparse index out of range, allocates for a strip of fewer than three
+// vertices), copies every buffer and accessor, and takes longer than the render of a big
+// model; this reader checks every offset, stride and count it uses against the bytes
+// that are there, and reads the accessors where they lie.
+//
+// The JSON is parsed with simdjson (DOM). What is read: the default scene's node
+// hierarchy (matrix or translation/rotation/scale, instancing), each instanced mesh's
+// primitives of mode TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (points and lines are
+// skipped), their POSITION, NORMAL and indices accessors (byteStride, every index type,
+// sparse accessors, accessors without a bufferView, KHR_mesh_quantization's integer
+// positions and normals, KHR_draco_mesh_compression through libdraco), and the buffers
+// they use (the GLB's BIN chunk, base64 data URIs, files beside the .gltf). Nothing else
+// (materials, skins, animations, images) is read, so it cannot stop a file from loading.
+//
+// The mesh is built as the assimp path builds it (io/assimp_reader.cc: CheckRawScene,
+// MergeInstances), with assimp's own matrix and vector code for the node transforms
+// (glTF2Importer's GetNodeTransform: I * T * R * S, or the matrix as it is) and the
+// normals, so that the two give the same mesh bit for bit for every file they read the
+// same way (tests/test_gltf_reader.cc holds them to it on every model of the corpus).
+// Where they differ on purpose (assimp wrong, or the file broken in a way assimp does not
+// see) the test lists the file and why: integer (KHR_mesh_quantization) positions and
+// normals, which assimp copies as float bits; sparse indices of other than 16 bits,
+// which assimp reads as 16 bits; accessors that do not fit their bufferView, which
+// assimp checks against the wrong size; nodes with two parents, which the spec forbids.
+
+#include <assimp/types.h>  // aiMatrix4x4, aiQuaternion, aiVector3D with their inline operators
+#include <fcntl.h>
+#include <simdjson.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "fastshade/io.h"
+#include "fastshade/mesh.h"
+#include "io/ai_vector.h"
+#include "io/gltf_draco.h"
+#include "io/model_reader.h"
+#include "io/reader_util.h"
+
+namespace fastshade::detail {
+
+namespace {
+
+using io::Fail;
+using io::OneLine;
+using io::Str;
+using simdjson::dom::element;
+
+// glTF's componentType values.
+constexpr uint32_t kByte = 5120, kUnsignedByte = 5121, kShort = 5122, kUnsignedShort = 5123, kUnsignedInt = 5125,
+                   kFloat = 5126;
+// Primitive modes that make triangles.
+constexpr uint64_t kTriangles = 4, kTriangleStrip = 5, kTriangleFan = 6;
+
+uint32_t ComponentSize(uint32_t componentType) {
+  switch (componentType) {
+    case kByte:
+    case kUnsignedByte:
+      return 1;
+    case kShort:
+    case kUnsignedShort:
+      return 2;
+    case kUnsignedInt:
+    case kFloat:
+      return 4;
+    default:
+      return 0;
+  }
+}
+
+uint32_t ComponentCount(std::string_view type) {
+  if (type == "SCALAR") return 1;
+  if (type == "VEC2") return 2;
+  if (type == "VEC3") return 3;
+  if (type == "VEC4" || type == "MAT2") return 4;
+  if (type == "MAT3") return 9;
+  if (type == "MAT4") return 16;
+  return 0;
+}
+
+std::string TypeName(uint32_t components) {
+  switch (components) {
+    case 1:
+      return "SCALAR";
+    case 2:
+      return "VEC2";
+    case 3:
+      return "VEC3";
+    default:
+      return Str(components) + " components";
+  }
+}
+
+// Whether `count` elements of `size` bytes, `stride` apart, from byte `offset` fit in
+// `length` bytes; without overflow for any 64-bit values.
+bool Fits(uint64_t offset, uint64_t stride, uint64_t count, uint64_t size, uint64_t length) {
+  if (count == 0) return offset <= length;
+  if (offset > length || size > length - offset) return false;
+  const uint64_t room = length - offset - size;  // for the steps after the first element
+  return stride == 0 || count - 1 <= room / stride;
+}
+
+// The most vertices the triangle budget lets a model use: three per triangle (and a
+// strip's or fan's first two), saturating for an unlimited budget.
+uint64_t VertexLimit(const LoadOptions& options, uint64_t primitives) {
+  const uint64_t t = options.max_triangles;
+  if (t > (UINT64_MAX - 2 * primitives) / 3) return UINT64_MAX;
+  return 3 * t + 2 * primitives;
+}
+
+// What a message names before its problem: "glTF accessor 3", "glTF mesh 0 primitive 1".
+struct Where {
+  const std::string& path;
+  std::string what;
+  [[noreturn]] void Fail(const std::string& problem) const { io::Fail(path, what + " " + problem); }
+};
+
+std::optional<element> Member(element object, std::string_view key) {
+  element value;
+  if (object.at_key(key).get(value) != simdjson::SUCCESS) return std::nullopt;
+  return value;
+}
+
+std::optional<uint64_t> OptionalUint(const Where& where, element object, std::string_view key) {
+  const std::optional<element> value = Member(object, key);
+  if (!value) return std::nullopt;
+  uint64_t v;
+  if (value->get_uint64().get(v) != simdjson::SUCCESS) {
+    where.Fail("has a '" + std::string(key) + "' that is not a non-negative integer");
+  }
+  return v;
+}
+
+uint64_t RequiredUint(const Where& where, element object, std::string_view key) {
+  const std::optional<uint64_t> v = OptionalUint(where, object, key);
+  if (!v) where.Fail("has no '" + std::string(key) + "'");
+  return *v;
+}
+
+std::optional<std::string_view> OptionalString(const Where& where, element object, std::string_view key) {
+  const std::optional<element> value = Member(object, key);
+  if (!value) return std::nullopt;
+  std::string_view s;
+  if (value->get_string().get(s) != simdjson::SUCCESS) {
+    where.Fail("has a '" + std::string(key) + "' that is not a string");
+  }
+  return s;
+}
+
+bool OptionalBool(const Where& where, element object, std::string_view key) {
+  const std::optional<element> value = Member(object, key);
+  if (!value) return false;
+  bool b;
+  if (value->get_bool().get(b) != simdjson::SUCCESS) {
+    where.Fail("has a '" + std::string(key) + "' that is not true or false");
+  }
+  return b;
+}
+
+// The number as assimp's glTF 2 importer takes it: the JSON value as a double (an
+// integer converted to one, so "-0" is +0 as in rapidjson), then rounded to float.
+float NumberAsFloat(element value, bool* ok) {
+  int64_t i;
+  uint64_t u;
+  double d;
+  if (value.get_int64().get(i) == simdjson::SUCCESS) return static_cast<float>(static_cast<double>(i));
+  if (value.get_uint64().get(u) == simdjson::SUCCESS) return static_cast<float>(static_cast<double>(u));
+  if (value.get_double().get(d) == simdjson::SUCCESS) return static_cast<float>(d);
+  *ok = false;
+  return 0.0f;
+}
+
+// A member that must be an array of exactly n numbers; false when absent.
+bool ReadNumbers(const Where& where, element object, std::string_view key, float* out, size_t n) {
+  const std::optional<element> value = Member(object, key);
+  if (!value) return false;
+  simdjson::dom::array array;
+  bool ok = value->get_array().get(array) == simdjson::SUCCESS && array.size() == n;
+  size_t i = 0;
+  for (element e : array) {
+    if (!ok || i >= n) break;
+    out[i++] = NumberAsFloat(e, &ok);
+  }
+  if (!ok) where.Fail("has a '" + std::string(key) + "' that is not " + Str(n) + " numbers");
+  return true;
+}
+
+// The elements of a top-level array ("accessors", "nodes", ...), empty when absent: the
+// DOM's arrays are lists, so an index is looked up here, not by walking the array.
+std::vector<element> TopLevelArray(const std::string& path, element root, std::string_view key) {
+  std::vector<element> out;
+  const std::optional<element> value = Member(root, key);
+  if (!value) return out;
+  simdjson::dom::array array;
+  if (value->get_array().get(array) != simdjson::SUCCESS) {
+    Fail(path, "glTF '" + std::string(key) + "' is not an array");
+  }
+  out.reserve(array.size());
+  for (element e : array) out.push_back(e);
+  return out;
+}
+
+// The file's bytes, read once into memory that is not initialized first (a GLB's BIN
+// chunk is read in place from here).
+struct FileBytes {
+  std::unique_ptr<uint8_t[]> data;
+  size_t size = 0;
+};
+
+// A regular file's first `length` bytes (all of it by default); opened non-blocking so
+// that a FIFO beside the model cannot hang the load.
+FileBytes ReadFileBytes(const std::string& path, const std::string& what, uint64_t length = UINT64_MAX) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) Fail(path, what + "cannot open (" + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    Fail(path, what + "is not a regular file");
+  }
+  FileBytes bytes;
+  bytes.size = static_cast<size_t>(std::min<uint64_t>(length, static_cast<uint64_t>(st.st_size)));
+  bytes.data.reset(new uint8_t[std::max<size_t>(bytes.size, 1)]);
+  size_t done = 0;
+  while (done < bytes.size) {
+    const ssize_t got = ::pread(fd, bytes.data.get() + done, bytes.size - done, static_cast<off_t>(done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) {
+      ::close(fd);
+      Fail(path, what + "read error");
+    }
+    done += static_cast<size_t>(got);
+  }
+  ::close(fd);
+  return bytes;
+}
+
+// Standard base64 (RFC 4648), with or without its '=' padding; false on any other byte.
+bool DecodeBase64(std::string_view text, std::vector<uint8_t>* out) {
+  static constexpr auto kTable = [] {
+    std::array<int8_t, 256> t{};
+    t.fill(-1);
+    const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(alphabet[i])] = static_cast<int8_t>(i);
+    return t;
+  }();
+  while (!text.empty() && text.back() == '=') text.remove_suffix(1);
+  if (text.size() % 4 == 1) return false;
+  out->resize(text.size() / 4 * 3 + (text.size() % 4 == 0 ? 0 : text.size() % 4 - 1));
+  uint8_t* to = out->data();
+  size_t i = 0;
+  uint32_t bits = 0;
+  int have = 0;
+  for (; i < text.size(); ++i) {
+    const int8_t v = kTable[static_cast<unsigned char>(text[i])];
+    if (v < 0) return false;
+    bits = (bits << 6) | static_cast<uint32_t>(v);
+    have += 6;
+    if (have >= 8) {
+      have -= 8;
+      *to++ = static_cast<uint8_t>(bits >> have);
+    }
+  }
+  return true;
+}
+
+// An accessor's elements where they lie: element i starts at data + i * stride.
+struct AccessorView {
+  const uint8_t* data = nullptr;
+  size_t stride = 0;
+  uint64_t count = 0;
+  uint32_t componentType = 0;
+  uint32_t components = 0;
+  bool normalized = false;
+};
+
+// What a primitive of a triangle mode contributes, its accessors checked.
+struct Primitive {
+  uint64_t mode = kTriangles;
+  AccessorView positions;
+  std::optional<AccessorView> normals;  // only with one per position (assimp ignores others)
+  std::optional<AccessorView> indices;
+  std::string where;  // "glTF mesh 0 primitive 1", for messages
+  // Filled on first use: whether every normal is usable (MergeInstances' UsableNormals).
+  std::optional<bool> usableNormals;
+
+  uint64_t Corners() const { return indices ? indices->count : positions.count; }
+  // assimp's face count before it drops faces with an index out of range.
+  uint64_t NominalTriangles() const {
+    const uint64_t n = Corners();
+    return mode == kTriangles ? n / 3 : (n >= 3 ? n - 2 : 0);
+  }
+};
+
+// One reference to a mesh, with its node's accumulated transform.
+struct Instance {
+  uint64_t mesh;
+  aiMatrix4x4 transform;
+};
+
+class GltfFile {
+ public:
+  GltfFile(const std::string& path, const LoadOptions& options) : path_(path), options_(options) {}
+
+  // Parses the file; false when it is not glTF 2 (the caller hands it to assimp).
+  bool Open();
+  std::vector<Instance> CollectInstances();
+  std::vector<Primitive>& MeshPrimitives(uint64_t mesh);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::span<const uint8_t> Buffer(uint64_t index);
+  std::span<const uint8_t> BufferView(uint64_t index, const Where& user);
+  AccessorView Accessor(uint64_t index, const Where& user);
+  AccessorView AccessorLayout(uint64_t index, const Where& user);
+  Primitive ReadPrimitive(uint64_t mesh, uint64_t p, element json);
+  void ReadDracoPrimitive(element json, element draco, element attributes, Primitive* prim);
+  aiMatrix4x4 NodeTransform(uint64_t node);
+  element Object(const std::vector<element>& array, uint64_t index, const std::string& what, const Where& user);
+  const uint8_t* Keep(std::vector<uint8_t> bytes);
+
+  const std::string& path_;
+  const LoadOptions& options_;
+  FileBytes file_;
+  std::span<const uint8_t> bin_;  // the GLB's BIN chunk
+  bool glb_ = false;
+  simdjson::dom::parser parser_;
+  element root_;
+  std::vector<element> accessors_, bufferViews_, buffers_, meshes_, nodes_, scenes_;
+  std::vector<std::optional<std::span<const uint8_t>>> bufferData_;
+  std::vector<std::optional<AccessorView>> accessorViews_;
+  std::vector<std::optional<std::vector<Primitive>>> meshPrimitives_;
+  // Decoded data URIs, external buffers, sparse and draco accessors: owned here, read in
+  // place through the views. A deque, so what is kept never moves.
+  std::deque<std::vector<uint8_t>> kept_;
+  std::deque<FileBytes> keptFiles_;
+};
+
+const uint8_t* GltfFile::Keep(std::vector<uint8_t> bytes) {
+  kept_.push_back(std::move(bytes));
+  return kept_.back().data();
+}
+
+bool GltfFile::Open() {
+  file_ = ReadFileBytes(path_, "");
+  const uint8_t* data = file_.data.get();
+  const size_t size = file_.size;
+  std::string_view json(reinterpret_cast<const char*>(data), size);
+  auto u32 = [&](size_t at) {
+    uint32_t v;
+    std::memcpy(&v, data + at, 4);
+    return v;
+  };
+  if (size >= 4 && std::memcmp(data, "glTF", 4) == 0) {
+    glb_ = true;
+    if (size < 20) Fail(path_, "malformed GLB: no JSON chunk");
+    // A version 1 GLB is KHR_binary_glTF, which assimp's glTF 1 importer reads.
+    if (u32(4) != 2) return false;
+    if (u32(8) != size) Fail(path_, "malformed GLB: header says " + Str(u32(8)) + " bytes, the file has " + Str(size));
+    const uint64_t jsonLength = u32(12);
+    if (u32(16) != 0x4E4F534Au) Fail(path_, "malformed GLB: the first chunk is not JSON");
+    if (20 + jsonLength > size) Fail(path_, "malformed GLB: the JSON chunk runs past the end of the file");
+    json = std::string_view(reinterpret_cast<const char*>(data) + 20, jsonLength);
+    // The BIN chunk, if any, follows at the next 4-byte boundary; other chunk types are
+    // to be ignored (glTF 2.0, GLB file format).
+    const uint64_t next = 20 + (jsonLength + 3) / 4 * 4;
+    if (next + 8 <= size && u32(next + 4) == 0x004E4942u) {
+      const uint64_t binLength = u32(next);
+      if (next + 8 + binLength > size) Fail(path_, "malformed GLB: the BIN chunk runs past the end of the file");
+      bin_ = std::span<const uint8_t>(data + next + 8, binLength);
+    }
+  }
+  const simdjson::padded_string padded(json);
+  if (const auto error = parser_.parse(padded).get(root_); error != simdjson::SUCCESS) {
+    Fail(path_, std::string("malformed glTF JSON: ") + simdjson::error_message(error));
+  }
+  if (root_.type() != simdjson::dom::element_type::OBJECT) Fail(path_, "malformed glTF JSON: not an object");
+  // asset.version says which glTF this is; anything but 2.x (glTF 1.0, or no version) is
+  // assimp's, which also words its errors.
+  const std::optional<element> asset = Member(root_, "asset");
+  std::string_view version;
+  if (!asset || !Member(*asset, "version") || (*asset)["version"].get_string().get(version) != simdjson::SUCCESS ||
+      version.empty() || version[0] != '2') {
+    return false;
+  }
+  accessors_ = TopLevelArray(path_, root_, "accessors");
+  bufferViews_ = TopLevelArray(path_, root_, "bufferViews");
+  buffers_ = TopLevelArray(path_, root_, "buffers");
+  meshes_ = TopLevelArray(path_, root_, "meshes");
+  nodes_ = TopLevelArray(path_, root_, "nodes");
+  scenes_ = TopLevelArray(path_, root_, "scenes");
+  bufferData_.resize(buffers_.size());
+  accessorViews_.resize(accessors_.size());
+  meshPrimitives_.resize(meshes_.size());
+  return true;
+}
+
+// array[index] as a JSON object, or a message from `user` naming what it looked for.
+element GltfFile::Object(const std::vector<element>& array, uint64_t index, const std::string& what,
+                         const Where& user) {
+  if (index >= array.size()) {
+    user.Fail("names " + what + " " + Str(index) + ", the file has " + Str(array.size()));
+  }
+  if (array[index].type() != simdjson::dom::element_type::OBJECT) {
+    Fail(path_, "glTF " + what + " " + Str(index) + " is not an object");
+  }
+  return array[index];
+}
+
+std::span<const uint8_t> GltfFile::Buffer(uint64_t index) {
+  if (bufferData_[index]) return *bufferData_[index];
+  const Where where{path_, "glTF buffer " + Str(index)};
+  const element json = buffers_[index];
+  const uint64_t length = RequiredUint(where, json, "byteLength");
+  const std::optional<std::string_view> uri = OptionalString(where, json, "uri");
+  std::span<const uint8_t> data;
+  if (!uri) {
+    // The GLB's own buffer: the first, without a uri, is the BIN chunk.
+    if (!glb_ || index != 0) where.Fail("has no uri");
+    if (length > bin_.size()) {
+      where.Fail("claims " + Str(length) + " bytes, the GLB's BIN chunk has " + Str(bin_.size()));
+    }
+    data = bin_.first(length);
+  } else if (uri->substr(0, 5) == "data:") {
+    const size_t comma = uri->find(',');
+    if (comma == std::string_view::npos || comma < 12 || uri->substr(comma - 7, 7) != ";base64") {
+      where.Fail("has a data uri that is not base64");
+    }
+    std::vector<uint8_t> bytes;
+    if (!DecodeBase64(uri->substr(comma + 1), &bytes)) where.Fail("has a malformed base64 data uri");
+    if (bytes.size() < length) {
+      where.Fail("claims " + Str(length) + " bytes, its data uri holds " + Str(bytes.size()));
+    }
+    data = std::span<const uint8_t>(Keep(std::move(bytes)), length);
+  } else {
+    // A file beside the model: the precheck (CheckBufferUris) allows none outside the
+    // model's directory. Only byteLength bytes are read, and only if the file has them.
+    const std::string file = (std::filesystem::path(path_).parent_path() / std::string(*uri)).string();
+    const std::string quoted = "\"" + OneLine(*uri) + "\"";
+    struct stat st {};
+    if (::stat(file.c_str(), &st) != 0) {
+      where.Fail("could not open referenced file " + quoted + " (" + std::strerror(errno) + ")");
+    }
+    if (S_ISREG(st.st_mode) && static_cast<uint64_t>(st.st_size) < length) {
+      where.Fail("claims " + Str(length) + " bytes, its file " + quoted + " has " + Str(uint64_t(st.st_size)));
+    }
+    FileBytes bytes = ReadFileBytes(file, "glTF buffer " + Str(index) + " file " + quoted + ": ", length);
+    if (bytes.size < length) where.Fail("claims " + Str(length) + " bytes, its file " + quoted + " has fewer");
+    keptFiles_.push_back(std::move(bytes));
+    data = std::span<const uint8_t>(keptFiles_.back().data.get(), length);
+  }
+  bufferData_[index] = data;
+  return data;
+}
+
+std::span<const uint8_t> GltfFile::BufferView(uint64_t index, const Where& user) {
+  const element json = Object(bufferViews_, index, "bufferView", user);
+  const Where where{path_, "glTF bufferView " + Str(index)};
+  const uint64_t buffer = RequiredUint(where, json, "buffer");
+  const uint64_t offset = OptionalUint(where, json, "byteOffset").value_or(0);
+  const uint64_t length = RequiredUint(where, json, "byteLength");
+  Object(buffers_, buffer, "buffer", where);
+  const std::span<const uint8_t> data = Buffer(buffer);
+  if (!Fits(offset, 0, 1, length, data.size())) {
+    where.Fail("(" + Str(length) + " bytes from byte " + Str(offset) + ") does not fit in buffer " + Str(buffer) +
+               " (" + Str(data.size()) + " bytes)");
+  }
+  return data.subspan(offset, length);
+}
+
+// The accessor's type and count, without its data (what a draco primitive's accessors
+// describe: the data is the decoder's).
+AccessorView GltfFile::AccessorLayout(uint64_t index, const Where& user) {
+  const element json = Object(accessors_, index, "accessor", user);
+  const Where where{path_, "glTF accessor " + Str(index)};
+  AccessorView view;
+  view.componentType =
+      static_cast<uint32_t>(std::min<uint64_t>(RequiredUint(where, json, "componentType"), 0xffffffff));
+  if (ComponentSize(view.componentType) == 0) where.Fail("has an unknown componentType " + Str(view.componentType));
+  const std::optional<std::string_view> type = OptionalString(where, json, "type");
+  if (!type) where.Fail("has no 'type'");
+  view.components = ComponentCount(*type);
+  if (view.components == 0) where.Fail("has an unknown type '" + OneLine(*type) + "'");
+  view.count = RequiredUint(where, json, "count");
+  if (view.count == 0) where.Fail("has a count of 0");
+  view.normalized = OptionalBool(where, json, "normalized");
+  return view;
+}
+
+AccessorView GltfFile::Accessor(uint64_t index, const Where& user) {
+  if (index < accessorViews_.size() && accessorViews_[index]) return *accessorViews_[index];
+  AccessorView view = AccessorLayout(index, user);
+  const element json = accessors_[index];
+  const Where where{path_, "glTF accessor " + Str(index)};
+  const uint64_t elementSize = uint64_t{ComponentSize(view.componentType)} * view.components;
+  const std::optional<uint64_t> bufferView = OptionalUint(where, json, "bufferView");
+  const std::optional<element> sparse = Member(json, "sparse");
+  if (bufferView) {
+    const std::span<const uint8_t> bytes = BufferView(*bufferView, where);
+    const uint64_t offset = OptionalUint(where, json, "byteOffset").value_or(0);
+    const uint64_t stride =
+        OptionalUint(Where{path_, "glTF bufferView " + Str(*bufferView)}, bufferViews_[*bufferView], "byteStride")
+            .value_or(0);
+    if (stride != 0 && stride < elementSize) {
+      where.Fail("has elements of " + Str(elementSize) + " bytes, more than its bufferView's byteStride " +
+                 Str(stride));
+    }
+    view.stride = stride != 0 ? stride : elementSize;
+    if (!Fits(offset, view.stride, view.count, elementSize, bytes.size())) {
+      where.Fail("(" + Str(view.count) + " elements of " + Str(elementSize) + " bytes, " + Str(view.stride) +
+                 " apart, from byte " + Str(offset) + ") does not fit in bufferView " + Str(*bufferView) + " (" +
+                 Str(bytes.size()) + " bytes)");
+    }
+    view.data = bytes.data() + offset;
+  }
+  if (sparse || !bufferView) {
+    // Made dense here: the base (zeros without a bufferView), then the sparse values.
+    // Its size comes from the count alone, so the count is held to the triangle budget
+    // first: no triangle uses more than 3 elements of an accessor.
+    const uint64_t limit = VertexLimit(options_, 1);
+    if (view.count > limit) {
+      where.Fail("claims " + Str(view.count) + " elements without the data for them, more than the limit of " +
+                 Str(options_.max_triangles) + " triangles could use");
+    }
+    std::vector<uint8_t> dense(view.count * elementSize);
+    for (uint64_t i = 0; view.data != nullptr && i < view.count; ++i) {
+      std::memcpy(dense.data() + i * elementSize, view.data + i * view.stride, elementSize);
+    }
+    if (sparse) {
+      const Where sparseWhere{path_, where.what + " sparse"};
+      const uint64_t count = RequiredUint(sparseWhere, *sparse, "count");
+      if (count == 0 || count > view.count) {
+        sparseWhere.Fail("count " + Str(count) + " is not in 1.." + Str(view.count));
+      }
+      const std::optional<element> indices = Member(*sparse, "indices");
+      const std::optional<element> values = Member(*sparse, "values");
+      if (!indices || !values) sparseWhere.Fail("has no indices or no values");
+      const Where indicesWhere{path_, sparseWhere.what + " indices"};
+      const Where valuesWhere{path_, sparseWhere.what + " values"};
+      const uint32_t indexType =
+          static_cast<uint32_t>(std::min<uint64_t>(RequiredUint(indicesWhere, *indices, "componentType"), 0xffffffff));
+      if (indexType != kUnsignedByte && indexType != kUnsignedShort && indexType != kUnsignedInt) {
+        indicesWhere.Fail("have componentType " + Str(indexType) + ", not an unsigned integer type");
+      }
+      const uint64_t indexSize = ComponentSize(indexType);
+      const std::span<const uint8_t> indexBytes =
+          BufferView(RequiredUint(indicesWhere, *indices, "bufferView"), indicesWhere);
+      const uint64_t indexOffset = OptionalUint(indicesWhere, *indices, "byteOffset").value_or(0);
+      const std::span<const uint8_t> valueBytes =
+          BufferView(RequiredUint(valuesWhere, *values, "bufferView"), valuesWhere);
+      const uint64_t valueOffset = OptionalUint(valuesWhere, *values, "byteOffset").value_or(0);
+      if (!Fits(indexOffset, indexSize, count, indexSize, indexBytes.size())) {
+        indicesWhere.Fail("(" + Str(count) + " of " + Str(indexSize) + " bytes) do not fit in their bufferView");
+      }
+      if (!Fits(valueOffset, elementSize, count, elementSize, valueBytes.size())) {
+        valuesWhere.Fail("(" + Str(count) + " of " + Str(elementSize) + " bytes) do not fit in their bufferView");
+      }
+      for (uint64_t k = 0; k < count; ++k) {
+        uint32_t target = 0;
+        std::memcpy(&target, indexBytes.data() + indexOffset + k * indexSize, indexSize);  // little-endian
+        if (target >= view.count) {
+          indicesWhere.Fail("include " + Str(target) + ", out of range (count " + Str(view.count) + ")");
+        }
+        std::memcpy(dense.data() + uint64_t{target} * elementSize, valueBytes.data() + valueOffset + k * elementSize,
+                    elementSize);
+      }
+    }
+    view.stride = elementSize;
+    view.data = Keep(std::move(dense));
+  }
+  accessorViews_[index] = view;
+  return view;
+}
+
+// glTF2Importer's GetNodeTransform: the matrix as it is (column-major in the file), or
+// I * T * R * S with assimp's matrix code, each factor only when given.
+aiMatrix4x4 GltfFile::NodeTransform(uint64_t node) {
+  const Where where{path_, "glTF node " + Str(node)};
+  const element json = nodes_[node];
+  aiMatrix4x4 m;
+  float v[16];
+  if (ReadNumbers(where, json, "matrix", v, 16)) {
+    m.a1 = v[0], m.b1 = v[1], m.c1 = v[2], m.d1 = v[3];
+    m.a2 = v[4], m.b2 = v[5], m.c2 = v[6], m.d2 = v[7];
+    m.a3 = v[8], m.b3 = v[9], m.c3 = v[10], m.d3 = v[11];
+    m.a4 = v[12], m.b4 = v[13], m.c4 = v[14], m.d4 = v[15];
+    return m;
+  }
+  if (ReadNumbers(where, json, "translation", v, 3)) {
+    aiMatrix4x4 t;
+    aiMatrix4x4::Translation(aiVector3D(v[0], v[1], v[2]), t);
+    m = m * t;
+  }
+  if (ReadNumbers(where, json, "rotation", v, 4)) {
+    aiQuaternion rotation;
+    rotation.x = v[0], rotation.y = v[1], rotation.z = v[2], rotation.w = v[3];
+    m = m * aiMatrix4x4(rotation.GetMatrix());
+  }
+  if (ReadNumbers(where, json, "scale", v, 3)) {
+    aiMatrix4x4 s;
+    aiMatrix4x4::Scaling(aiVector3D(v[0], v[1], v[2]), s);
+    m = m * s;
+  }
+  return m;
+}
+
+// The default scene's mesh references in the order the assimp path visits them
+// (io/assimp_reader.cc, CollectInstances): depth first, a node's mesh before its
+// children, children in file order. One root node is the scene's root, as in
+// glTF2Importer; several hang under an identity root, whose product is computed too
+// (I * M is not M bit for bit when M holds -0 or infinities).
+std::vector<Instance> GltfFile::CollectInstances() {
+  const Where file{path_, "glTF"};
+  const uint64_t sceneIndex = OptionalUint(file, root_, "scene").value_or(0);
+  if (sceneIndex >= scenes_.size()) {
+    Fail(path_, scenes_.empty()
+                    ? std::string("glTF file has no scene")
+                    : "glTF 'scene' " + Str(sceneIndex) + " names no scene (the file has " + Str(scenes_.size()) + ")");
+  }
+  const Where sceneWhere{path_, "glTF scene " + Str(sceneIndex)};
+  const element scene = Object(scenes_, sceneIndex, "scene", file);
+  std::vector<uint64_t> roots;
+  if (const std::optional<element> nodes = Member(scene, "nodes")) {
+    simdjson::dom::array array;
+    if (nodes->get_array().get(array) != simdjson::SUCCESS) sceneWhere.Fail("has 'nodes' that are not an array");
+    for (element e : array) {
+      uint64_t n;
+      if (e.get_uint64().get(n) != simdjson::SUCCESS) sceneWhere.Fail("has a node that is not an index");
+      Object(nodes_, n, "node", sceneWhere);
+      roots.push_back(n);
+    }
+  }
+  std::vector<Instance> instances;
+  std::vector<uint8_t> seen(nodes_.size(), 0);
+  std::vector<std::pair<uint64_t, aiMatrix4x4>> stack;
+  const aiMatrix4x4 identity;
+  if (roots.size() == 1) {
+    stack.emplace_back(roots[0], NodeTransform(roots[0]));
+  } else {
+    for (size_t i = roots.size(); i-- > 0;) stack.emplace_back(roots[i], identity * NodeTransform(roots[i]));
+  }
+  while (!stack.empty()) {
+    const auto [node, transform] = stack.back();
+    stack.pop_back();
+    const Where where{path_, "glTF node " + Str(node)};
+    // A node in two places (two parents, or its own ancestor) is against the spec's
+    // "disjoint strict trees", and a chain of such nodes doubles the instances per step.
+    if (seen[node]) where.Fail("is reached twice from scene " + Str(sceneIndex) + " (a node has one parent at most)");
+    seen[node] = 1;
+    const element json = nodes_[node];
+    if (const std::optional<uint64_t> mesh = OptionalUint(where, json, "mesh")) {
+      Object(meshes_, *mesh, "mesh", where);
+      instances.push_back({*mesh, transform});
+    }
+    if (const std::optional<element> children = Member(json, "children")) {
+      simdjson::dom::array array;
+      if (children->get_array().get(array) != simdjson::SUCCESS) where.Fail("has 'children' that are not an array");
+      std::vector<uint64_t> ids;
+      for (element e : array) {
+        uint64_t child;
+        if (e.get_uint64().get(child) != simdjson::SUCCESS) where.Fail("has a child that is not an index");
+        Object(nodes_, child, "node", where);
+        ids.push_back(child);
+      }
+      for (size_t i = ids.size(); i-- > 0;) stack.emplace_back(ids[i], transform * NodeTransform(ids[i]));
+    }
+  }
+  return instances;
+}
+
+std::vector<Primitive>& GltfFile::MeshPrimitives(uint64_t mesh) {
+  if (meshPrimitives_[mesh]) return *meshPrimitives_[mesh];
+  const Where where{path_, "glTF mesh " + Str(mesh)};
+  simdjson::dom::array array;
+  if (meshes_[mesh]["primitives"].get_array().get(array) != simdjson::SUCCESS) where.Fail("has no primitives array");
+  std::vector<Primitive> primitives;
+  uint64_t p = 0;
+  for (element json : array) {
+    const Where primWhere{path_, where.what + " primitive " + Str(p)};
+    if (json.type() != simdjson::dom::element_type::OBJECT) primWhere.Fail("is not an object");
+    // Points, lines and unknown modes make no triangles: skipped, as SortByPType leaves
+    // them out of the assimp path's mesh.
+    const uint64_t mode = OptionalUint(primWhere, json, "mode").value_or(kTriangles);
+    if (mode == kTriangles || mode == kTriangleStrip || mode == kTriangleFan) {
+      primitives.push_back(ReadPrimitive(mesh, p, json));
+    }
+    ++p;
+  }
+  meshPrimitives_[mesh] = std::move(primitives);
+  return *meshPrimitives_[mesh];
+}
+
+Primitive GltfFile::ReadPrimitive(uint64_t mesh, uint64_t p, element json) {
+  Primitive prim;
+  prim.where = "glTF mesh " + Str(mesh) + " primitive " + Str(p);
+  const Where where{path_, prim.where};
+  prim.mode = OptionalUint(where, json, "mode").value_or(kTriangles);
+  const std::optional<element> attributes = Member(json, "attributes");
+  if (!attributes || attributes->type() != simdjson::dom::element_type::OBJECT) where.Fail("has no attributes");
+  if (!Member(*attributes, "POSITION")) where.Fail("has no POSITION attribute");
+  std::optional<element> draco;
+  if (const std::optional<element> extensions = Member(json, "extensions")) {
+    draco = Member(*extensions, "KHR_draco_mesh_compression");
+  }
+  if (draco) {
+    ReadDracoPrimitive(json, *draco, *attributes, &prim);
+  } else {
+    prim.positions = Accessor(RequiredUint(where, *attributes, "POSITION"), where);
+    if (const std::optional<uint64_t> normal = OptionalUint(where, *attributes, "NORMAL")) {
+      prim.normals = Accessor(*normal, where);
+    }
+    if (const std::optional<uint64_t> indices = OptionalUint(where, json, "indices")) {
+      prim.indices = Accessor(*indices, where);
+    }
+  }
+  const AccessorView& pos = prim.positions;
+  if (pos.components != 3) where.Fail("has POSITION of type " + TypeName(pos.components) + ", not VEC3");
+  if (pos.componentType == kUnsignedInt) where.Fail("has POSITION of unsigned int components");
+  if (prim.normals) {
+    const AccessorView& n = *prim.normals;
+    if (n.components != 3) where.Fail("has NORMAL of type " + TypeName(n.components) + ", not VEC3");
+    if (n.componentType != kFloat && !((n.componentType == kByte || n.componentType == kShort) && n.normalized)) {
+      where.Fail("has NORMAL that is neither float nor normalized byte or short");
+    }
+    // glTF2Importer ignores normals whose count is not the positions' (with a warning).
+    if (n.count != pos.count) prim.normals.reset();
+  }
+  if (prim.indices) {
+    const AccessorView& i = *prim.indices;
+    if (i.components != 1) where.Fail("has indices of type " + TypeName(i.components) + ", not SCALAR");
+    if (i.componentType != kUnsignedByte && i.componentType != kUnsignedShort && i.componentType != kUnsignedInt) {
+      where.Fail("has indices that are not of an unsigned integer type");
+    }
+  }
+  if (prim.mode != kTriangles && prim.Corners() < 3) {
+    where.Fail("is a triangle " + std::string(prim.mode == kTriangleStrip ? "strip" : "fan") + " of " +
+               Str(prim.Corners()) + " vertices");
+  }
+  return prim;
+}
+
+// KHR_draco_mesh_compression: the primitive's accessors give the layout (count, type),
+// the decoded draco mesh the data; attributes not in the extension are stored as usual.
+void GltfFile::ReadDracoPrimitive(element json, element draco, element attributes, Primitive* prim) {
+  const Where where{path_, prim->where + " KHR_draco_mesh_compression"};
+  const Where primWhere{path_, prim->where};
+  if (prim->mode == kTriangleFan) where.Fail("is on a triangle fan (draco has triangles and strips only)");
+  const std::span<const uint8_t> bytes = BufferView(RequiredUint(where, draco, "bufferView"), where);
+  const std::optional<element> dracoAttributes = Member(draco, "attributes");
+  if (!dracoAttributes) where.Fail("has no attributes");
+  const std::optional<uint64_t> indexAccessor = OptionalUint(primWhere, json, "indices");
+  if (!indexAccessor) where.Fail("is on a primitive without indices (draco's faces need them)");
+  const AccessorView indexLayout = AccessorLayout(*indexAccessor, primWhere);
+  const uint64_t positionAccessor = RequiredUint(primWhere, attributes, "POSITION");
+  const std::optional<uint64_t> normalAccessor = OptionalUint(primWhere, attributes, "NORMAL");
+  auto id = [&](std::string_view name) {
+    const std::optional<uint64_t> v = OptionalUint(where, *dracoAttributes, name);
+    return v ? std::optional<uint32_t>(static_cast<uint32_t>(std::min<uint64_t>(*v, UINT32_MAX))) : std::nullopt;
+  };
+  const std::optional<uint32_t> positionId = id("POSITION"), normalId = id("NORMAL");
+  if (!positionId) where.Fail("has no POSITION attribute");
+  std::vector<io::DracoAttributeRequest> requests;
+  std::vector<uint8_t> positionValues, normalValues;
+  prim->positions = AccessorLayout(positionAccessor, primWhere);
+  requests.push_back({*positionId, prim->positions.componentType, prim->positions.components, &positionValues});
+  if (normalAccessor && normalId) {
+    prim->normals = AccessorLayout(*normalAccessor, primWhere);
+    requests.push_back({*normalId, prim->normals->componentType, prim->normals->components, &normalValues});
+  } else if (normalAccessor) {
+    prim->normals = Accessor(*normalAccessor, primWhere);
+  }
+  io::DracoMesh decoded;
+  if (const std::string problem = io::DecodeDracoMesh(bytes, requests, &decoded); !problem.empty()) {
+    where.Fail("cannot be read: " + problem);
+  }
+  if (decoded.points != prim->positions.count) {
+    where.Fail("decodes " + Str(decoded.points) + " points, its POSITION accessor has " + Str(prim->positions.count));
+  }
+  if (decoded.corners.size() != indexLayout.count) {
+    where.Fail("decodes " + Str(decoded.corners.size()) + " corners, its indices accessor has " +
+               Str(indexLayout.count));
+  }
+  // assimp's draco support narrows the corners to the indices accessor's type; one that
+  // does not fit it has no right value there.
+  const uint64_t indexLimit = indexLayout.componentType == kUnsignedByte    ? 0xff
+                              : indexLayout.componentType == kUnsignedShort ? 0xffff
+                                                                            : 0xffffffff;
+  for (const uint32_t corner : decoded.corners) {
+    if (corner > indexLimit) where.Fail("decodes point " + Str(corner) + ", beyond its indices accessor's type");
+  }
+  auto pack = [&](AccessorView* view, std::vector<uint8_t> values) {
+    view->stride = uint64_t{ComponentSize(view->componentType)} * view->components;
+    view->data = Keep(std::move(values));
+  };
+  pack(&prim->positions, std::move(positionValues));
+  if (normalAccessor && normalId) pack(&*prim->normals, std::move(normalValues));
+  AccessorView indices = indexLayout;
+  indices.componentType = kUnsignedInt;
+  indices.stride = 4;
+  std::vector<uint8_t> corners(decoded.corners.size() * 4);
+  if (!corners.empty()) std::memcpy(corners.data(), decoded.corners.data(), corners.size());
+  indices.data = Keep(std::move(corners));
+  prim->indices = indices;
+}
+
+// An element of a VEC3 accessor as floats: float as it is; the integer types of
+// KHR_mesh_quantization as their value, or normalized as glTF prescribes
+// (max(c / 127, -1) for bytes, c / 255 for unsigned bytes, likewise for shorts).
+template <class T>
+aiVector3D IntegerVec3(const uint8_t* p, bool normalized) {
+  T c[3];
+  std::memcpy(c, p, sizeof c);
+  aiVector3D v;
+  float* out[3] = {&v.x, &v.y, &v.z};
+  for (int k = 0; k < 3; ++k) {
+    const float value = static_cast<float>(c[k]);
+    if (!normalized) {
+      *out[k] = value;
+    } else if constexpr (std::is_signed_v<T>) {
+      *out[k] = std::max(value / static_cast<float>(std::numeric_limits<T>::max()), -1.0f);
+    } else {
+      *out[k] = value / static_cast<float>(std::numeric_limits<T>::max());
+    }
+  }
+  return v;
+}
+
+// visit(i, aiVector3D) for every element, with the component type's read hoisted out of
+// the loop.
+template <class Visit>
+void ForEachVec3(const AccessorView& view, Visit&& visit) {
+  auto run = [&](auto read) {
+    const uint8_t* p = view.data;
+    for (uint64_t i = 0; i < view.count; ++i, p += view.stride) visit(i, read(p));
+  };
+  switch (view.componentType) {
+    case kFloat:
+      return run([](const uint8_t* p) {
+        float f[3];
+        std::memcpy(f, p, sizeof f);
+        return aiVector3D(f[0], f[1], f[2]);
+      });
+    case kByte:
+      return run([&](const uint8_t* p) { return IntegerVec3<int8_t>(p, view.normalized); });
+    case kUnsignedByte:
+      return run([&](const uint8_t* p) { return IntegerVec3<uint8_t>(p, view.normalized); });
+    case kShort:
+      return run([&](const uint8_t* p) { return IntegerVec3<int16_t>(p, view.normalized); });
+    case kUnsignedShort:
+      return run([&](const uint8_t* p) { return IntegerVec3<uint16_t>(p, view.normalized); });
+    default:
+      return;
+  }
+}
+
+// visit(a, b, c) for the primitive's triangles in glTF2Importer's order and winding
+// (strips alternate, fans turn about their first vertex), skipping a triangle with a
+// vertex out of range as glTF2Importer does.
+template <class Visit>
+void ForEachTriangle(const Primitive& prim, Visit&& visit) {
+  const uint64_t vertices = prim.positions.count;
+  const uint64_t n = prim.Corners();
+  auto run = [&](auto index) {
+    auto emit = [&](uint64_t a, uint64_t b, uint64_t c) {
+      if (a < vertices && b < vertices && c < vertices) visit(a, b, c);
+    };
+    if (prim.mode == kTriangles) {
+      for (uint64_t i = 0; i + 3 <= n; i += 3) emit(index(i), index(i + 1), index(i + 2));
+    } else if (prim.mode == kTriangleStrip) {
+      for (uint64_t i = 0; i + 2 < n; ++i) {
+        if ((i + 1) % 2 == 0) {
+          emit(index(i + 1), index(i), index(i + 2));
+        } else {
+          emit(index(i), index(i + 1), index(i + 2));
+        }
+      }
+    } else {
+      for (uint64_t i = 0; i + 2 < n; ++i) emit(index(0), index(i + 1), index(i + 2));
+    }
+  };
+  if (!prim.indices) return run([](uint64_t i) { return i; });
+  const uint8_t* data = prim.indices->data;
+  const size_t stride = prim.indices->stride;
+  switch (prim.indices->componentType) {
+    case kUnsignedByte:
+      return run([&](uint64_t i) { return uint64_t{data[i * stride]}; });
+    case kUnsignedShort:
+      return run([&](uint64_t i) {
+        uint16_t v;
+        std::memcpy(&v, data + i * stride, 2);
+        return uint64_t{v};
+      });
+    default:
+      return run([&](uint64_t i) {
+        uint32_t v;
+        std::memcpy(&v, data + i * stride, 4);
+        return uint64_t{v};
+      });
+  }
+}
+
+uint64_t CountTriangles(const Primitive& prim) {
+  uint64_t count = 0;
+  ForEachTriangle(prim, [&](uint64_t, uint64_t, uint64_t) { ++count; });
+  return count;
+}
+
+// MergeInstances' UsableNormals: every normal finite and not (nearly) zero.
+bool UsableNormals(const AccessorView& normals) {
+  bool usable = true;
+  ForEachVec3(normals,
+              [&](uint64_t, const aiVector3D& n) { usable = usable && Finite(n) && n.SquareLength() > 1e-24f; });
+  return usable;
+}
+
+// The first vertex with a non-finite coordinate, as CheckRawScene reports it.
+void CheckFinitePositions(const std::string& path, const Primitive& prim) {
+  ForEachVec3(prim.positions, [&](uint64_t, const aiVector3D& p) {
+    if (!Finite(p)) Fail(path, "vertex with non-finite coordinates " + Format3(p));
+  });
+}
+
+// One instanced primitive and where MergeInstances puts it.
+struct Part {
+  Primitive* prim;
+  const aiMatrix4x4* transform;
+  bool keepNormals;
+};
+
+Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
+  const std::string& path = file.path();
+  const std::vector<Instance> instances = file.CollectInstances();
+  // The primitives are read (and their accessors checked) once per mesh; the counts
+  // come first, before anything is allocated for the mesh.
+  std::vector<Part> parts;
+  uint64_t triangles = 0, vertices = 0;
+  for (const Instance& inst : instances) {
+    for (Primitive& prim : file.MeshPrimitives(inst.mesh)) {
+      parts.push_back({&prim, &inst.transform, false});
+      triangles += prim.NominalTriangles();
+      vertices += prim.positions.count;
+    }
+  }
+  if (triangles == 0) Fail(path, "contains no triangles");
+  if (triangles > options.max_triangles) {
+    // The nominal count can include triangles that are dropped (an index out of range);
+    // count exactly, and report what CheckRawScene reports first.
+    triangles = 0;
+    for (const Part& part : parts) {
+      const uint64_t count = CountTriangles(*part.prim);
+      if (count > 0) CheckFinitePositions(path, *part.prim);
+      triangles += count;
+    }
+    io::CheckTriangleBudget(path, triangles, options);
+  }
+  // Every position of every instance is transformed (as MergeInstances does), so the
+  // vertices are held to the budget too: no triangle uses more than three.
+  if (vertices > VertexLimit(options, parts.size())) {
+    Fail(path, "model has " + Str(vertices) + " vertices, more than the limit of " + Str(options.max_triangles) +
+                   " triangles could use");
+  }
+
+  // Which group each part goes to, so each group is allocated once.
+  uint64_t withNormalsVertices = 0, computedVertices = 0, withNormalsCorners = 0, computedCorners = 0;
+  for (Part& part : parts) {
+    Primitive& prim = *part.prim;
+    const aiMatrix3x3 linear(*part.transform);
+    const float det = linear.Determinant();
+    const bool invertible = std::isfinite(det) && det != 0.0f;
+    if (invertible && prim.normals && !prim.usableNormals) prim.usableNormals = UsableNormals(*prim.normals);
+    part.keepNormals = invertible && prim.normals && *prim.usableNormals;
+    (part.keepNormals ? withNormalsVertices : computedVertices) += prim.positions.count;
+    (part.keepNormals ? withNormalsCorners : computedCorners) += 3 * prim.NominalTriangles();
+  }
+  if (withNormalsVertices > UINT32_MAX || computedVertices > UINT32_MAX) {
+    Fail(path, "too many vertices for 32-bit indices");
+  }
+
+  Mesh withNormals, computed;
+  withNormals.positions.reserve(withNormalsVertices);
+  withNormals.normals.reserve(withNormalsVertices);
+  withNormals.indices.reserve(withNormalsCorners);
+  computed.positions.reserve(computedVertices);
+  computed.indices.reserve(computedCorners);
+  for (const Part& part : parts) {
+    const Primitive& prim = *part.prim;
+    const aiMatrix4x4& transform = *part.transform;
+    const aiMatrix3x3 linear(transform);
+    const float det = linear.Determinant();
+    aiMatrix3x3 normalMatrix = linear;
+    if (part.keepNormals) normalMatrix.Inverse().Transpose();
+    const bool flip = det < 0.0f;
+    Mesh& target = part.keepNormals ? withNormals : computed;
+    const auto base = static_cast<uint32_t>(target.positions.size());
+    const size_t firstIndex = target.indices.size();
+    const uint32_t order[3] = {0, flip ? 2u : 1u, flip ? 1u : 2u};
+    ForEachTriangle(prim, [&](uint64_t a, uint64_t b, uint64_t c) {
+      const uint64_t corner[3] = {a, b, c};
+      for (const uint32_t k : order) target.indices.push_back(base + static_cast<uint32_t>(corner[k]));
+    });
+    if (target.indices.size() == firstIndex) {
+      Fail(path, prim.where + " has no triangles (every one has a vertex index out of range)");
+    }
+    ForEachVec3(prim.positions, [&](uint64_t, const aiVector3D& raw) {
+      if (!Finite(raw)) Fail(path, "vertex with non-finite coordinates " + Format3(raw));
+      const aiVector3D p = transform * raw;
+      target.positions.emplace_back(p.x, p.y, p.z);
+    });
+    if (part.keepNormals) {
+      ForEachVec3(*prim.normals, [&](uint64_t, const aiVector3D& raw) {
+        aiVector3D n = normalMatrix * raw;
+        const float len = n.Length();
+        n = len > 0.0f ? n / len : aiVector3D(0, 1, 0);
+        target.normals.emplace_back(n.x, n.y, n.z);
+      });
+    }
+  }
+  // MergeInstances: transformed positions can overflow (a huge scale); caught before
+  // smoothing, as there.
+  for (const Vec3& p : computed.positions) {
+    if (!Finite(aiVector3D(p.x, p.y, p.z))) {
+      Fail(path,
+           "vertex with non-finite coordinates " + Format3(aiVector3D(p.x, p.y, p.z)) + " after its node transform");
+    }
+  }
+  if (!computed.indices.empty()) ComputeSmoothNormals(computed, options.crease_angle_deg);
+  if (withNormals.indices.empty()) return computed;
+  Mesh mesh =
+      io::JoinIdenticalVertices({withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
+  withNormals = {};
+  const auto offset = static_cast<uint32_t>(mesh.positions.size());
+  mesh.positions.insert(mesh.positions.end(), computed.positions.begin(), computed.positions.end());
+  mesh.normals.insert(mesh.normals.end(), computed.normals.begin(), computed.normals.end());
+  mesh.indices.reserve(mesh.indices.size() + computed.indices.size());
+  for (const uint32_t i : computed.indices) mesh.indices.push_back(offset + i);
+  return mesh;
+}
+
+}  // namespace
+
+std::optional<Mesh> LoadGltf(const std::string& path, const LoadOptions& options) {
+  GltfFile file(path, options);
+  if (!file.Open()) return std::nullopt;
+  return BuildMesh(file, options);
+}
+
+}  // namespace fastshade::detail
