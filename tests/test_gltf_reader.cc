@@ -82,8 +82,6 @@ enum class Difference {
   kAssimpRefusesWhatIsNotRead,
   // assimp reads the file wrongly; the direct reader's mesh is checked by its own test.
   kAssimpMisreads,
-  // assimp reads or writes out of bounds on the file: never handed to it here.
-  kAssimpOutOfBounds,
 };
 
 struct KnownDifference {
@@ -107,10 +105,6 @@ constexpr KnownDifference kKnownDifferences[] = {
      "the scene's name is a number (names are not read)"},
     {"models/gltf/quantized.gltf", Difference::kAssimpMisreads,
      "KHR_mesh_quantization: assimp copies the integers' bytes into floats"},
-    {"models/gltf/sparse_u8.gltf", Difference::kAssimpOutOfBounds,
-     "assimp reads 8-bit sparse indices as 16-bit ones and writes where they point"},
-    {"models/gltf/sparse_u32.gltf", Difference::kAssimpOutOfBounds,
-     "assimp reads 32-bit sparse indices as 16-bit ones and writes where they point"},
 };
 
 const KnownDifference* KnownDifferenceOf(const std::string& path) {
@@ -260,7 +254,7 @@ TEST(GltfReader, QuantizedPositionsAndNormals) {
 }
 
 // Sparse accessors with 8-, 16- and 32-bit indices give the same mesh (the files differ
-// only in the index type), and that is assimp's mesh of the 16-bit one (the test above).
+// only in the index type), and that is assimp's mesh of each (the test above).
 TEST(GltfReader, SparseIndicesOfEveryType) {
   const Mesh reference = LoadModel(kData + "/models/gltf/sparse.gltf");
   EXPECT_EQ(reference.TriangleCount(), 10u);
@@ -347,6 +341,8 @@ TEST(GltfReader, BrokenStructureIsOneLine) {
        OneTriangle(R"({"attributes": {"POSITION": 0}})", "[" + accessor + "}]",
                    R"([{"children": [1]}, {"children": [0], "mesh": 0}])"),
        "glTF node 0 is reached twice from scene 0 (a node has one parent at most)"},
+      // assimp 5.2.5 reads past its copy of the buffer on this one (the overflow of the
+      // hostile file, on a POSITION).
       {"offset_past_view.gltf",
        OneTriangle(R"({"attributes": {"POSITION": 0}})", "[" + accessor + R"(, "byteOffset": 4}])"),
        "glTF accessor 0 (3 elements of 12 bytes, 12 apart, from byte 4) does not fit in bufferView 0 (36 bytes)"},

@@ -1,10 +1,11 @@
 // glTF 2.0 read directly (.gltf and .glb), after the prechecks of io/gltf_reader.cc:
-// detail::LoadGltf. assimp's glTF 2 importer trusts what it reads (it reads past a heap
-// buffer on an accessor whose byteOffset pushes it over its bufferView's end, writes past
-// one on a sparse index out of range, allocates for a strip of fewer than three
-// vertices), copies every buffer and accessor, and takes longer than the render of a big
-// model; this reader checks every offset, stride and count it uses against the bytes
-// that are there, and reads the accessors where they lie.
+// detail::LoadGltf. assimp 5.2.5's glTF 2 importer checks an accessor against its
+// bufferView as count * stride, without the accessor's byteOffset, and so reads past a
+// heap buffer when the offset pushes the last element over the view's end (the skin of
+// tests/data/bad/assimp_gltf_overflow.gltf, a POSITION in test_gltf_reader.cc); it
+// copies every buffer and accessor, and takes longer than the render of a big model.
+// This reader checks every offset, stride and count it uses against the bytes that are
+// there, and reads the accessors where they lie.
 //
 // The JSON is parsed with simdjson (DOM). What is read: the default scene's node
 // hierarchy (matrix or translation/rotation/scale, instancing), each instanced mesh's
@@ -20,11 +21,12 @@
 // (glTF2Importer's GetNodeTransform: I * T * R * S, or the matrix as it is) and the
 // normals, so that the two give the same mesh bit for bit for every file they read the
 // same way (tests/test_gltf_reader.cc holds them to it on every model of the corpus).
-// Where they differ on purpose (assimp wrong, or the file broken in a way assimp does not
-// see) the test lists the file and why: integer (KHR_mesh_quantization) positions and
-// normals, which assimp copies as float bits; sparse indices of other than 16 bits,
-// which assimp reads as 16 bits; accessors that do not fit their bufferView, which
-// assimp checks against the wrong size; nodes with two parents, which the spec forbids.
+// Where they differ on purpose the test lists the file and why: integer
+// (KHR_mesh_quantization) positions and normals, whose bytes assimp copies into floats;
+// members assimp refuses that are never read here (materials, names, texture
+// coordinates). And a file broken in a way assimp does not see is refused here: an
+// accessor that does not fit its bufferView, a node with two parents (against the
+// spec's "disjoint strict trees"; assimp makes an instance per path).
 
 #include <assimp/types.h>  // aiMatrix4x4, aiQuaternion, aiVector3D with their inline operators
 #include <fcntl.h>
@@ -227,9 +229,10 @@ struct FileBytes {
   size_t size = 0;
 };
 
-// A regular file's first `length` bytes (all of it by default); opened non-blocking so
-// that a FIFO beside the model cannot hang the load.
-FileBytes ReadFileBytes(const std::string& path, const std::string& what, uint64_t length = UINT64_MAX) {
+// A regular file's first `length` bytes, and `padding` zero bytes after them (simdjson
+// parses in place when it may read that far past the JSON); opened non-blocking so that
+// a FIFO beside the model cannot hang the load.
+FileBytes ReadFileBytes(const std::string& path, const std::string& what, uint64_t length, size_t padding = 0) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) Fail(path, what + "cannot open (" + std::strerror(errno) + ")");
   struct stat st {};
@@ -239,7 +242,8 @@ FileBytes ReadFileBytes(const std::string& path, const std::string& what, uint64
   }
   FileBytes bytes;
   bytes.size = static_cast<size_t>(std::min<uint64_t>(length, static_cast<uint64_t>(st.st_size)));
-  bytes.data.reset(new uint8_t[std::max<size_t>(bytes.size, 1)]);
+  bytes.data.reset(new uint8_t[bytes.size + padding + 1]);
+  std::memset(bytes.data.get() + bytes.size, 0, padding + 1);
   size_t done = 0;
   while (done < bytes.size) {
     const ssize_t got = ::pread(fd, bytes.data.get() + done, bytes.size - done, static_cast<off_t>(done));
@@ -361,7 +365,7 @@ const uint8_t* GltfFile::Keep(std::vector<uint8_t> bytes) {
 }
 
 bool GltfFile::Open() {
-  file_ = ReadFileBytes(path_, "");
+  file_ = ReadFileBytes(path_, "", UINT64_MAX, simdjson::SIMDJSON_PADDING);
   const uint8_t* data = file_.data.get();
   const size_t size = file_.size;
   std::string_view json(reinterpret_cast<const char*>(data), size);
@@ -389,10 +393,13 @@ bool GltfFile::Open() {
       bin_ = std::span<const uint8_t>(data + next + 8, binLength);
     }
   }
-  const simdjson::padded_string padded(json);
-  if (const auto error = parser_.parse(padded).get(root_); error != simdjson::SUCCESS) {
-    Fail(path_, std::string("malformed glTF JSON: ") + simdjson::error_message(error));
-  }
+  // In place: the file's bytes go on past the JSON (the BIN chunk, the padding).
+  const auto error =
+      parser_.parse(reinterpret_cast<const uint8_t*>(json.data()), json.size(), /*realloc_if_needed=*/false).get(root_);
+  if (error != simdjson::SUCCESS) Fail(path_, std::string("malformed glTF JSON: ") + simdjson::error_message(error));
+  // The DOM holds its own copy of the strings (data URIs included); only a GLB's BIN
+  // chunk is read from the file's bytes from here on.
+  if (!glb_) file_ = {};
   if (root_.type() != simdjson::dom::element_type::OBJECT) Fail(path_, "malformed glTF JSON: not an object");
   // asset.version says which glTF this is; anything but 2.x (glTF 1.0, or no version) is
   // assimp's, which also words its errors.
