@@ -36,6 +36,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -54,10 +55,13 @@
 
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "geometry/weld.h"
 #include "io/ai_vector.h"
 #include "io/gltf_draco.h"
 #include "io/model_reader.h"
 #include "io/reader_util.h"
+#include "util/fresh_memory.h"
+#include "util/parallel.h"
 
 namespace fastshade::detail {
 
@@ -851,13 +855,13 @@ aiVector3D IntegerVec3(const uint8_t* p, bool normalized) {
   return v;
 }
 
-// visit(i, aiVector3D) for every element, with the component type's read hoisted out of
-// the loop.
+// visit(i, aiVector3D) for the elements i in [lo, hi), with the component type's read
+// hoisted out of the loop.
 template <class Visit>
-void ForEachVec3(const AccessorView& view, Visit&& visit) {
+void ForEachVec3(const AccessorView& view, uint64_t lo, uint64_t hi, Visit&& visit) {
   auto run = [&](auto read) {
-    const uint8_t* p = view.data;
-    for (uint64_t i = 0; i < view.count; ++i, p += view.stride) visit(i, read(p));
+    const uint8_t* p = view.data + lo * view.stride;
+    for (uint64_t i = lo; i < hi; ++i, p += view.stride) visit(i, read(p));
   };
   switch (view.componentType) {
     case kFloat:
@@ -877,6 +881,11 @@ void ForEachVec3(const AccessorView& view, Visit&& visit) {
     default:
       return;
   }
+}
+
+template <class Visit>
+void ForEachVec3(const AccessorView& view, Visit&& visit) {
+  ForEachVec3(view, 0, view.count, std::forward<Visit>(visit));
 }
 
 // visit(a, b, c) for the primitive's triangles in glTF2Importer's order and winding
@@ -950,8 +959,138 @@ void CheckFinitePositions(const std::string& path, const Primitive& prim) {
 struct Part {
   Primitive* prim;
   const aiMatrix4x4* transform;
-  bool keepNormals;
+  bool keepNormals = false;
+  uint32_t base = 0;  // its first vertex in its group
 };
+
+// The parts of one of MergeInstances' two meshes, their vertices transformed and
+// concatenated: those that keep their file normals, or those whose normals are computed.
+struct Group {
+  std::vector<Part*> parts;
+  std::vector<Vec3> positions, normals;
+  uint64_t corners = 0;  // before triangles are dropped
+};
+
+// assimp's glTF importer refuses a primitive whose every triangle is dropped before
+// anything else is checked; so when another check fails first here, this comes first.
+void FailOnAPrimitiveWithoutTriangles(const std::string& path, const std::vector<Part>& parts) {
+  for (const Part& part : parts) {
+    if (CountTriangles(*part.prim) == 0) {
+      Fail(path, part.prim->where + " has no triangles (every one has a vertex index out of range)");
+    }
+  }
+}
+
+// For every vertex, the first vertex (the lowest index) with the same key: the classes of
+// an exact weld, whatever the threads. Each key is hashed once (in parallel), the
+// vertices are sorted into buckets by their hash's top bits (in vertex order within a
+// bucket), and each bucket is welded on its own with a table small enough to stay in
+// cache; a key compare is needed only where two full hashes are equal. (WeldCorners is
+// made for a stream of corners that repeat their vertices, and its cache of recent keys
+// does nothing for a file's vertices, which are nearly all distinct.)
+template <size_t W, class KeyOf>
+std::vector<uint32_t> FirstVertexWithKey(size_t n, const KeyOf& keyOf) {
+  std::vector<uint64_t> hash;
+  ResizeFresh(hash, n);
+  parallel::ForRanges(0, n, size_t{1} << 15, [&](size_t lo, size_t hi) {
+    for (size_t v = lo; v < hi; ++v) hash[v] = HashWeldKey<W>(keyOf(v));
+  });
+  int bucketBits = 0;
+  while (bucketBits < 16 && (size_t{1} << bucketBits) * 1024 < n) ++bucketBits;
+  const size_t buckets = size_t{1} << bucketBits;
+  auto bucketOf = [&](size_t v) { return bucketBits == 0 ? 0 : static_cast<size_t>(hash[v] >> (64 - bucketBits)); };
+  std::vector<uint32_t> start(buckets + 1, 0), order;
+  for (size_t v = 0; v < n; ++v) ++start[bucketOf(v) + 1];
+  for (size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  ResizeFresh(order, n);
+  {
+    std::vector<uint32_t> at(start.begin(), start.end() - 1);
+    for (size_t v = 0; v < n; ++v) order[at[bucketOf(v)]++] = static_cast<uint32_t>(v);
+  }
+  std::vector<uint32_t> first;
+  ResizeFresh(first, n);
+  parallel::ForRanges(0, buckets, 1, [&](size_t lo, size_t hi) {
+    std::vector<uint32_t> table;  // vertex + 1, 0 for a free slot
+    for (size_t b = lo; b < hi; ++b) {
+      const size_t count = start[b + 1] - start[b];
+      size_t size = 16;
+      while (size < 2 * count) size *= 2;
+      table.assign(size, 0);
+      for (size_t k = start[b]; k < start[b + 1]; ++k) {
+        const uint32_t v = order[k];
+        size_t slot = static_cast<size_t>(hash[v]) & (size - 1);
+        first[v] = v;
+        for (; table[slot] != 0; slot = (slot + 1) & (size - 1)) {
+          const uint32_t u = table[slot] - 1;
+          if (hash[u] == hash[v] && SameKey<W>(keyOf(u), keyOf(v))) {
+            first[v] = u;
+            break;
+          }
+        }
+        if (first[v] == v) table[slot] = v + 1;
+      }
+    }
+  });
+  return first;
+}
+
+// What JoinIdenticalVertices (withNormals) and ComputeSmoothNormals' weld (computed) do
+// to a group's corners: one vertex per distinct key, numbered in order of first use by
+// the corners (each part's triangles in order, mirrored parts' corners swapped as in
+// MergeInstances), with its first corner's position and normal. Done on the vertices
+// first: an indexed mesh has about six corners per vertex, so each key is hashed once,
+// not six times, and the corners then only look up their vertex's key class. The same
+// numbering and the same first corners, so the same mesh.
+template <size_t W, class KeyOf>
+Mesh WeldGroup(const std::string& path, Group& group, const KeyOf& keyOf) {
+  const size_t vertexCount = group.positions.size();
+  const std::vector<uint32_t> keyClass = FirstVertexWithKey<W>(vertexCount, keyOf);
+  constexpr uint32_t kUnnumbered = UINT32_MAX;
+  std::vector<uint32_t> numberOf, firstVertex;
+  ResizeFresh(numberOf, vertexCount, kUnnumbered);
+  ReserveFresh(firstVertex, vertexCount);
+  Mesh mesh;
+  ReserveFresh(mesh.indices, group.corners);
+  for (const Part* part : group.parts) {
+    const size_t before = mesh.indices.size();
+    const bool flip = aiMatrix3x3(*part->transform).Determinant() < 0.0f;
+    const uint32_t base = part->base;
+    auto number = [&](uint64_t v) {
+      const uint32_t vertex = base + static_cast<uint32_t>(v);
+      uint32_t& n = numberOf[keyClass[vertex]];
+      if (n == kUnnumbered) {
+        n = static_cast<uint32_t>(firstVertex.size());
+        firstVertex.push_back(vertex);
+      }
+      mesh.indices.push_back(n);
+    };
+    ForEachTriangle(*part->prim, [&](uint64_t a, uint64_t b, uint64_t c) {
+      number(a);
+      number(flip ? c : b);
+      number(flip ? b : c);
+    });
+    if (mesh.indices.size() == before) {
+      Fail(path, part->prim->where + " has no triangles (every one has a vertex index out of range)");
+    }
+  }
+  // Most files list their vertices once each and in the order the triangles first use
+  // them; then the group's arrays are the mesh's as they are.
+  bool asTheyAre = firstVertex.size() == vertexCount;
+  for (size_t v = 0; asTheyAre && v < firstVertex.size(); ++v) asTheyAre = firstVertex[v] == v;
+  if (asTheyAre) {
+    mesh.positions = std::move(group.positions);
+    mesh.normals = std::move(group.normals);
+    return mesh;
+  }
+  ResizeFresh(mesh.positions, firstVertex.size());
+  if (!group.normals.empty()) ResizeFresh(mesh.normals, firstVertex.size());
+  parallel::ForRanges(0, firstVertex.size(), size_t{1} << 15, [&](size_t lo, size_t hi) {
+    for (size_t v = lo; v < hi; ++v) mesh.positions[v] = group.positions[firstVertex[v]];
+    if (mesh.normals.empty()) return;
+    for (size_t v = lo; v < hi; ++v) mesh.normals[v] = group.normals[firstVertex[v]];
+  });
+  return mesh;
+}
 
 Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
   const std::string& path = file.path();
@@ -962,7 +1101,7 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
   uint64_t triangles = 0, vertices = 0;
   for (const Instance& inst : instances) {
     for (Primitive& prim : file.MeshPrimitives(inst.mesh)) {
-      parts.push_back({&prim, &inst.transform, false});
+      parts.push_back({&prim, &inst.transform});
       triangles += prim.NominalTriangles();
       vertices += prim.positions.count;
     }
@@ -970,12 +1109,12 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
   if (triangles == 0) Fail(path, "contains no triangles");
   if (triangles > options.max_triangles) {
     // The nominal count can include triangles that are dropped (an index out of range);
-    // count exactly, and report what CheckRawScene reports first.
+    // count exactly, and report what the assimp path reports first.
+    FailOnAPrimitiveWithoutTriangles(path, parts);
     triangles = 0;
     for (const Part& part : parts) {
-      const uint64_t count = CountTriangles(*part.prim);
-      if (count > 0) CheckFinitePositions(path, *part.prim);
-      triangles += count;
+      CheckFinitePositions(path, *part.prim);
+      triangles += CountTriangles(*part.prim);
     }
     io::CheckTriangleBudget(path, triangles, options);
   }
@@ -986,58 +1125,59 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
                    " triangles could use");
   }
 
-  // Which group each part goes to, so each group is allocated once.
-  uint64_t withNormalsVertices = 0, computedVertices = 0, withNormalsCorners = 0, computedCorners = 0;
+  // MergeInstances' choice for each part, so that each group is allocated once.
+  Group withNormals, computed;
+  uint64_t withNormalsVertices = 0, computedVertices = 0;
   for (Part& part : parts) {
     Primitive& prim = *part.prim;
-    const aiMatrix3x3 linear(*part.transform);
-    const float det = linear.Determinant();
+    const float det = aiMatrix3x3(*part.transform).Determinant();
     const bool invertible = std::isfinite(det) && det != 0.0f;
     if (invertible && prim.normals && !prim.usableNormals) prim.usableNormals = UsableNormals(*prim.normals);
     part.keepNormals = invertible && prim.normals && *prim.usableNormals;
-    (part.keepNormals ? withNormalsVertices : computedVertices) += prim.positions.count;
-    (part.keepNormals ? withNormalsCorners : computedCorners) += 3 * prim.NominalTriangles();
+    Group& group = part.keepNormals ? withNormals : computed;
+    uint64_t& groupVertices = part.keepNormals ? withNormalsVertices : computedVertices;
+    if (groupVertices + prim.positions.count > UINT32_MAX) Fail(path, "too many vertices for 32-bit indices");
+    part.base = static_cast<uint32_t>(groupVertices);
+    groupVertices += prim.positions.count;
+    group.corners += 3 * prim.NominalTriangles();
+    group.parts.push_back(&part);
   }
-  if (withNormalsVertices > UINT32_MAX || computedVertices > UINT32_MAX) {
-    Fail(path, "too many vertices for 32-bit indices");
-  }
-
-  Mesh withNormals, computed;
-  withNormals.positions.reserve(withNormalsVertices);
-  withNormals.normals.reserve(withNormalsVertices);
-  withNormals.indices.reserve(withNormalsCorners);
-  computed.positions.reserve(computedVertices);
-  computed.indices.reserve(computedCorners);
+  // Each part's vertices in parallel pieces, each to its place in its group; a problem
+  // is looked for again, in order, only when one was seen.
+  ResizeFresh(withNormals.positions, withNormalsVertices);
+  ResizeFresh(withNormals.normals, withNormalsVertices);
+  ResizeFresh(computed.positions, computedVertices);
+  constexpr size_t kPiece = size_t{1} << 15;
   for (const Part& part : parts) {
     const Primitive& prim = *part.prim;
     const aiMatrix4x4& transform = *part.transform;
-    const aiMatrix3x3 linear(transform);
-    const float det = linear.Determinant();
-    aiMatrix3x3 normalMatrix = linear;
-    if (part.keepNormals) normalMatrix.Inverse().Transpose();
-    const bool flip = det < 0.0f;
-    Mesh& target = part.keepNormals ? withNormals : computed;
-    const auto base = static_cast<uint32_t>(target.positions.size());
-    const size_t firstIndex = target.indices.size();
-    const uint32_t order[3] = {0, flip ? 2u : 1u, flip ? 1u : 2u};
-    ForEachTriangle(prim, [&](uint64_t a, uint64_t b, uint64_t c) {
-      const uint64_t corner[3] = {a, b, c};
-      for (const uint32_t k : order) target.indices.push_back(base + static_cast<uint32_t>(corner[k]));
+    Group& group = part.keepNormals ? withNormals : computed;
+    Vec3* positions = group.positions.data() + part.base;
+    std::atomic<bool> nonFinite = false;
+    parallel::ForRanges(0, prim.positions.count, kPiece, [&](size_t lo, size_t hi) {
+      bool finite = true;
+      ForEachVec3(prim.positions, lo, hi, [&](uint64_t i, const aiVector3D& raw) {
+        finite = finite && Finite(raw);
+        const aiVector3D p = transform * raw;
+        positions[i] = Vec3(p.x, p.y, p.z);
+      });
+      if (!finite) nonFinite = true;
     });
-    if (target.indices.size() == firstIndex) {
-      Fail(path, prim.where + " has no triangles (every one has a vertex index out of range)");
+    if (nonFinite) {
+      FailOnAPrimitiveWithoutTriangles(path, parts);
+      CheckFinitePositions(path, prim);
     }
-    ForEachVec3(prim.positions, [&](uint64_t, const aiVector3D& raw) {
-      if (!Finite(raw)) Fail(path, "vertex with non-finite coordinates " + Format3(raw));
-      const aiVector3D p = transform * raw;
-      target.positions.emplace_back(p.x, p.y, p.z);
-    });
     if (part.keepNormals) {
-      ForEachVec3(*prim.normals, [&](uint64_t, const aiVector3D& raw) {
-        aiVector3D n = normalMatrix * raw;
-        const float len = n.Length();
-        n = len > 0.0f ? n / len : aiVector3D(0, 1, 0);
-        target.normals.emplace_back(n.x, n.y, n.z);
+      aiMatrix3x3 normalMatrix(transform);
+      normalMatrix.Inverse().Transpose();
+      Vec3* normals = group.normals.data() + part.base;
+      parallel::ForRanges(0, prim.normals->count, kPiece, [&](size_t lo, size_t hi) {
+        ForEachVec3(*prim.normals, lo, hi, [&](uint64_t i, const aiVector3D& raw) {
+          aiVector3D n = normalMatrix * raw;
+          const float len = n.Length();
+          n = len > 0.0f ? n / len : aiVector3D(0, 1, 0);
+          normals[i] = Vec3(n.x, n.y, n.z);
+        });
       });
     }
   }
@@ -1045,20 +1185,36 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
   // smoothing, as there.
   for (const Vec3& p : computed.positions) {
     if (!Finite(aiVector3D(p.x, p.y, p.z))) {
+      FailOnAPrimitiveWithoutTriangles(path, parts);
       Fail(path,
            "vertex with non-finite coordinates " + Format3(aiVector3D(p.x, p.y, p.z)) + " after its node transform");
     }
   }
-  if (!computed.indices.empty()) ComputeSmoothNormals(computed, options.crease_angle_deg);
-  if (withNormals.indices.empty()) return computed;
-  Mesh mesh =
-      io::JoinIdenticalVertices({withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
+  Mesh smooth;
+  if (!computed.parts.empty()) {
+    const Vec3* positions = computed.positions.data();
+    smooth = WeldGroup<3>(path, computed, [&](size_t v) {
+      return WeldKey<3>{FoldedBits(positions[v].x), FoldedBits(positions[v].y), FoldedBits(positions[v].z)};
+    });
+    computed = {};
+    SmoothNormalsOfWelded(smooth, options.crease_angle_deg);
+  }
+  if (withNormals.parts.empty()) return smooth;
+  const Vec3* positions = withNormals.positions.data();
+  const Vec3* normals = withNormals.normals.data();
+  Mesh mesh = WeldGroup<6>(path, withNormals, [&](size_t v) {
+    const Vec3 p = positions[v], n = normals[v];
+    return WeldKey<6>{FoldedBits(p.x), FoldedBits(p.y), FoldedBits(p.z),
+                      FoldedBits(n.x), FoldedBits(n.y), FoldedBits(n.z)};
+  });
   withNormals = {};
+  if (smooth.indices.empty()) return mesh;
+  // MergeInstances' Append: the computed part after the one with file normals.
   const auto offset = static_cast<uint32_t>(mesh.positions.size());
-  mesh.positions.insert(mesh.positions.end(), computed.positions.begin(), computed.positions.end());
-  mesh.normals.insert(mesh.normals.end(), computed.normals.begin(), computed.normals.end());
-  mesh.indices.reserve(mesh.indices.size() + computed.indices.size());
-  for (const uint32_t i : computed.indices) mesh.indices.push_back(offset + i);
+  mesh.positions.insert(mesh.positions.end(), smooth.positions.begin(), smooth.positions.end());
+  mesh.normals.insert(mesh.normals.end(), smooth.normals.begin(), smooth.normals.end());
+  mesh.indices.reserve(mesh.indices.size() + smooth.indices.size());
+  for (const uint32_t i : smooth.indices) mesh.indices.push_back(offset + i);
   return mesh;
 }
 
