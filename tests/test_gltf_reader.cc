@@ -15,7 +15,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -291,6 +293,100 @@ TEST(GltfReader, TriangleBudgetCountsWhatIsKept) {
   options.max_triangles = 43;
   EXPECT_EQ(Attempt([&] { return LoadModel(kData + "/models/gltf/nodes.glb", options); }).error,
             kData + "/models/gltf/nodes.glb: model has 44 triangles, more than the limit of 43");
+}
+
+// A GLB written here: a wavy grid of 300 x 300 vertices, every vertex listed twice (the
+// copy with -0 where the original has +0) in a shuffled order, the triangles using
+// either copy at random, under two nodes (one mirrored). Big enough for many of the
+// weld's buckets and for several pieces of the parallel loops.
+std::string WriteShuffledGridGlb(const std::string& name, bool normals) {
+  const int n = 300;
+  const size_t grid = size_t{n} * n;
+  std::mt19937 rng(5);
+  std::vector<uint32_t> slot(2 * grid);  // vertex (grid point + copy * grid) -> its place in the file
+  std::iota(slot.begin(), slot.end(), 0u);
+  std::shuffle(slot.begin(), slot.end(), rng);
+  std::vector<float> vertices(2 * grid * (normals ? 6 : 3));
+  const size_t stride = normals ? 6 : 3;
+  for (size_t v = 0; v < 2 * grid; ++v) {
+    const size_t g = v % grid;
+    const bool copy = v >= grid;
+    const float i = float(g % n), j = float(g / n);
+    const float y = 0.25f * std::sin(0.05f * i) * std::cos(0.07f * j);
+    float* out = &vertices[slot[v] * stride];
+    out[0] = g % n == 0 && copy ? -0.0f : 0.01f * i;
+    out[1] = y;
+    out[2] = g / n == 0 && copy ? -0.0f : 0.01f * j;
+    if (normals) {
+      const Vec3 nrm = Normalize(Vec3(-0.3f * std::cos(0.05f * i), 1.0f, 0.2f * std::sin(0.07f * j)));
+      out[3] = nrm.x, out[4] = nrm.y, out[5] = nrm.z;
+    }
+  }
+  std::vector<uint32_t> indices;
+  auto corner = [&](int i, int j) { return slot[size_t(j) * n + i + (rng() % 2) * grid]; };
+  for (int j = 0; j + 1 < n; ++j) {
+    for (int i = 0; i + 1 < n; ++i) {
+      indices.insert(indices.end(), {corner(i, j), corner(i, j + 1), corner(i + 1, j)});
+      indices.insert(indices.end(), {corner(i + 1, j), corner(i, j + 1), corner(i + 1, j + 1)});
+    }
+  }
+  const size_t vertexBytes = vertices.size() * 4, indexBytes = indices.size() * 4;
+  std::string json = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],)"
+                     R"("nodes": [{"mesh": 0}, {"mesh": 0, "scale": [-1, 1, 1], "translation": [0, 1, 0]}],)"
+                     R"("meshes": [{"primitives": [{"attributes": {"POSITION": 0)" +
+                     std::string(normals ? R"(, "NORMAL": 2)" : "") + R"(}, "indices": 1}]}],)" +
+                     R"("buffers": [{"byteLength": )" + std::to_string(vertexBytes + indexBytes) + "}]," +
+                     R"("bufferViews": [{"buffer": 0, "byteLength": )" + std::to_string(vertexBytes) +
+                     R"(, "byteStride": )" + std::to_string(stride * 4) + "}," + R"({"buffer": 0, "byteOffset": )" +
+                     std::to_string(vertexBytes) + R"(, "byteLength": )" + std::to_string(indexBytes) + "}]," +
+                     R"("accessors": [{"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(2 * grid) +
+                     R"(, "type": "VEC3"},)" + R"({"bufferView": 1, "componentType": 5125, "count": )" +
+                     std::to_string(indices.size()) + R"(, "type": "SCALAR"},)" +
+                     R"({"bufferView": 0, "byteOffset": 12, "componentType": 5126, "count": )" +
+                     std::to_string(2 * grid) + R"(, "type": "VEC3"}]})";
+  while (json.size() % 4 != 0) json += ' ';
+  const uint32_t binLength = static_cast<uint32_t>(vertexBytes + indexBytes);
+  const uint32_t total = static_cast<uint32_t>(12 + 8 + json.size() + 8 + binLength);
+  const std::string path = std::string(FASTSHADE_TEST_OUT) + "/" + name;
+  std::ofstream out(path, std::ios::binary);
+  auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+  out.write("glTF", 4);
+  u32(2);
+  u32(total);
+  u32(static_cast<uint32_t>(json.size()));
+  out.write("JSON", 4);
+  out.write(json.data(), static_cast<std::streamsize>(json.size()));
+  u32(binLength);
+  out.write("BIN\0", 4);
+  out.write(reinterpret_cast<const char*>(vertices.data()), static_cast<std::streamsize>(vertexBytes));
+  out.write(reinterpret_cast<const char*>(indices.data()), static_cast<std::streamsize>(indexBytes));
+  return path;
+}
+
+TEST(GltfReader, ShuffledDuplicatedVerticesWeldAsAssimpAtAnyThreadCount) {
+  for (bool normals : {true, false}) {
+    const std::string path = WriteShuffledGridGlb(normals ? "grid_normals.glb" : "grid.glb", normals);
+    for (float crease : {180.0f, 30.0f}) {
+      LoadOptions options;
+      options.crease_angle_deg = crease;
+      const std::string what = path + " crease " + std::to_string(int(crease));
+      Mesh reference;
+      {
+        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        reference = LoadModel(path, options);
+      }
+      EXPECT_EQ(reference.TriangleCount(), 2u * 2 * 299 * 299);
+      // Welded: each grid point once per instance (the mirrored one's too).
+      if (normals) {
+        EXPECT_EQ(reference.positions.size(), 2u * 300 * 300);
+      }
+      ExpectSameMesh(reference, detail::LoadModelWithAssimp(path, options), what);
+      for (size_t threads : {2, 3, 8}) {
+        tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+        ExpectSameMesh(LoadModel(path, options), reference, what + " threads " + std::to_string(threads));
+      }
+    }
+  }
 }
 
 // --- files written here: what is not glTF 2, and what is broken ------------------------

@@ -5,7 +5,7 @@ Run from anywhere: python3 tests/data/models/make_gltf_models.py
 Each file exercises a part of the glTF reader (src/io/gltf_mesh.cc) that the models of
 make_models.py do not: node hierarchies (matrix, rotation, several scenes, instancing,
 mirroring), every primitive mode and index type, byteStride, sparse accessors,
-KHR_mesh_quantization, and vertices to weld. All buffers are embedded (GLB BIN chunk or
+KHR_mesh_quantization, KHR_draco_mesh_compression, and vertices to weld. All buffers are embedded (GLB BIN chunk or
 base64 data URI), so each file is also a self-contained fuzz seed. Deterministic: the
 same bytes on every run.
 
@@ -238,6 +238,35 @@ def weld_glb():
     return b.glb()
 
 
+# An octahedron (8 triangles, 6 points, positions of +-0.5 and their normals), draco
+# encoded with libdraco 1.5.5 (positions quantized to 14 bits, normals to 10), its
+# attributes' unique ids 0 (POSITION) and 1 (NORMAL). Python has no draco encoder, so the
+# bytes are kept here as they came out.
+DRACO_OCTAHEDRON = base64.b64decode(
+    "RFJBQ08CAgEBAAAABggBBwAAAm8VAQEQ/wLMQAL/AAAAAAABAAkDAAACAQEJAwABAwEBAQAPNwFAAQD///8PAAAA"
+    "/////////wDA////AwAAwP/f//f/AMD/DwAAAAD/PwAAAAAAvwAAAL8AAAC/AACAPw4AAwEACyOtKlUVA9VaigAA"
+    "+P+///8B+P8fwH8A/wMAAP8BAAAK")
+
+
+def draco_gltf():
+    """KHR_draco_mesh_compression: the primitive's accessors have no bufferView, the data is
+    the draco mesh's; two instances, the second turned and moved."""
+    b = Builder()
+    view = b.view(DRACO_OCTAHEDRON)
+    position = b.accessor([], FLOAT, "VEC3", count=6, min=[-0.5] * 3, max=[0.5] * 3)
+    normal = b.accessor([], FLOAT, "VEC3", count=6)
+    indices = b.accessor([], USHORT, "SCALAR", count=24)
+    draco = {"bufferView": view, "attributes": {"POSITION": 0, "NORMAL": 1}}
+    mesh = b.mesh([{"attributes": {"POSITION": position, "NORMAL": normal}, "indices": indices,
+                    "extensions": {"KHR_draco_mesh_compression": draco}}])
+    b.node(mesh=mesh)
+    b.node(mesh=mesh, translation=[2, 0, 0], rotation=[0, 0.6, 0, 0.8])
+    b.doc["scenes"] = [{"nodes": [0, 1]}]
+    b.doc["extensionsUsed"] = ["KHR_draco_mesh_compression"]
+    b.doc["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+    return b.gltf()
+
+
 def write(name, data):
     with open(os.path.join(OUT, name), "wb") as f:
         f.write(data)
@@ -252,6 +281,7 @@ def main():
     write("sparse_u32.gltf", sparse_gltf(UINT))
     write("quantized.gltf", quantized_gltf())
     write("weld.glb", weld_glb())
+    write("draco.gltf", draco_gltf())
 
 
 if __name__ == "__main__":
