@@ -37,7 +37,8 @@ GLTF = ["glTF2/BoxBadNormals-glTF-Binary/BoxBadNormals.glb",
         "glTF2/TestNoRootNode/NoScene.gltf", "glTF2/TestNoRootNode/SceneWithoutNodes.gltf",
         "glTF2/cameras/Cameras.gltf", "glTF2/wrongTypes/badArray.gltf", "glTF2/wrongTypes/badNumber.gltf",
         "glTF2/wrongTypes/badUint.gltf", "glTF2/MissingBin/BoxTextured.gltf",
-        "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf"] + [
+        "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf",
+        "glTF2/simple_skin/simple_skin.gltf"] + [
         "glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_%02d.gltf" % i for i in range(16)]
 
 SCENES = {
@@ -118,13 +119,13 @@ def main():
             copy(src, "gltf", "assimp_" + os.path.basename(rel))
         else:
             embed_gltf(src, "gltf")
-    for folder in ("models", "bad"):
+    for folder in ("models", "bad", "models/gltf"):
         base = os.path.join(REPO, "tests", "data", folder)
         for name in sorted(os.listdir(base)):
             ext = os.path.splitext(name)[1].lower()
             target = {".obj": "obj", ".ply": "ply", ".stl": "stl", ".gltf": "gltf", ".glb": "gltf"}.get(ext)
             if target:
-                copy(os.path.join(base, name), target, folder + "_" + name)
+                copy(os.path.join(base, name), target, folder.replace("/", "_") + "_" + name)
     os.makedirs(os.path.join(OUT, "scene"), exist_ok=True)
     for name, doc in SCENES.items():
         with open(os.path.join(OUT, "scene", name), "w") as f:
