@@ -971,14 +971,11 @@ struct Group {
   uint64_t corners = 0;  // before triangles are dropped
 };
 
-// assimp's glTF importer refuses a primitive whose every triangle is dropped before
-// anything else is checked; so when another check fails first here, this comes first.
-void FailOnAPrimitiveWithoutTriangles(const std::string& path, const std::vector<Part>& parts) {
-  for (const Part& part : parts) {
-    if (CountTriangles(*part.prim) == 0) {
-      Fail(path, part.prim->where + " has no triangles (every one has a vertex index out of range)");
-    }
+void FailForNoTriangles(const std::string& path, const Primitive& prim) {
+  if (prim.NominalTriangles() == 0) {
+    Fail(path, prim.where + " has no triangles (" + Str(prim.Corners()) + (prim.indices ? " indices)" : " vertices)"));
   }
+  Fail(path, prim.where + " has no triangles (every one has a vertex index out of range)");
 }
 
 // For every vertex, the first vertex (the lowest index) with the same key: the classes of
@@ -1069,9 +1066,7 @@ Mesh WeldGroup(const std::string& path, Group& group, const KeyOf& keyOf) {
       number(flip ? c : b);
       number(flip ? b : c);
     });
-    if (mesh.indices.size() == before) {
-      Fail(path, part->prim->where + " has no triangles (every one has a vertex index out of range)");
-    }
+    if (mesh.indices.size() == before) FailForNoTriangles(path, *part->prim);
   }
   // Most files list their vertices once each and in the order the triangles first use
   // them; then the group's arrays are the mesh's as they are.
@@ -1097,33 +1092,53 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
   const std::vector<Instance> instances = file.CollectInstances();
   // The primitives are read (and their accessors checked) once per mesh; the counts
   // come first, before anything is allocated for the mesh.
-  std::vector<Part> parts;
-  uint64_t triangles = 0, vertices = 0;
-  for (const Instance& inst : instances) {
-    for (Primitive& prim : file.MeshPrimitives(inst.mesh)) {
-      parts.push_back({&prim, &inst.transform});
-      triangles += prim.NominalTriangles();
-      vertices += prim.positions.count;
+  // Every primitive of every instance, in the assimp path's order.
+  auto forEachPart = [&](const auto& visit) {
+    for (const Instance& inst : instances) {
+      for (Primitive& prim : file.MeshPrimitives(inst.mesh)) visit(prim, inst.transform);
     }
-  }
+  };
+  // assimp's glTF importer refuses a primitive whose every triangle is dropped before
+  // anything else is checked; so when another check fails first here, this comes first.
+  auto failOnAPrimitiveWithoutTriangles = [&] {
+    forEachPart([&](const Primitive& prim, const aiMatrix4x4&) {
+      if (CountTriangles(prim) == 0) FailForNoTriangles(path, prim);
+    });
+  };
+  // Counted before anything is stored for them (a few nodes can instance a mesh of many
+  // primitives many times).
+  uint64_t triangles = 0, vertices = 0, partCount = 0;
+  bool emptyPart = false;
+  forEachPart([&](const Primitive& prim, const aiMatrix4x4&) {
+    triangles += prim.NominalTriangles();
+    vertices += prim.positions.count;
+    emptyPart = emptyPart || prim.NominalTriangles() == 0;
+    ++partCount;
+  });
+  if (emptyPart) failOnAPrimitiveWithoutTriangles();
   if (triangles == 0) Fail(path, "contains no triangles");
-  if (triangles > options.max_triangles) {
+  // Every part has a triangle (or is refused) by the time the parts are stored, so more
+  // parts than the budget allows triangles is over the budget too.
+  if (triangles > options.max_triangles || partCount > options.max_triangles) {
     // The nominal count can include triangles that are dropped (an index out of range);
     // count exactly, and report what the assimp path reports first.
-    FailOnAPrimitiveWithoutTriangles(path, parts);
+    failOnAPrimitiveWithoutTriangles();
     triangles = 0;
-    for (const Part& part : parts) {
-      CheckFinitePositions(path, *part.prim);
-      triangles += CountTriangles(*part.prim);
-    }
+    forEachPart([&](const Primitive& prim, const aiMatrix4x4&) {
+      CheckFinitePositions(path, prim);
+      triangles += CountTriangles(prim);
+    });
     io::CheckTriangleBudget(path, triangles, options);
   }
   // Every position of every instance is transformed (as MergeInstances does), so the
   // vertices are held to the budget too: no triangle uses more than three.
-  if (vertices > VertexLimit(options, parts.size())) {
+  if (vertices > VertexLimit(options, partCount)) {
     Fail(path, "model has " + Str(vertices) + " vertices, more than the limit of " + Str(options.max_triangles) +
                    " triangles could use");
   }
+  std::vector<Part> parts;
+  parts.reserve(partCount);
+  forEachPart([&](Primitive& prim, const aiMatrix4x4& transform) { parts.push_back({&prim, &transform}); });
 
   // MergeInstances' choice for each part, so that each group is allocated once.
   Group withNormals, computed;
@@ -1164,7 +1179,7 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
       if (!finite) nonFinite = true;
     });
     if (nonFinite) {
-      FailOnAPrimitiveWithoutTriangles(path, parts);
+      failOnAPrimitiveWithoutTriangles();
       CheckFinitePositions(path, prim);
     }
     if (part.keepNormals) {
@@ -1185,7 +1200,7 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
   // smoothing, as there.
   for (const Vec3& p : computed.positions) {
     if (!Finite(aiVector3D(p.x, p.y, p.z))) {
-      FailOnAPrimitiveWithoutTriangles(path, parts);
+      failOnAPrimitiveWithoutTriangles();
       Fail(path,
            "vertex with non-finite coordinates " + Format3(aiVector3D(p.x, p.y, p.z)) + " after its node transform");
     }
