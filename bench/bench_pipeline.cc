@@ -113,6 +113,27 @@ void BM_LoadBinaryStl(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadBinaryStl)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The 1M-triangle torus GLBs of bench/make_gltf.py (run from the repository root after
+// `python3 bench/make_gltf.py`), with warm memory as above: arg 0: normals in the file
+// (else computed), arg 1: the direct reader (LoadModel) or the assimp path
+// (detail::LoadModelWithAssimp), on 2 threads. docs/PERFORMANCE.md, "Loading a model".
+void BM_LoadGltf(benchmark::State& state) {
+  const std::string path = state.range(0) ? "bench/models/torus1m.glb" : "bench/models/torus1m_nonormals.glb";
+  const bool viaAssimp = state.range(1) != 0;
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("no " + path + ": run python3 bench/make_gltf.py from the repository root").c_str());
+    return;
+  }
+  for (auto _ : state) {
+    Mesh mesh;
+    parallel::WithThreads(2, [&] { mesh = viaAssimp ? detail::LoadModelWithAssimp(path) : LoadModel(path); });
+    benchmark::DoNotOptimize(mesh.positions.data());
+  }
+  state.SetLabel(std::string(state.range(0) ? "file normals" : "computed normals") + ", " +
+                 (viaAssimp ? "assimp" : "direct"));
+}
+BENCHMARK(BM_LoadGltf)->ArgsProduct({{1, 0}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The zero-normal STL's two steps on their own, on warm memory: the position weld
 // (detail::WeldCorners over the file's corners, as the reader keys them) and the smooth
 // normals of the welded mesh; arg: threads.

@@ -226,41 +226,59 @@ std::vector<element> TopLevelArray(const std::string& path, element root, std::s
   return out;
 }
 
-// The file's bytes, read once into memory that is not initialized first (a GLB's BIN
-// chunk is read in place from here).
-struct FileBytes {
+// Bytes that are not initialized first, advised for transparent huge pages: they are
+// fresh memory about to be filled by a read, whose page faults by 4 KiB pages cost more
+// than the read (util/fresh_memory.h).
+struct FreshBytes {
   std::unique_ptr<uint8_t[]> data;
   size_t size = 0;
+  explicit FreshBytes(size_t n = 0, size_t padding = 0) : data(new uint8_t[n + padding + 1]), size(n) {
+    AdviseHugePages(data.get(), n);
+    std::memset(data.get() + n, 0, padding + 1);
+  }
 };
 
-// A regular file's first `length` bytes, and `padding` zero bytes after them (simdjson
-// parses in place when it may read that far past the JSON); opened non-blocking so that
-// a FIFO beside the model cannot hang the load.
-FileBytes ReadFileBytes(const std::string& path, const std::string& what, uint64_t length, size_t padding = 0) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) Fail(path, what + "cannot open (" + std::strerror(errno) + ")");
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    Fail(path, what + "is not a regular file");
+// A regular file, opened non-blocking (a FIFO beside the model cannot hang the load) and
+// read with pread where it is needed: a GLB's BIN chunk and a .bin file hold the
+// textures as well, which are never read.
+class OpenFile {
+ public:
+  // 0, or the errno of a failed open or fstat, or ENODEV for a file that is not regular.
+  int Open(const std::string& path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd_ < 0) return errno;
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) return errno;
+    if (!S_ISREG(st.st_mode)) return ENODEV;
+    size_ = static_cast<uint64_t>(st.st_size);
+    return 0;
   }
-  FileBytes bytes;
-  bytes.size = static_cast<size_t>(std::min<uint64_t>(length, static_cast<uint64_t>(st.st_size)));
-  bytes.data.reset(new uint8_t[bytes.size + padding + 1]);
-  std::memset(bytes.data.get() + bytes.size, 0, padding + 1);
-  size_t done = 0;
-  while (done < bytes.size) {
-    const ssize_t got = ::pread(fd, bytes.data.get() + done, bytes.size - done, static_cast<off_t>(done));
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) {
-      ::close(fd);
-      Fail(path, what + "read error");
+  ~OpenFile() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  OpenFile() = default;
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+
+  uint64_t size() const { return size_; }
+
+  // Bytes [offset, offset + n) into `out`; false when the file has fewer (it changed
+  // after it was opened) or cannot be read.
+  bool Read(uint64_t offset, size_t n, uint8_t* out) const {
+    size_t done = 0;
+    while (done < n) {
+      const ssize_t got = ::pread(fd_, out + done, n - done, static_cast<off_t>(offset + done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) return false;
+      done += static_cast<size_t>(got);
     }
-    done += static_cast<size_t>(got);
+    return true;
   }
-  ::close(fd);
-  return bytes;
-}
+
+ private:
+  int fd_ = -1;
+  uint64_t size_ = 0;
+};
 
 // Standard base64 (RFC 4648), with or without its '=' padding; false on any other byte.
 bool DecodeBase64(std::string_view text, std::vector<uint8_t>* out) {
@@ -336,7 +354,8 @@ class GltfFile {
   const std::string& path() const { return path_; }
 
  private:
-  std::span<const uint8_t> Buffer(uint64_t index);
+  struct BufferSource;
+  const BufferSource& Buffer(uint64_t index);
   std::span<const uint8_t> BufferView(uint64_t index, const Where& user);
   AccessorView Accessor(uint64_t index, const Where& user);
   AccessorView AccessorLayout(uint64_t index, const Where& user);
@@ -346,21 +365,31 @@ class GltfFile {
   element Object(const std::vector<element>& array, uint64_t index, const std::string& what, const Where& user);
   const uint8_t* Keep(std::vector<uint8_t> bytes);
 
+  // Where a buffer's bytes are: decoded from its data uri, or a part of a file.
+  struct BufferSource {
+    std::span<const uint8_t> memory;
+    const OpenFile* file = nullptr;
+    uint64_t offset = 0, length = 0;
+    std::string name;  // the file, for messages
+  };
+
   const std::string& path_;
   const LoadOptions& options_;
-  FileBytes file_;
-  std::span<const uint8_t> bin_;  // the GLB's BIN chunk
   bool glb_ = false;
+  uint64_t binOffset_ = 0, binLength_ = 0;  // the GLB's BIN chunk, when binOffset_ > 0
   simdjson::dom::parser parser_;
   element root_;
   std::vector<element> accessors_, bufferViews_, buffers_, meshes_, nodes_, scenes_;
-  std::vector<std::optional<std::span<const uint8_t>>> bufferData_;
+  std::vector<std::optional<BufferSource>> bufferSources_;
+  std::vector<std::optional<std::span<const uint8_t>>> viewBytes_;
   std::vector<std::optional<AccessorView>> accessorViews_;
   std::vector<std::optional<std::vector<Primitive>>> meshPrimitives_;
-  // Decoded data URIs, external buffers, sparse and draco accessors: owned here, read in
-  // place through the views. A deque, so what is kept never moves.
+  // The model (first) and the files beside it, open while the load runs; the bufferViews
+  // read from them, decoded data URIs, sparse and draco accessors: owned here, read in
+  // place through the views. Deques, so what is kept never moves.
+  std::deque<OpenFile> files_;
+  std::deque<FreshBytes> blocks_;
   std::deque<std::vector<uint8_t>> kept_;
-  std::deque<FileBytes> keptFiles_;
 };
 
 const uint8_t* GltfFile::Keep(std::vector<uint8_t> bytes) {
@@ -369,41 +398,50 @@ const uint8_t* GltfFile::Keep(std::vector<uint8_t> bytes) {
 }
 
 bool GltfFile::Open() {
-  file_ = ReadFileBytes(path_, "", UINT64_MAX, simdjson::SIMDJSON_PADDING);
-  const uint8_t* data = file_.data.get();
-  const size_t size = file_.size;
-  std::string_view json(reinterpret_cast<const char*>(data), size);
-  auto u32 = [&](size_t at) {
+  OpenFile& file = files_.emplace_back();
+  if (const int error = file.Open(path_); error != 0) {
+    Fail(path_, error == ENODEV ? std::string("is not a regular file")
+                                : "cannot open (" + std::string(std::strerror(error)) + ")");
+  }
+  const uint64_t size = file.size();
+  uint8_t head[20] = {};
+  if (!file.Read(0, std::min<uint64_t>(size, sizeof head), head)) Fail(path_, "read error");
+  auto u32 = [](const uint8_t* at) {
     uint32_t v;
-    std::memcpy(&v, data + at, 4);
+    std::memcpy(&v, at, 4);
     return v;
   };
-  if (size >= 4 && std::memcmp(data, "glTF", 4) == 0) {
+  uint64_t jsonOffset = 0, jsonLength = size;
+  if (size >= 4 && std::memcmp(head, "glTF", 4) == 0) {
     glb_ = true;
     if (size < 20) Fail(path_, "malformed GLB: no JSON chunk");
     // A version 1 GLB is KHR_binary_glTF, which assimp's glTF 1 importer reads.
-    if (u32(4) != 2) return false;
-    if (u32(8) != size) Fail(path_, "malformed GLB: header says " + Str(u32(8)) + " bytes, the file has " + Str(size));
-    const uint64_t jsonLength = u32(12);
-    if (u32(16) != 0x4E4F534Au) Fail(path_, "malformed GLB: the first chunk is not JSON");
+    if (u32(head + 4) != 2) return false;
+    if (u32(head + 8) != size) {
+      Fail(path_, "malformed GLB: header says " + Str(u32(head + 8)) + " bytes, the file has " + Str(size));
+    }
+    jsonOffset = 20;
+    jsonLength = u32(head + 12);
+    if (u32(head + 16) != 0x4E4F534Au) Fail(path_, "malformed GLB: the first chunk is not JSON");
     if (20 + jsonLength > size) Fail(path_, "malformed GLB: the JSON chunk runs past the end of the file");
-    json = std::string_view(reinterpret_cast<const char*>(data) + 20, jsonLength);
     // The BIN chunk, if any, follows at the next 4-byte boundary; other chunk types are
     // to be ignored (glTF 2.0, GLB file format).
     const uint64_t next = 20 + (jsonLength + 3) / 4 * 4;
-    if (next + 8 <= size && u32(next + 4) == 0x004E4942u) {
-      const uint64_t binLength = u32(next);
-      if (next + 8 + binLength > size) Fail(path_, "malformed GLB: the BIN chunk runs past the end of the file");
-      bin_ = std::span<const uint8_t>(data + next + 8, binLength);
+    uint8_t chunk[8];
+    if (next + 8 <= size && file.Read(next, 8, chunk) && u32(chunk + 4) == 0x004E4942u) {
+      binOffset_ = next + 8;
+      binLength_ = u32(chunk);
+      if (binOffset_ + binLength_ > size) Fail(path_, "malformed GLB: the BIN chunk runs past the end of the file");
     }
   }
-  // In place: the file's bytes go on past the JSON (the BIN chunk, the padding).
-  const auto error =
-      parser_.parse(reinterpret_cast<const uint8_t*>(json.data()), json.size(), /*realloc_if_needed=*/false).get(root_);
-  if (error != simdjson::SUCCESS) Fail(path_, std::string("malformed glTF JSON: ") + simdjson::error_message(error));
-  // The DOM holds its own copy of the strings (data URIs included); only a GLB's BIN
-  // chunk is read from the file's bytes from here on.
-  if (!glb_) file_ = {};
+  {
+    // Read with simdjson's padding, so that it parses in place; the DOM keeps its own
+    // copy of the strings (data URIs included).
+    const FreshBytes json(jsonLength, simdjson::SIMDJSON_PADDING);
+    if (!file.Read(jsonOffset, jsonLength, json.data.get())) Fail(path_, "read error");
+    const auto error = parser_.parse(json.data.get(), jsonLength, /*realloc_if_needed=*/false).get(root_);
+    if (error != simdjson::SUCCESS) Fail(path_, std::string("malformed glTF JSON: ") + simdjson::error_message(error));
+  }
   if (root_.type() != simdjson::dom::element_type::OBJECT) Fail(path_, "malformed glTF JSON: not an object");
   // asset.version says which glTF this is; anything but 2.x (glTF 1.0, or no version) is
   // assimp's, which also words its errors.
@@ -419,7 +457,8 @@ bool GltfFile::Open() {
   meshes_ = TopLevelArray(path_, root_, "meshes");
   nodes_ = TopLevelArray(path_, root_, "nodes");
   scenes_ = TopLevelArray(path_, root_, "scenes");
-  bufferData_.resize(buffers_.size());
+  bufferSources_.resize(buffers_.size());
+  viewBytes_.resize(bufferViews_.size());
   accessorViews_.resize(accessors_.size());
   meshPrimitives_.resize(meshes_.size());
   return true;
@@ -437,20 +476,24 @@ element GltfFile::Object(const std::vector<element>& array, uint64_t index, cons
   return array[index];
 }
 
-std::span<const uint8_t> GltfFile::Buffer(uint64_t index) {
-  if (bufferData_[index]) return *bufferData_[index];
+// Where buffer `index` is, its byteLength checked against what is there.
+const GltfFile::BufferSource& GltfFile::Buffer(uint64_t index) {
+  if (bufferSources_[index]) return *bufferSources_[index];
   const Where where{path_, "glTF buffer " + Str(index)};
   const element json = buffers_[index];
   const uint64_t length = RequiredUint(where, json, "byteLength");
   const std::optional<std::string_view> uri = OptionalString(where, json, "uri");
-  std::span<const uint8_t> data;
+  BufferSource source;
+  source.length = length;
   if (!uri) {
     // The GLB's own buffer: the first, without a uri, is the BIN chunk.
     if (!glb_ || index != 0) where.Fail("has no uri");
-    if (length > bin_.size()) {
-      where.Fail("claims " + Str(length) + " bytes, the GLB's BIN chunk has " + Str(bin_.size()));
+    if (length > binLength_) {
+      where.Fail("claims " + Str(length) + " bytes, the GLB's BIN chunk has " + Str(binLength_));
     }
-    data = bin_.first(length);
+    source.file = &files_.front();
+    source.offset = binOffset_;
+    source.name = path_;
   } else if (uri->substr(0, 5) == "data:") {
     const size_t comma = uri->find(',');
     if (comma == std::string_view::npos || comma < 12 || uri->substr(comma - 7, 7) != ";base64") {
@@ -461,41 +504,54 @@ std::span<const uint8_t> GltfFile::Buffer(uint64_t index) {
     if (bytes.size() < length) {
       where.Fail("claims " + Str(length) + " bytes, its data uri holds " + Str(bytes.size()));
     }
-    data = std::span<const uint8_t>(Keep(std::move(bytes)), length);
+    kept_.push_back(std::move(bytes));
+    source.memory = std::span<const uint8_t>(kept_.back().data(), length);
   } else {
     // A file beside the model: the precheck (CheckBufferUris) allows none outside the
-    // model's directory. Only byteLength bytes are read, and only if the file has them.
-    const std::string file = (std::filesystem::path(path_).parent_path() / std::string(*uri)).string();
+    // model's directory.
+    source.name = (std::filesystem::path(path_).parent_path() / std::string(*uri)).string();
     const std::string quoted = "\"" + OneLine(*uri) + "\"";
-    struct stat st {};
-    if (::stat(file.c_str(), &st) != 0) {
-      where.Fail("could not open referenced file " + quoted + " (" + std::strerror(errno) + ")");
+    OpenFile& file = files_.emplace_back();
+    if (const int error = file.Open(source.name); error != 0) {
+      where.Fail(error == ENODEV ? "file " + quoted + " is not a regular file"
+                                 : "could not open referenced file " + quoted + " (" + std::strerror(error) + ")");
     }
-    if (S_ISREG(st.st_mode) && static_cast<uint64_t>(st.st_size) < length) {
-      where.Fail("claims " + Str(length) + " bytes, its file " + quoted + " has " + Str(uint64_t(st.st_size)));
+    if (file.size() < length) {
+      where.Fail("claims " + Str(length) + " bytes, its file " + quoted + " has " + Str(file.size()));
     }
-    FileBytes bytes = ReadFileBytes(file, "glTF buffer " + Str(index) + " file " + quoted + ": ", length);
-    if (bytes.size < length) where.Fail("claims " + Str(length) + " bytes, its file " + quoted + " has fewer");
-    keptFiles_.push_back(std::move(bytes));
-    data = std::span<const uint8_t>(keptFiles_.back().data.get(), length);
+    source.file = &file;
   }
-  bufferData_[index] = data;
-  return data;
+  bufferSources_[index] = std::move(source);
+  return *bufferSources_[index];
 }
 
+// The bytes of bufferView `index`, checked against its buffer; read from the file on
+// first use (once, however many accessors share the view).
 std::span<const uint8_t> GltfFile::BufferView(uint64_t index, const Where& user) {
   const element json = Object(bufferViews_, index, "bufferView", user);
+  if (viewBytes_[index]) return *viewBytes_[index];
   const Where where{path_, "glTF bufferView " + Str(index)};
   const uint64_t buffer = RequiredUint(where, json, "buffer");
   const uint64_t offset = OptionalUint(where, json, "byteOffset").value_or(0);
   const uint64_t length = RequiredUint(where, json, "byteLength");
   Object(buffers_, buffer, "buffer", where);
-  const std::span<const uint8_t> data = Buffer(buffer);
-  if (!Fits(offset, 0, 1, length, data.size())) {
+  const BufferSource& source = Buffer(buffer);
+  if (!Fits(offset, 0, 1, length, source.length)) {
     where.Fail("(" + Str(length) + " bytes from byte " + Str(offset) + ") does not fit in buffer " + Str(buffer) +
-               " (" + Str(data.size()) + " bytes)");
+               " (" + Str(source.length) + " bytes)");
   }
-  return data.subspan(offset, length);
+  std::span<const uint8_t> bytes;
+  if (source.file == nullptr) {
+    bytes = source.memory.subspan(offset, length);
+  } else {
+    FreshBytes& block = blocks_.emplace_back(length);
+    if (!source.file->Read(source.offset + offset, length, block.data.get())) {
+      where.Fail("cannot be read from " + OneLine(source.name) + " (the file changed while it was read)");
+    }
+    bytes = std::span<const uint8_t>(block.data.get(), length);
+  }
+  viewBytes_[index] = bytes;
+  return bytes;
 }
 
 // The accessor's type and count, without its data (what a draco primitive's accessors
@@ -971,7 +1027,7 @@ struct Group {
   uint64_t corners = 0;  // before triangles are dropped
 };
 
-void FailForNoTriangles(const std::string& path, const Primitive& prim) {
+[[noreturn]] void FailForNoTriangles(const std::string& path, const Primitive& prim) {
   if (prim.NominalTriangles() == 0) {
     Fail(path, prim.where + " has no triangles (" + Str(prim.Corners()) + (prim.indices ? " indices)" : " vertices)"));
   }
@@ -987,8 +1043,9 @@ void FailForNoTriangles(const std::string& path, const Primitive& prim) {
 // does nothing for a file's vertices, which are nearly all distinct.)
 template <size_t W, class KeyOf>
 std::vector<uint32_t> FirstVertexWithKey(size_t n, const KeyOf& keyOf) {
-  std::vector<uint64_t> hash;
-  ResizeFresh(hash, n);
+  // Scratch, first written by the loops below (not filled with zeros first, serially).
+  const std::unique_ptr<uint64_t[]> hash(new uint64_t[std::max<size_t>(n, 1)]);
+  AdviseHugePages(hash.get(), n * sizeof(uint64_t));
   parallel::ForRanges(0, n, size_t{1} << 15, [&](size_t lo, size_t hi) {
     for (size_t v = lo; v < hi; ++v) hash[v] = HashWeldKey<W>(keyOf(v));
   });
@@ -996,10 +1053,11 @@ std::vector<uint32_t> FirstVertexWithKey(size_t n, const KeyOf& keyOf) {
   while (bucketBits < 16 && (size_t{1} << bucketBits) * 1024 < n) ++bucketBits;
   const size_t buckets = size_t{1} << bucketBits;
   auto bucketOf = [&](size_t v) { return bucketBits == 0 ? 0 : static_cast<size_t>(hash[v] >> (64 - bucketBits)); };
-  std::vector<uint32_t> start(buckets + 1, 0), order;
+  std::vector<uint32_t> start(buckets + 1, 0);
   for (size_t v = 0; v < n; ++v) ++start[bucketOf(v) + 1];
   for (size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
-  ResizeFresh(order, n);
+  const std::unique_ptr<uint32_t[]> order(new uint32_t[std::max<size_t>(n, 1)]);
+  AdviseHugePages(order.get(), n * sizeof(uint32_t));
   {
     std::vector<uint32_t> at(start.begin(), start.end() - 1);
     for (size_t v = 0; v < n; ++v) order[at[bucketOf(v)]++] = static_cast<uint32_t>(v);
