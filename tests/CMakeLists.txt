@@ -19,6 +19,7 @@ endfunction()
 # --- core pipeline (raster, shading, render) ---
 fastshade_add_test(test_raster test_raster.cc)
 fastshade_add_test(test_render test_render.cc)
+fastshade_add_test(test_view test_view.cc)
 fastshade_add_test(test_parallel test_parallel.cc)
 fastshade_add_test(test_cli test_cli.cc)
 add_dependencies(test_cli fastshade_cli)

@@ -165,6 +165,12 @@ TEST_F(CliTest, ValidatorsRejectBadValues) {
       {render + " --specular-tolerance 0", "--specular-tolerance"},
       {render + " --shininess -1", "--shininess"},
       {render + " --max-triangles 0", "--max-triangles"},
+      {render + " --view diagonal", "--view"},
+      {render + " --up W", "--up"},
+      {render + " --elevation 91", "--elevation"},
+      {render + " --azimuth nan", "--azimuth"},
+      {render + " --zoom 0", "--zoom"},
+      {render + " --zoom 1001", "--zoom"},
       {bench + " --threads -2", "--threads"},
       {bench + " --warmup -1", "--warmup"},
       {bench + " --frames x", "--frames"},
@@ -201,6 +207,26 @@ TEST_F(CliTest, ValidatedValuesReachTheScene) {
             0);
   EXPECT_THAT(out, HasSubstr("\"variant\":\"slerp@4\""));
   EXPECT_THAT(out, HasSubstr("cube.obj"));
+}
+
+// The view options move the automatic camera: a scene with its own camera refuses them
+// (a usage error naming the option), and a model seen from another side differs.
+TEST_F(CliTest, ViewOptionsPlaceTheAutomaticCamera) {
+  const fs::path scene = dir_ / "with_camera.json";
+  {
+    std::ofstream f(scene);
+    f << R"({"camera": {"eye": [0, 0, 4]}, "models": [{"file": ")" << Data("models/cube.obj") << R"("}]})";
+  }
+  ExpectFailure("render " + scene.string() + " --zoom 2 -o " + (dir_ / "x.png").string(), 2,
+                {"fastshade: --zoom: ", "sets its own camera"});
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  const std::string model = Data("models/tetra_nonormals.obj");
+  const fs::path a = dir_ / "a.png", b = dir_ / "b.png", c = dir_ / "c.png";
+  ASSERT_EQ(Run("render " + model + " --size 64x48 -o " + a.string()).status, 0);
+  ASSERT_EQ(Run("render " + model + " --size 64x48 --view three-quarter --zoom 1 --up +Y -o " + b.string()).status, 0);
+  ASSERT_EQ(Run("render " + model + " --size 64x48 --view back --elevation 10 --up +Z -o " + c.string()).status, 0);
+  EXPECT_EQ(ReadImage(a.string()).rgb, ReadImage(b.string()).rgb);  // the defaults, named
+  EXPECT_NE(ReadImage(a.string()).rgb, ReadImage(c.string()).rgb);
 }
 
 // The plots are drawn by bench/plot_*.py; --plot says so and writes nothing.

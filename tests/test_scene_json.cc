@@ -198,6 +198,30 @@ TEST_F(SceneJsonTest, MissingCameraIsAutomatic) {
   EXPECT_TRUE(Parse(WithModel(R"(, "camera": {})")).camera.has_value());
 }
 
+TEST_F(SceneJsonTest, ViewAndUpPlaceTheAutomaticCamera) {
+  const Scene scene = Parse(WithModel(R"(, "up": "+Z", "view": {"preset": "top", "azimuth": 10, "zoom": 2})"));
+  EXPECT_EQ(scene.up, UpAxis::kPosZ);
+  EXPECT_FLOAT_EQ(scene.view.azimuth_deg, 10);   // over the preset
+  EXPECT_FLOAT_EQ(scene.view.elevation_deg, 90);  // the preset's
+  EXPECT_FLOAT_EQ(scene.view.zoom, 2);
+  EXPECT_FALSE(scene.camera.has_value());
+  const Scene plain = Parse(WithModel(""));
+  EXPECT_EQ(plain.up, UpAxis::kPosY);
+  EXPECT_FLOAT_EQ(plain.view.azimuth_deg, 35);
+  EXPECT_FLOAT_EQ(plain.view.elevation_deg, 25);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {WithModel(R"(, "camera": {}, "view": {"zoom": 2})"),
+       R"("view" places the automatic camera, and the scene sets "camera": keep one)"},
+      {WithModel(R"(, "view": {"preset": "diagonal"})"),
+       "view.preset must be one of front, back, left, right, top, bottom, iso, three-quarter"},
+      {WithModel(R"(, "view": {"roll": 3})"), R"(unknown key "roll" in view)"},
+      {WithModel(R"(, "view": {"zoom": "2"})"), "view.zoom must be a number"},
+      {WithModel(R"(, "up": "W")"), R"(up must be one of "+X", "-X", "+Y", "-Y", "+Z", "-Z")"},
+      {WithModel(R"(, "up": 3)"), "up must be a string"},
+  };
+  for (const auto& [json, message] : cases) EXPECT_EQ(ParseError(json), "scene.json: " + message) << json;
+}
+
 TEST_F(SceneJsonTest, ShadingModelNames) {
   for (const auto& [name, model] :
        std::vector<std::pair<std::string, ShadingModel>>{{"flat", ShadingModel::kFlat},

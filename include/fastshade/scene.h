@@ -46,6 +46,30 @@ struct Model {
   std::string source;  // file it came from, for messages
 };
 
+// The axis of the models' coordinates that points up in the picture. The models are turned
+// so that it lies along +Y, the world's up, in which the camera and the lights are given;
+// the turn is a signed permutation of the axes, so positions move exactly.
+enum class UpAxis { kPosX, kNegX, kPosY, kNegY, kPosZ, kNegZ };
+
+// Where the automatic camera stands (used only when the scene has no camera), around the
+// centre of the models' bounding sphere in the world after the up turn: azimuth around
+// the up axis from the front (+Z) toward the right (+X), elevation above the horizontal.
+struct AutoView {
+  float azimuth_deg = 35;
+  float elevation_deg = 25;  // [-90, 90]
+  float zoom = 1;            // (0, kMaxZoom]: the distance that frames the sphere, divided by it
+};
+inline constexpr float kMaxZoom = 1000;
+
+// Named views (fastshade --view, the scene's "view": {"preset"}): front (azimuth 0,
+// elevation 0), back (180, 0), left (-90, 0), right (90, 0), top (0, 90), bottom
+// (0, -90), iso (45, 35.26: the cube's diagonal toward the eye) and three-quarter
+// (35, 25, the default).
+std::optional<AutoView> ParseViewPreset(const std::string& name);
+const char* const* ViewPresetNames();  // null-terminated
+std::optional<UpAxis> ParseUpAxis(const std::string& name);  // "+X", "-X", ..., "+Z", "-Z" (also "X", "y", ...)
+const char* ToString(UpAxis up);
+
 enum class ShadingModel { kFlat, kGouraud, kPhong };
 enum class CullMode { kBack, kNone };
 
@@ -77,7 +101,9 @@ struct Scene {
   int width = 1280;
   int height = 720;
   Vec3 background{0.05f, 0.05f, 0.08f};
-  std::optional<Camera> camera;  // empty: automatic three-quarter view of the models
+  std::optional<Camera> camera;  // empty: the automatic camera, placed by `view`
+  AutoView view;
+  UpAxis up = UpAxis::kPosY;
   Vec3 ambient{0.1f, 0.1f, 0.1f};
   std::vector<DirectionalLight> lights{DirectionalLight{}};
   std::vector<Model> models;
@@ -91,8 +117,16 @@ std::optional<ShadingModel> ParseShadingModel(const std::string& name);
 // Methods each shading model accepts; the first is the default.
 std::vector<std::string> SupportedMethods(ShadingModel model);
 
-// The automatic camera: a three-quarter view (azimuth 35 degrees, elevation 25 degrees
-// above the +z side) that frames the bounding sphere of all models in world space.
+// The automatic camera: it looks at the centre of the bounding sphere of all models in
+// world space from scene.view's direction, at the distance that frames the sphere
+// (divided by the zoom).
 Camera AutoCamera(const Scene& scene);
+// A world direction turned with the automatic camera from view `from` to view `to`: the
+// same direction in the new camera's frame (right, up, toward the eye) as it had in the
+// old one's. The automatic light of a model file follows the view this way, so that a
+// model seen from behind or below is lit as it is from the front.
+Vec3 TurnWithView(Vec3 direction, const AutoView& from, const AutoView& to);
+// worldFromObject of a model in the scene: the scene's up turn after the model's transform.
+Mat4 WorldFromModel(const Scene& scene, const Model& model);
 
 }  // namespace fastshade

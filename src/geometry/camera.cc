@@ -29,7 +29,93 @@ void ForPositionBlocks(size_t n, const F& f) {
   });
 }
 
+// Row r of the turn holds the object axis (with its sign) that becomes world axis r
+// (Mat4 is column-major: m[column][row]).
+Mat4 UpTurn(UpAxis up) {
+  Mat4 m;
+  auto rows = [&m](Vec3 x, Vec3 y, Vec3 z) {
+    const Vec3 r[3] = {x, y, z};
+    for (int row = 0; row < 3; ++row)
+      for (int column = 0; column < 3; ++column) m.m[column][row] = r[row][column];
+  };
+  switch (up) {
+    case UpAxis::kPosY: break;
+    case UpAxis::kNegY: rows({1, 0, 0}, {0, -1, 0}, {0, 0, -1}); break;
+    case UpAxis::kPosZ: rows({1, 0, 0}, {0, 0, 1}, {0, -1, 0}); break;  // the front (-Y) faces +Z
+    case UpAxis::kNegZ: rows({1, 0, 0}, {0, 0, -1}, {0, 1, 0}); break;
+    case UpAxis::kPosX: rows({0, -1, 0}, {1, 0, 0}, {0, 0, 1}); break;
+    case UpAxis::kNegX: rows({0, 1, 0}, {-1, 0, 0}, {0, 0, 1}); break;
+  }
+  return m;
+}
+
+struct NamedView {
+  const char* name;
+  AutoView view;
+};
+constexpr NamedView kViews[] = {
+    {"front", {0, 0}},   {"back", {180, 0}}, {"left", {-90, 0}},          {"right", {90, 0}},
+    {"top", {0, 90}},    {"bottom", {0, -90}}, {"iso", {45, 35.26439f}}, {"three-quarter", {}},
+};
+constexpr const char* kViewNames[] = {"front", "back", "left", "right", "top", "bottom", "iso", "three-quarter", nullptr};
+static_assert(std::size(kViewNames) == std::size(kViews) + 1);
+
+constexpr const char* kUpNames[] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+
 }  // namespace
+
+std::optional<AutoView> ParseViewPreset(const std::string& name) {
+  for (const NamedView& v : kViews)
+    if (name == v.name) return v.view;
+  return std::nullopt;
+}
+
+const char* const* ViewPresetNames() { return kViewNames; }
+
+std::optional<UpAxis> ParseUpAxis(const std::string& name) {
+  std::string n = name;
+  if (n.size() == 1) n = "+" + n;
+  if (n.size() != 2) return std::nullopt;
+  n[1] = char(std::toupper(static_cast<unsigned char>(n[1])));
+  for (int i = 0; i < 6; ++i)
+    if (n == kUpNames[i]) return UpAxis(i);
+  return std::nullopt;
+}
+
+const char* ToString(UpAxis up) { return kUpNames[int(up)]; }
+
+namespace {
+
+// The automatic camera's frame for a view, as the columns right, up, toward the eye
+// (the frame LookAt builds from the eye direction and world up, away from the poles).
+struct ViewFrame {
+  Vec3 right, up, toEye;
+};
+ViewFrame FrameOf(const AutoView& view) {
+  const float azimuth = view.azimuth_deg * std::numbers::pi_v<float> / 180.0f;
+  const float elevation = view.elevation_deg * std::numbers::pi_v<float> / 180.0f;
+  ViewFrame f;
+  f.toEye = {std::cos(elevation) * std::sin(azimuth), std::sin(elevation), std::cos(elevation) * std::cos(azimuth)};
+  f.right = {std::cos(azimuth), 0, -std::sin(azimuth)};
+  f.up = Cross(f.toEye, f.right);
+  return f;
+}
+
+}  // namespace
+
+Vec3 TurnWithView(Vec3 direction, const AutoView& from, const AutoView& to) {
+  if (from.azimuth_deg == to.azimuth_deg && from.elevation_deg == to.elevation_deg) return direction;
+  const ViewFrame a = FrameOf(from), b = FrameOf(to);
+  const Vec3 inView{Dot(direction, a.right), Dot(direction, a.up), Dot(direction, a.toEye)};
+  return b.right * inView.x + b.up * inView.y + b.toEye * inView.z;
+}
+
+Mat4 WorldFromModel(const Scene& scene, const Model& model) {
+  // The +Y turn is skipped rather than multiplied: 1 * x + 0 * y + ... is x but turns a
+  // -0 into +0, and the models of every scene without `up` keep their exact matrices.
+  if (scene.up == UpAxis::kPosY) return model.transform.WorldFromObject();
+  return UpTurn(scene.up) * model.transform.WorldFromObject();
+}
 
 Camera AutoCamera(const Scene& scene) {
   // Bounding sphere of all models in world space: centre of the world-space box, radius
@@ -46,7 +132,7 @@ Camera AutoCamera(const Scene& scene) {
   };
   Bounds box;
   for (const Model& model : scene.models) {
-    const Mat4 worldFromObject = model.transform.WorldFromObject();
+    const Mat4 worldFromObject = WorldFromModel(scene, model);
     const bool identity = isIdentity(worldFromObject);
     const std::vector<Vec3>& positions = model.mesh.positions;
     std::vector<Bounds> blocks((positions.size() + kBoundsBlock - 1) / kBoundsBlock);
@@ -67,7 +153,7 @@ Camera AutoCamera(const Scene& scene) {
   const Vec3 centre = (box.lo + box.hi) * 0.5f;
   float radius2 = 0;
   for (const Model& model : scene.models) {
-    const Mat4 worldFromObject = model.transform.WorldFromObject();
+    const Mat4 worldFromObject = WorldFromModel(scene, model);
     const bool identity = isIdentity(worldFromObject);
     const std::vector<Vec3>& positions = model.mesh.positions;
     std::vector<float> blocks((positions.size() + kBoundsBlock - 1) / kBoundsBlock, 0.0f);
@@ -87,14 +173,20 @@ Camera AutoCamera(const Scene& scene) {
   const float aspect = float(scene.width) / float(std::max(scene.height, 1));
   const float halfFovY = camera.fov_y * 0.5f * std::numbers::pi_v<float> / 180.0f;
   const float halfFovX = std::atan(std::tan(halfFovY) * aspect);
-  const float distance = 1.05f * radius / std::sin(std::min(halfFovY, halfFovX));
-  constexpr float kAzimuth = 35.0f * std::numbers::pi_v<float> / 180.0f;
-  constexpr float kElevation = 25.0f * std::numbers::pi_v<float> / 180.0f;
-  const Vec3 toEye{std::cos(kElevation) * std::sin(kAzimuth), std::sin(kElevation),
-                   std::cos(kElevation) * std::cos(kAzimuth)};
+  const float distance = 1.05f * radius / std::sin(std::min(halfFovY, halfFovX)) / scene.view.zoom;
+  const float azimuth = scene.view.azimuth_deg * std::numbers::pi_v<float> / 180.0f;
+  const float elevation = scene.view.elevation_deg * std::numbers::pi_v<float> / 180.0f;
+  const Vec3 toEye{std::cos(elevation) * std::sin(azimuth), std::sin(elevation),
+                   std::cos(elevation) * std::cos(azimuth)};
   camera.target = centre;
   camera.eye = centre + toEye * distance;
-  camera.up = {0, 1, 0};
+  // World up, except near the poles where it would be (nearly) the view direction: there
+  // the tangent of the meridian, d(toEye)/d(elevation), which is perpendicular to it at
+  // every elevation (LookAt makes the same frame from either where both are usable).
+  camera.up = std::abs(scene.view.elevation_deg) <= 60.0f
+                  ? Vec3{0, 1, 0}
+                  : Vec3{-std::sin(elevation) * std::sin(azimuth), std::cos(elevation),
+                         -std::sin(elevation) * std::cos(azimuth)};
   camera.near = std::max(distance - radius * 1.5f, distance * 1e-3f);
   camera.far = distance + radius * 1.5f;
   return camera;

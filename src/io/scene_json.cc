@@ -151,7 +151,7 @@ class SceneReader {
     if (!root.is_object()) Fail("a scene must be a JSON object");
     CheckKeys(root, "",
               {"version", "image", "camera", "ambient", "lights", "models", "shading", "cull",
-               "two_sided", "max_triangles"});
+               "two_sided", "max_triangles", "up", "view"});
     Scene scene;
     if (const Json* v = Find(root, "version")) ReadVersion(*v);
     // The triangle budget is for the whole scene; the file may lower the caller's budget
@@ -162,6 +162,15 @@ class SceneReader {
     }
     if (const Json* v = Find(root, "image")) ReadImage(*v, "image", scene);
     if (const Json* v = Find(root, "camera")) scene.camera = ReadCamera(*v, "camera");
+    if (const Json* v = Find(root, "view")) {
+      if (scene.camera) Fail("\"view\" places the automatic camera, and the scene sets \"camera\": keep one");
+      scene.view = ReadView(*v, "view");
+    }
+    if (const Json* v = Find(root, "up")) {
+      const std::optional<UpAxis> up = ParseUpAxis(String(*v, "up"));
+      if (!up) Fail("up must be one of \"+X\", \"-X\", \"+Y\", \"-Y\", \"+Z\", \"-Z\"");
+      scene.up = *up;
+    }
     if (const Json* v = Find(root, "ambient")) scene.ambient = Vector(*v, "ambient");
     if (const Json* v = Find(root, "lights")) scene.lights = ReadLights(*v, "lights");
     const Json* models = Find(root, "models");
@@ -284,6 +293,25 @@ class SceneReader {
     if (const Json* v = Find(value, "background")) {
       scene.background = Vector(*v, Child(path, "background"));
     }
+  }
+
+  // A preset, then the numbers over it; the ranges are ValidateScene's.
+  AutoView ReadView(const Json& value, const std::string& path) const {
+    CheckKeys(Object(value, path), path, {"preset", "azimuth", "elevation", "zoom"});
+    AutoView view;
+    if (const Json* v = Find(value, "preset")) {
+      const std::optional<AutoView> preset = ParseViewPreset(String(*v, Child(path, "preset")));
+      if (!preset) {
+        std::string names;
+        for (const char* const* n = ViewPresetNames(); *n; ++n) names += std::string(names.empty() ? "" : ", ") + *n;
+        Fail(Child(path, "preset") + " must be one of " + names);
+      }
+      view = *preset;
+    }
+    if (const Json* v = Find(value, "azimuth")) view.azimuth_deg = Number(*v, Child(path, "azimuth"));
+    if (const Json* v = Find(value, "elevation")) view.elevation_deg = Number(*v, Child(path, "elevation"));
+    if (const Json* v = Find(value, "zoom")) view.zoom = Number(*v, Child(path, "zoom"));
+    return view;
   }
 
   Camera ReadCamera(const Json& value, const std::string& path) const {

@@ -116,6 +116,10 @@ void ValidateScene(const Scene& scene) {
     if (!(c.fov_y > 0.0f && c.fov_y < 180.0f)) fail("camera fov_y must be in (0, 180) degrees");
     if (!(c.near > 0.0f && c.far > c.near && std::isfinite(c.far))) fail("camera needs 0 < near < far");
   }
+  const AutoView& v = scene.view;
+  if (!std::isfinite(v.azimuth_deg)) fail("view azimuth must be finite");
+  if (!(v.elevation_deg >= -90.0f && v.elevation_deg <= 90.0f)) fail("view elevation must be in [-90, 90] degrees");
+  if (!(v.zoom > 0.0f && v.zoom <= kMaxZoom)) fail("view zoom must be in (0, " + std::to_string(int(kMaxZoom)) + "]");
   for (const Model& model : scene.models) {
     ValidateMesh(model.mesh, model.source.empty() ? "model" : model.source);
     const Material& m = model.material;
@@ -159,7 +163,7 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     transforms.reserve(scene.models.size());  // inputs point into it
     for (size_t m = 0; m < scene.models.size(); ++m) {
       const Model& model = scene.models[m];
-      const Mat4 worldFromObject = model.transform.WorldFromObject();
+      const Mat4 worldFromObject = WorldFromModel(scene, model);
       const VertexLighting lighting{scene.shading.model,        scene.two_sided,
                                     &shading.materials[m],      shading.lights.data(),
                                     int(shading.lights.size()), shading.CutoffsOf(m)};

@@ -339,9 +339,9 @@ struct GpuModel {
 };
 
 // World-space positions and normals, interleaved, 6 floats a vertex.
-std::vector<float> WorldVertices(const fastshade::Model& model, bool flat,
+std::vector<float> WorldVertices(const fastshade::Scene& scene, const fastshade::Model& model, bool flat,
                                  std::vector<uint32_t>* indices) {
-  const fastshade::Mat4 worldFromObject = model.transform.WorldFromObject();
+  const fastshade::Mat4 worldFromObject = fastshade::WorldFromModel(scene, model);
   const fastshade::Mat4 normalFromObject = worldFromObject.Inverse().Transpose();
   const fastshade::Mesh& mesh = model.mesh;
   std::vector<Vec3> world(mesh.positions.size());
@@ -371,11 +371,11 @@ std::vector<float> WorldVertices(const fastshade::Model& model, bool flat,
   return out;
 }
 
-GpuModel Upload(const fastshade::Model& model, bool flat) {
+GpuModel Upload(const fastshade::Scene& scene, const fastshade::Model& model, bool flat) {
   GpuModel gpu;
   gpu.material = &model.material;
   std::vector<uint32_t> indices;
-  const std::vector<float> vertices = WorldVertices(model, flat, &indices);
+  const std::vector<float> vertices = WorldVertices(scene, model, flat, &indices);
   gl::GenVertexArrays(1, &gpu.vao);
   gl::BindVertexArray(gpu.vao);
   gl::GenBuffers(1, &gpu.vbo);
@@ -604,7 +604,7 @@ int Run(int argc, char** argv) {
   std::vector<GpuModel> models;
   size_t triangles = 0;
   for (const fastshade::Model& model : scene.models) {
-    models.push_back(Upload(model, flat));
+    models.push_back(Upload(scene, model, flat));
     triangles += model.mesh.TriangleCount();
   }
 

@@ -24,6 +24,10 @@ struct SceneOverrides {
   bool twoSided = false;
   bool perspectiveCorrect = false;
   bool adaptive = false;  // --adaptive (METHODS.md §9)
+  // The automatic camera: --view PRESET, then --azimuth/--elevation over it; --zoom; --up.
+  std::string view;
+  std::optional<float> azimuth, elevation, zoom;
+  std::optional<UpAxis> up;
   float creaseAngle = 180.0f;
   size_t maxTriangles = LoadOptions{}.max_triangles;  // budget for the whole scene
 };

@@ -56,12 +56,14 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   load.crease_angle_deg = o.creaseAngle;
   load.max_triangles = o.maxTriangles;
   Scene scene;
+  bool fromModelFile = false;
   if (o.input.empty()) {
     scene = BuiltinScene();
   } else if (Lower(std::filesystem::path(o.input).extension().string()) == ".json") {
     scene = LoadScene(o.input, load);
   } else {
     scene = SceneFromModel(o.input, load);
+    fromModelFile = true;
   }
   if (o.width > 0) {
     scene.width = o.width;
@@ -91,6 +93,19 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   if (o.twoSided) scene.two_sided = true;
   if (o.perspectiveCorrect) scene.shading.perspective_correct = true;
   if (o.adaptive) scene.shading.adaptive = true;
+  if (o.up) scene.up = *o.up;
+  const bool moved = !o.view.empty() || o.azimuth || o.elevation || o.zoom;
+  if (moved && scene.camera)
+    throw UsageError(std::string(!o.view.empty() ? "--view" : o.azimuth ? "--azimuth" : o.elevation ? "--elevation" : "--zoom") +
+                     ": " + o.input + " sets its own camera; the view options place the automatic camera");
+  if (!o.view.empty()) scene.view = *ParseViewPreset(o.view);  // the validator checked the name
+  if (o.azimuth) scene.view.azimuth_deg = *o.azimuth;
+  if (o.elevation) scene.view.elevation_deg = *o.elevation;
+  if (o.zoom) scene.view.zoom = *o.zoom;
+  // A model file's light is the automatic one: it turns with the camera. A scene's lights
+  // are where the scene puts them.
+  if (fromModelFile)
+    for (DirectionalLight& light : scene.lights) light.direction = TurnWithView(light.direction, AutoView{}, scene.view);
   // Reject an unknown method as a usage error before any work.
   const auto methods = SupportedMethods(scene.shading.model);
   if (!o.method.empty() && std::find(methods.begin(), methods.end(), o.method) == methods.end()) {
@@ -205,6 +220,29 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
   cmd->add_flag("--adaptive", o->adaptive,
                 "Adaptive shading: the diffuse-only model where no highlight can show (at most 1 level off; "
                 "docs/HIGHLIGHTS.md)");
+  std::string views;
+  for (const char* const* v = ViewPresetNames(); *v; ++v) views += std::string(views.empty() ? "" : ", ") + *v;
+  cmd->add_option_function<std::string>(
+         "--up", [o](const std::string& name) { o->up = ParseUpAxis(name); },
+         "The models' up axis, +X -X +Y -Y +Z -Z (default +Y; +Z for most STL and 3MF files)")
+      ->check(CLI::Validator(
+          [](std::string& name) {
+            return ParseUpAxis(name) ? std::string() : "expected +X, -X, +Y, -Y, +Z or -Z, got '" + name + "'";
+          },
+          ""));
+  cmd->add_option("--view", o->view, "Where the automatic camera stands: " + views + " (default three-quarter)")
+      ->check(CLI::Validator(
+          [views](std::string& name) {
+            return ParseViewPreset(name) ? std::string() : "expected one of " + views + ", got '" + name + "'";
+          },
+          ""));
+  cmd->add_option("--azimuth", o->azimuth,
+                  "Degrees around the up axis from the front toward the right (over --view; default 35)")
+      ->check(Rule(CLI::Range(-1e6, 1e6), "must be a number of degrees"));
+  cmd->add_option("--elevation", o->elevation, "Degrees above the horizontal, in [-90, 90] (over --view; default 25)")
+      ->check(Rule(CLI::Range(-90.0, 90.0), "must be in [-90, 90] degrees"));
+  cmd->add_option("--zoom", o->zoom, "Bring the automatic camera closer by this factor, in (0, 1000] (default 1)")
+      ->check(Rule(CLI::Range(std::numeric_limits<float>::min(), kMaxZoom), "must be in (0, 1000]"));
   cmd->add_option("--crease-angle", o->creaseAngle,
                   "Crease angle in degrees for computed normals (default 180: smooth)")
       ->check(Rule(CLI::Range(0.0, 180.0), "must be in [0, 180] degrees"));
