@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <numbers>
+#include <string>
 
 #include "fastshade/fastshade.h"
 #include "test_scenes.h"
@@ -76,11 +76,26 @@ TEST(View, UpTurnIsTheDocumentedPermutation) {
     Vec3 (*turn)(Vec3);
   };
   const Case cases[] = {
-      {UpAxis::kPosZ, [](Vec3 p) { return Vec3{p.x, p.z, -p.y}; }},
-      {UpAxis::kNegZ, [](Vec3 p) { return Vec3{p.x, -p.z, p.y}; }},
-      {UpAxis::kPosX, [](Vec3 p) { return Vec3{-p.y, p.x, p.z}; }},
-      {UpAxis::kNegX, [](Vec3 p) { return Vec3{p.y, -p.x, p.z}; }},
-      {UpAxis::kNegY, [](Vec3 p) { return Vec3{p.x, -p.y, -p.z}; }},
+      {UpAxis::kPosZ,
+       [](Vec3 p) {
+         return Vec3{p.x, p.z, -p.y};
+       }},
+      {UpAxis::kNegZ,
+       [](Vec3 p) {
+         return Vec3{p.x, -p.z, p.y};
+       }},
+      {UpAxis::kPosX,
+       [](Vec3 p) {
+         return Vec3{-p.y, p.x, p.z};
+       }},
+      {UpAxis::kNegX,
+       [](Vec3 p) {
+         return Vec3{p.y, -p.x, p.z};
+       }},
+      {UpAxis::kNegY,
+       [](Vec3 p) {
+         return Vec3{p.x, -p.y, -p.z};
+       }},
   };
   const Mesh slab = Slab();
   for (const Case& c : cases) {
@@ -104,8 +119,8 @@ TEST(View, PresetsLookAlongTheirAxes) {
     Vec3 toEye;
   };
   const float d = 1.0f / std::sqrt(3.0f);
-  const Case cases[] = {{"front", {0, 0, 1}},  {"back", {0, 0, -1}},  {"left", {-1, 0, 0}}, {"right", {1, 0, 0}},
-                        {"top", {0, 1, 0}},    {"bottom", {0, -1, 0}}, {"iso", {d, d, d}}};
+  const Case cases[] = {{"front", {0, 0, 1}}, {"back", {0, 0, -1}},   {"left", {-1, 0, 0}}, {"right", {1, 0, 0}},
+                        {"top", {0, 1, 0}},   {"bottom", {0, -1, 0}}, {"iso", {d, d, d}}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.preset);
     Scene scene = SceneOf(Slab());
@@ -174,7 +189,8 @@ TEST(View, LightTurnedWithTheViewLightsTheSideInView) {
     Scene scene = front;
     scene.view = *ParseViewPreset(preset);
     const double fixed = meanOfSphere(scene);
-    for (DirectionalLight& light : scene.lights) light.direction = TurnWithView(light.direction, AutoView{}, scene.view);
+    for (DirectionalLight& light : scene.lights)
+      light.direction = TurnWithView(light.direction, AutoView{}, scene.view);
     EXPECT_NEAR(meanOfSphere(scene), reference, 0.02 * reference);
     if (std::string(preset) != "top") {
       EXPECT_LT(fixed, 0.8 * reference);  // the fixed light misses it

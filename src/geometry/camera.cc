@@ -24,9 +24,8 @@ namespace {
 constexpr size_t kBoundsBlock = 65536;
 template <class F>
 void ForPositionBlocks(size_t n, const F& f) {
-  parallel::For(size_t{0}, (n + kBoundsBlock - 1) / kBoundsBlock, [&](size_t b) {
-    f(b, b * kBoundsBlock, std::min(n, (b + 1) * kBoundsBlock));
-  });
+  parallel::For(size_t{0}, (n + kBoundsBlock - 1) / kBoundsBlock,
+                [&](size_t b) { f(b, b * kBoundsBlock, std::min(n, (b + 1) * kBoundsBlock)); });
 }
 
 // Row r of the turn holds the object axis (with its sign) that becomes world axis r
@@ -39,12 +38,23 @@ Mat4 UpTurn(UpAxis up) {
       for (int column = 0; column < 3; ++column) m.m[column][row] = r[row][column];
   };
   switch (up) {
-    case UpAxis::kPosY: break;
-    case UpAxis::kNegY: rows({1, 0, 0}, {0, -1, 0}, {0, 0, -1}); break;
-    case UpAxis::kPosZ: rows({1, 0, 0}, {0, 0, 1}, {0, -1, 0}); break;  // the front (-Y) faces +Z
-    case UpAxis::kNegZ: rows({1, 0, 0}, {0, 0, -1}, {0, 1, 0}); break;
-    case UpAxis::kPosX: rows({0, -1, 0}, {1, 0, 0}, {0, 0, 1}); break;
-    case UpAxis::kNegX: rows({0, 1, 0}, {-1, 0, 0}, {0, 0, 1}); break;
+    case UpAxis::kPosY:
+      break;
+    case UpAxis::kNegY:
+      rows({1, 0, 0}, {0, -1, 0}, {0, 0, -1});
+      break;
+    case UpAxis::kPosZ:
+      rows({1, 0, 0}, {0, 0, 1}, {0, -1, 0});
+      break;  // the front (-Y) faces +Z
+    case UpAxis::kNegZ:
+      rows({1, 0, 0}, {0, 0, -1}, {0, 1, 0});
+      break;
+    case UpAxis::kPosX:
+      rows({0, -1, 0}, {1, 0, 0}, {0, 0, 1});
+      break;
+    case UpAxis::kNegX:
+      rows({0, 1, 0}, {-1, 0, 0}, {0, 0, 1});
+      break;
   }
   return m;
 }
@@ -54,10 +64,11 @@ struct NamedView {
   AutoView view;
 };
 constexpr NamedView kViews[] = {
-    {"front", {0, 0}},   {"back", {180, 0}}, {"left", {-90, 0}},          {"right", {90, 0}},
-    {"top", {0, 90}},    {"bottom", {0, -90}}, {"iso", {45, 35.26439f}}, {"three-quarter", {}},
+    {"front", {0, 0}}, {"back", {180, 0}},   {"left", {-90, 0}},       {"right", {90, 0}},
+    {"top", {0, 90}},  {"bottom", {0, -90}}, {"iso", {45, 35.26439f}}, {"three-quarter", {}},
 };
-constexpr const char* kViewNames[] = {"front", "back", "left", "right", "top", "bottom", "iso", "three-quarter", nullptr};
+constexpr const char* kViewNames[] = {"front",  "back", "left",          "right", "top",
+                                      "bottom", "iso",  "three-quarter", nullptr};
 static_assert(std::size(kViewNames) == std::size(kViews) + 1);
 
 constexpr const char* kUpNames[] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
@@ -197,8 +208,7 @@ FrameCamera ComputeFrameCamera(const Scene& scene) {
   frame.camera = scene.camera ? *scene.camera : AutoCamera(scene);
   const Camera& c = frame.camera;
   frame.viewFromWorld = Mat4::LookAt(c.eye, c.target, c.up);
-  frame.clipFromView =
-      Mat4::Perspective(c.fov_y, float(scene.width) / float(std::max(scene.height, 1)), c.near, c.far);
+  frame.clipFromView = Mat4::Perspective(c.fov_y, float(scene.width) / float(std::max(scene.height, 1)), c.near, c.far);
   frame.toViewer = Normalize(c.eye - c.target);
   return frame;
 }
