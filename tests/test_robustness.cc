@@ -338,6 +338,97 @@ TEST(FuzzRegressions, RefusedWithAClearError) {
   }
 }
 
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The message of the Error that loading `path` throws; fails the test if it loads.
+std::string LoadError(const std::string& path, const LoadOptions& options = {}) {
+  try {
+    LoadModel(path, options);
+    ADD_FAILURE() << path << " loaded";
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FuzzRegressions, HostilePolygonIsRefusedAtOnce) {
+  // Issue 23: a 2 KB fuzzed PLY whose last face claims 98,120 corners took 19.5 s in
+  // assimp's triangulation. Its vertex lines are mangled as well: assimp reads one
+  // element per line, so the precheck refuses the first short line.
+  auto start = std::chrono::steady_clock::now();
+  std::string what = LoadError(Bad("polygon_98k.ply"));
+  EXPECT_LT(SecondsSince(start), 0.5);
+  EXPECT_THAT(what, HasSubstr("polygon_98k.ply: malformed PLY: line 36: 'vertex' element 20 ends after 4 values"));
+  EXPECT_EQ(what.find('\n'), std::string::npos);
+
+  // The same claim in whole lines: the per-face limit refuses it before anything is read.
+  start = std::chrono::steady_clock::now();
+  what = LoadError(Bad("polygon_98k_lines.ply"));
+  EXPECT_LT(SecondsSince(start), 0.5);
+  EXPECT_THAT(what, HasSubstr("polygon_98k_lines.ply: PLY line 20: 'face' element 2 has 98120 corners, more than "
+                              "the limit of 256 per face (--max-face-vertices)"));
+
+  // With the limit raised, the claim is checked against its line, which holds 3 of the
+  // 98,120 values.
+  LoadOptions options;
+  options.max_face_vertices = 1'000'000;
+  EXPECT_THAT(LoadError(Bad("polygon_98k_lines.ply"), options),
+              HasSubstr("line 20: 'face' element 2 ends after 4 values, too few for its properties"));
+}
+
+TEST(FuzzRegressions, PlyElementsAreReadOneLineEach) {
+  // assimp takes each element from one line, so an element split over two lines would be
+  // misread (zeros for the missing values): refused, naming the line.
+  EXPECT_THAT(LoadError(Bad("split_element.ply")),
+              HasSubstr("split_element.ply: malformed PLY: line 17: 'vertex' element 7 ends after 2 values"));
+  // Blender 2.47 wrote its banner as a header line without "comment"; assimp skips such a
+  // line, and the file is a good cube.
+  const Mesh mesh = LoadModel(std::string(FASTSHADE_TEST_DATA) + "/models/blender247_header.ply");
+  EXPECT_EQ(mesh.TriangleCount(), 12u);
+  // A face within the limit loads: a pentagon, triangulated.
+  const std::string path = std::string(FASTSHADE_TEST_OUT) + "/pentagon.ply";
+  std::ofstream(path) << "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+                         "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                         "0 0 0\n2 0 0\n3 1 0\n1 2 0\n-1 1 0\n5 0 1 2 3 4\n";
+  EXPECT_EQ(LoadModel(path).TriangleCount(), 3u);
+  LoadOptions options;
+  options.max_face_vertices = 4;
+  EXPECT_THAT(LoadError(path, options), HasSubstr("has 5 corners, more than the limit of 4 per face"));
+  // The triangles a polygon makes (n - 2) meet the triangle budget before assimp
+  // triangulates it.
+  options = {};
+  options.max_triangles = 2;
+  EXPECT_THAT(LoadError(path, options), HasSubstr("model has 3 triangles, more than the limit of 2"));
+}
+
+TEST(FuzzRegressions, ErrorsAreOneLineWhateverTheyQuote) {
+  // Issue 23: a scene key holding a raw newline (JSON "shad\ng") was quoted into a
+  // two-line error. Every Error escapes control characters where it is made.
+  try {
+    LoadScene(Bad("newline_key.json"));
+    ADD_FAILURE() << "parsed";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(R"(newline_key.json: unknown key "shad\ng")"));
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  }
+  EXPECT_STREQ(Error("a\nb\r\tc\x01\x7f").what(), R"(a\nb\r\tc\x01\x7f)");
+  EXPECT_STREQ(Error(std::string("plain: text")).what(), "plain: text");
+  // A file name with a line break in it.
+  const std::string what = LoadError(std::string(FASTSHADE_TEST_OUT) + "/no\nsuch.ply");
+  EXPECT_THAT(what, HasSubstr(R"(no\nsuch.ply: )"));
+}
+
+TEST(FuzzRegressions, AssimpGltfOverflowFileIsReadByTheDirectReader) {
+  // Issue 23: assimp 5.2.5's glTF 2 importer read past a heap buffer on this file (an
+  // accessor whose byteOffset pushes it past its bufferView). glTF 2 no longer goes to
+  // assimp; the direct reader checks every accessor it reads (run under ASan in CI).
+  const Mesh mesh = LoadModel(Bad("assimp_gltf_overflow.gltf"));
+  EXPECT_GT(mesh.TriangleCount(), 0u);
+  EXPECT_NO_THROW(ValidateMesh(mesh, "assimp_gltf_overflow.gltf"));
+}
+
 TEST(FuzzRegressions, JsonNumberOverflowIsAnError) {
   // fuzz_scene (CI smoke run): a number like 36666e666666666 made nlohmann throw its own
   // out_of_range exception instead of a fastshade::Error.

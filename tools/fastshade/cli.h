@@ -26,6 +26,7 @@ struct SceneOverrides {
   bool adaptive = false;  // --adaptive (METHODS.md §9)
   float creaseAngle = 180.0f;
   size_t maxTriangles = LoadOptions{}.max_triangles;  // budget for the whole scene
+  size_t maxFaceVertices = LoadOptions{}.max_face_vertices;
 };
 
 // A command-line usage error (exit status 2), as opposed to a failure (status 1).

@@ -55,6 +55,7 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   LoadOptions load;
   load.crease_angle_deg = o.creaseAngle;
   load.max_triangles = o.maxTriangles;
+  load.max_face_vertices = o.maxFaceVertices;
   Scene scene;
   if (o.input.empty()) {
     scene = BuiltinScene();
@@ -211,6 +212,10 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
   cmd->add_option("--max-triangles", o->maxTriangles,
                   "Refuse models with more triangles than this, in all (default 50000000)")
       ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
+  cmd->add_option("--max-face-vertices", o->maxFaceVertices,
+                  "Refuse PLY faces with more corners than this (default " +
+                      std::to_string(LoadOptions{}.max_face_vertices) + ")")
+      ->check(Rule(CLI::Range(size_t{3}, size_t{1} << 31), "must be at least 3"));
 }
 
 // The plots are drawn by bench/plot_*.py from what the commands print, so that the binary
@@ -394,7 +399,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fastshade: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fastshade: error: %s\n", e.what());
+    // Not every exception is an Error (std::bad_alloc, a filesystem error naming a
+    // path): escape its message the same way, so the error stays one line.
+    std::fprintf(stderr, "fastshade: error: %s\n", detail::EscapeControlCharacters(e.what()).c_str());
     return 1;
   }
 }

@@ -251,6 +251,11 @@ def main():
     write(m("multi_group.obj"), multi_group_obj())
     write(m("cube_ascii.ply"), cube_ascii_ply())
     write(m("cube_binary.ply"), cube_binary_ply())
+    # Blender 2.47's exporter wrote its banner without "comment"; assimp skips header
+    # lines it does not know, and so does the precheck.
+    blender = cube_ascii_ply().replace("format ascii 1.0\n", "format ascii 1.0\n"
+                                       "Created by Blender3D 247 - www.blender.org, source file: \n")
+    write(m("blender247_header.ply"), blender)
     write(m("cube_ascii.stl"), cube_ascii_stl())
     write(m("cube_binary.stl"), binary_stl(cube_position_tris()))
     write(m("scene.gltf"), scene_gltf())
@@ -319,6 +324,19 @@ def fuzz_regressions(b):
           "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
           "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
           "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n")
+    # polygon_98k.ply (copied from the hostile-inputs issue, not written here) is a fuzzed
+    # Blender cube whose last face claims 98,120 corners; its vertex lines are mangled
+    # too. The same claim in a file whose lines are whole, so that the per-face limit is
+    # what refuses it; the face's values are not there (the limit is checked first).
+    header = ("ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+              "property float z\nelement face 3\nproperty list uchar uint vertex_indices\n"
+              "end_header\n")
+    corners = "".join("%d %d %d\n" % (i & 1, (i >> 1) & 1, i >> 2) for i in range(8))
+    write(b("polygon_98k_lines.ply"), header + corners + "4 0 1 3 2\n4 4 5 7 6\n98120 0 4 5\n")
+    # An element split over two lines: assimp reads one element per line (and takes the
+    # values a line lacks as zeros), so this is refused, not misread.
+    write(b("split_element.ply"), header + corners.replace("1 1 1\n", "1 1\n1\n") +
+          "4 0 1 3 2\n4 4 5 7 6\n3 0 4 5\n")
 
 
 def huge_claims(b):
