@@ -105,8 +105,12 @@ def render_seeds():
 def main():
     if not os.path.isdir(ASSIMP):
         sys.exit("install assimp-testmodels first (apt-get install assimp-testmodels)")
-    if os.path.isdir(OUT):
-        shutil.rmtree(OUT)
+    # Everything but the regression inputs (regress-*, kept by hand: each is a fuzz
+    # finding, docs/ROBUSTNESS.md) is rebuilt.
+    for target in os.listdir(OUT) if os.path.isdir(OUT) else []:
+        for name in os.listdir(os.path.join(OUT, target)):
+            if not name.startswith("regress-"):
+                os.remove(os.path.join(OUT, target, name))
     for rel in OBJ:
         copy(os.path.join(ASSIMP, rel), "obj", "assimp_" + os.path.basename(rel))
     for rel in PLY:

@@ -8,7 +8,10 @@
 #   FUZZ_TARGETS="render scene" FUZZ_SECONDS=3600 bash tests/fuzz/run_fuzz.sh
 # Environment: FUZZ_BUILD_DIR (default build/fuzz), FUZZ_SECONDS, FUZZ_JOBS (parallel
 # fuzzing processes per target), FUZZ_TARGETS (default: all), FUZZ_NO_BUILD=1.
-# The grown corpora and any crash reproducers stay in $FUZZ_BUILD_DIR/fuzz-work/; the
+# Timed runs also seed the model targets with every file of their format of at most 64 KB
+# from Debian's assimp-testmodels (/usr/share/assimp/models) when it is installed; the
+# CI smoke run keeps to the checked-in seeds, so that its verdict does not depend on the
+# machine. The grown corpora and any crash reproducers stay in $FUZZ_BUILD_DIR/fuzz-work/; the
 # script exits non-zero when a target finds a crash, and names the reproducer. Replay
 # one with: $FUZZ_BUILD_DIR/tests/fuzz/fuzz_<target> <file>.
 set -euo pipefail
@@ -27,8 +30,11 @@ if [ "${FUZZ_NO_BUILD:-0}" != 1 ]; then
   cmake --build "$BUILD" -j"$(nproc)" --target $(for t in $TARGETS; do echo "fuzz_$t"; done)
 fi
 
-WORK="$BUILD/fuzz-work"
+# Absolute, because the fork mode (FUZZ_JOBS > 1) runs in the work directory and the
+# artifact prefix, corpus and binary must still name the same places.
+WORK="$(realpath -m "$BUILD/fuzz-work")"
 mkdir -p "$WORK"
+ASSIMP_MODELS=/usr/share/assimp/models
 # detect_leaks=0: assimp keeps some allocations for the life of the process (its
 # importer registry); a leak is not what this run looks for, and LeakSanitizer's exit
 # at the end would turn every run into a failure.
@@ -36,12 +42,25 @@ export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:allocator_may_return_null=1
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 failed=()
 for t in $TARGETS; do
-  bin="$BUILD/tests/fuzz/fuzz_$t"
+  bin="$(realpath -m "$BUILD/tests/fuzz/fuzz_$t")"
   corpus="$WORK/corpus_$t"
   rm -rf "$WORK/crashes_$t"; mkdir -p "$corpus" "$WORK/crashes_$t"
   cp -n tests/fuzz/corpus/"$t"/* "$corpus"/ 2>/dev/null || true
+  case $t in
+    obj) exts="obj" ;; ply) exts="ply" ;; stl) exts="stl" ;; gltf) exts="gltf glb" ;; *) exts="" ;;
+  esac
+  extra=0
+  if [ "$DETERMINISTIC" = 0 ] && [ -n "$exts" ] && [ -d "$ASSIMP_MODELS" ]; then
+    for ext in $exts; do
+      while IFS= read -r -d '' f; do
+        # One flat name per file: the path below the models directory, / as _.
+        name="assimp-all_$(echo "${f#"$ASSIMP_MODELS"/}" | tr '/ ' '__')"
+        [ -e "$corpus/$name" ] || { cp "$f" "$corpus/$name"; extra=$((extra + 1)); }
+      done < <(find "$ASSIMP_MODELS" -type f -iname "*.$ext" -size -65537c -print0)
+    done
+  fi
   log="$WORK/fuzz_$t.log"
-  echo "== fuzz_$t: $([ "$DETERMINISTIC" = 1 ] && echo "fixed seed and input count" || echo "${SECONDS_PER_TARGET}s"), $JOBS job(s), seeds $(ls tests/fuzz/corpus/"$t" | wc -l)"
+  echo "== fuzz_$t: $([ "$DETERMINISTIC" = 1 ] && echo "fixed seed and input count" || echo "${SECONDS_PER_TARGET}s"), $JOBS job(s), seeds $(ls tests/fuzz/corpus/"$t" | wc -l)$([ "$extra" -gt 0 ] && echo " + $extra new from assimp-testmodels")"
   args=(-timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -max_len=65536 -print_final_stats=1
         -artifact_prefix="$WORK/crashes_$t/")
   if [ "$DETERMINISTIC" = 1 ]; then
@@ -58,7 +77,8 @@ for t in $TARGETS; do
   fi
   status=0
   if [ "$JOBS" -gt 1 ]; then
-    (cd "$WORK" && "$OLDPWD/$bin" "${args[@]}" -fork="$JOBS" -ignore_crashes=1 "$OLDPWD/$corpus") >"$log" 2>&1 || status=$?
+    # The fork mode writes a log per job into the current directory: run it in $WORK.
+    (cd "$WORK" && "$bin" "${args[@]}" -fork="$JOBS" -ignore_crashes=1 "$corpus") >"$log" 2>&1 || status=$?
   else
     "$bin" "${args[@]}" "$corpus" >"$log" 2>&1 || status=$?
   fi
