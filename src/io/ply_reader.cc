@@ -200,6 +200,8 @@ Prechecked PrecheckPly(const std::string& path, const LoadOptions& options) {
         };
         auto where = [&] { return "line " + Str(lineNumber); };
         auto tooFew = [&] {
+          // A last line without its line break is a file cut short.
+          if (at > data.size()) FailPlyShort(path, e, i);
           Fail(path, "malformed PLY: " + where() + ": '" + e.name + "' element " + Str(i) + " ends after " + Str(used) +
                          " values, too few for its properties (one element per line)");
         };
