@@ -83,6 +83,17 @@ for t in $TARGETS; do
     "$bin" "${args[@]}" "$corpus" >"$log" 2>&1 || status=$?
   fi
   grep -E "^(#[0-9]+ +DONE|Done [0-9]+ runs|stat::number_of_executed_units|stat::peak_rss_mb)" "$log" | sed 's/^/   /' || true
+  # The fork mode prints no final stats: its last status line (executions, coverage, and
+  # the OOMs, timeouts and crashes the jobs met).
+  if [ "$JOBS" -gt 1 ]; then
+    last=$(grep -E "^#[0-9]+: cov:" "$log" | tail -n1 || true)
+    echo "   $last"
+    # A job's OOM or timeout is a finding too (the fork mode goes on after it).
+    if echo "$last" | grep -qE "oom/timeout/crash: [0-9]+/[0-9]+/[0-9]+" &&
+      ! echo "$last" | grep -qE "oom/timeout/crash: 0/0/0"; then
+      status=1
+    fi
+  fi
   crashes=$(find "$WORK/crashes_$t" -type f | wc -l)
   if [ "$status" -ne 0 ] || [ "$crashes" -gt 0 ]; then
     echo "   FAILED (status $status); reproducers:"; find "$WORK/crashes_$t" -type f | sed 's/^/     /'
