@@ -60,6 +60,12 @@ extern const ModelReader kGlbReader;   // io/gltf_reader.cc
 // caller validates the mesh.
 Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options);
 
+// The OBJ precheck before the parallel reader (io/obj_reader.cc), on the file's text:
+// throws the OBJ messages, and returns the tinyobjloader read for a plain file, else {}
+// (assimp). The OBJ reader falls back on it for every file the parallel reader does not
+// take.
+Prechecked PrecheckObjSerial(const std::string& path, std::string text, const LoadOptions& options);
+
 }  // namespace fastshade::io
 
 // The direct readers and the assimp-only load, for the tests and measurements that hold
@@ -84,6 +90,18 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
 // words the errors.
 std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::string& data,
                                        const LoadOptions& options);
+
+// The parallel OBJ reader (io/obj_reader.cc) on a file's text (NUL-terminated, as a
+// std::string is; a UTF-8 byte order mark already removed): the mesh LoadObjWithTinyobj
+// gives after the serial precheck passes the text, bit for bit, for the files it takes;
+// nullopt for every other file, broken ones included, which the caller then hands to
+// io::PrecheckObjSerial.
+std::optional<Mesh> LoadObjParallel(const std::string& text, const LoadOptions& options);
+
+// The OBJ path before the parallel reader, for the tests and measurements that compare
+// the two: the serial precheck, then tinyobjloader or assimp, then ValidateMesh; throws
+// Error as LoadModel does (the file is expected to exist).
+Mesh LoadObjSerial(const std::string& path, const LoadOptions& options = {});
 
 // Loads a glTF 2.0 file (.gltf or .glb) that the glTF precheck has passed: the default
 // scene's triangles with their node transforms, its accessors read in place and checked

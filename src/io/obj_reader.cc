@@ -22,12 +22,14 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <istream>
+#include <memory>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -42,6 +44,7 @@
 #include "io/ai_vector.h"
 #include "io/model_reader.h"
 #include "io/reader_util.h"
+#include "util/parallel.h"
 
 namespace fastshade::detail {
 
@@ -237,6 +240,331 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
   return io::JoinIdenticalVertices({positions, vertexOf, unit, normalOf});
 }
 
+// --- the parallel reader ------------------------------------------------------------------
+//
+// The file is cut at line starts into pieces that are parsed on every thread into arrays
+// of their own (coordinates, faces with their index tokens as written); the pieces' counts
+// then give each piece its first vertex and normal, which resolve the relative indices,
+// and a second parallel pass writes the triangles' corners where the triangle counts put
+// them. It takes only what it reproduces exactly, the plain files of the tinyobjloader
+// reader above (the same numbers, through assimp's parser; the same quad split; the same
+// welds), and gives up (nullopt) on anything else, errors included: the serial precheck
+// then words the error or hands the file to tinyobjloader or assimp as before, so that a
+// file gives the same mesh or the same message whichever path runs.
+
+namespace {
+
+// A corner's index as written: absolute (1-based in the file, stored 0-based) or relative
+// to the piece's count so far, resolved once the pieces before it are counted.
+constexpr int64_t kNoIndex = INT64_MIN;
+constexpr int64_t Absolute(int64_t zeroBased) { return zeroBased * 2; }
+constexpr int64_t Relative(int64_t fromPieceStart) { return fromPieceStart * 2 + 1; }
+inline int64_t Resolve(int64_t code, int64_t pieceStart) {
+  return (code & 1) != 0 ? pieceStart + (code >> 1) : code >> 1;
+}
+
+struct ObjPiece {
+  const char* begin = nullptr;
+  const char* end = nullptr;
+  std::vector<aiVector3D> v, vn;
+  std::vector<uint8_t> faceSize;       // 3 or 4 corners
+  std::vector<int64_t> cornerV, cornerN;  // per corner, coded as above (kNoIndex: none)
+  uint64_t triangles = 0;
+  bool anyNormal = false, allNormals = true;
+  std::vector<std::pair<char, std::string_view>> names;  // 'o' or 'g', in file order
+  bool taken = true;  // false: something only the serial path handles
+};
+
+inline bool Blank(char c) { return c == ' ' || c == '\t'; }
+inline bool Digit(char c) { return c >= '0' && c <= '9'; }
+
+// One coordinate: an optional minus, digits with an optional point (or a point and
+// digits), an optional exponent of up to 3 digits, then a blank or the line's end. The
+// value is assimp's (fast_atoreal_move, as ReadCoordinates above); the grammar is a
+// subset of what the serial precheck calls a plain number, without the integer overflows
+// where assimp's parser warns.
+inline bool ParseCoordinate(const char*& p, const char* le, float* out) {
+  const char* q = p;
+  if (q < le && *q == '-') ++q;
+  const char* digits = q;
+  while (q < le && Digit(*q)) ++q;
+  const size_t intDigits = static_cast<size_t>(q - digits);
+  size_t fracDigits = 0;
+  if (q < le && *q == '.') {
+    ++q;
+    const char* frac = q;
+    while (q < le && Digit(*q)) ++q;
+    fracDigits = static_cast<size_t>(q - frac);
+  }
+  if ((intDigits == 0 && fracDigits == 0) || intDigits > 18) return false;
+  if (q < le && (*q == 'e' || *q == 'E')) {
+    ++q;
+    if (q < le && (*q == '-' || *q == '+')) ++q;
+    const char* exp = q;
+    while (q < le && Digit(*q)) ++q;
+    if (q == exp || q - exp > 3) return false;
+  }
+  if (q < le && !Blank(*q)) return false;
+  // The token ends before a blank, a '\r', a '\n' or the string's terminating NUL, none
+  // of which assimp's parser reads as part of a number.
+  Assimp::fast_atoreal_move<float, NumberError>(p, *out);
+  if (!std::isfinite(*out)) return false;
+  p = q;
+  return true;
+}
+
+// One index of a face corner: an optional minus and 1 to 10 digits, not zero, below 2^32.
+inline bool ParseIndex(const char*& p, const char* le, int64_t* out) {
+  const bool negative = p < le && *p == '-';
+  const char* q = p + negative;
+  const char* digits = q;
+  int64_t value = 0;
+  while (q < le && Digit(*q) && q - digits < 11) value = value * 10 + (*q++ - '0');
+  if (q == digits || q - digits > 10 || value == 0 || value > UINT32_MAX) return false;
+  *out = negative ? -value : value;
+  p = q;
+  return true;
+}
+
+inline int64_t Code(int64_t index, size_t countSoFar) {
+  return index > 0 ? Absolute(index - 1) : Relative(static_cast<int64_t>(countSoFar) + index);
+}
+
+void ParsePiece(ObjPiece& piece) {
+  const char* p = piece.begin;
+  const char* const end = piece.end;
+  // Text only, with '\r' only before '\n': tinyobjloader ends lines at a lone '\r', the
+  // precheck does not; vertical tabs and form feeds split words differently too.
+  for (const char* q = p; q < end; ++q) {
+    const auto c = static_cast<unsigned char>(*q);
+    if (c < 0x20 && c != '\t' && c != '\n' && !(c == '\r' && q + 1 < end && q[1] == '\n')) {
+      piece.taken = false;
+      return;
+    }
+  }
+  auto give_up = [&] { piece.taken = false; };
+  while (p < end) {
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+    if (eol == nullptr) eol = end;
+    const char* le = eol > p && eol[-1] == '\r' ? eol - 1 : eol;
+    const char* const next = eol + 1;
+    while (p < le && Blank(*p)) ++p;
+    if (p == le || *p == '#') {
+      p = next;
+      continue;
+    }
+    const char* const keyword = p;
+    while (p < le && !Blank(*p)) ++p;
+    const std::string_view word(keyword, static_cast<size_t>(p - keyword));
+    if (word == "v" || word == "vn") {
+      aiVector3D xyz;
+      for (int k = 0; k < 3; ++k) {
+        while (p < le && Blank(*p)) ++p;
+        if (!ParseCoordinate(p, le, &xyz[static_cast<unsigned>(k)])) return give_up();
+      }
+      while (p < le && Blank(*p)) ++p;
+      if (p != le) return give_up();  // a fourth coordinate, a comment
+      (word.size() == 1 ? piece.v : piece.vn).push_back(xyz);
+    } else if (word == "f") {
+      unsigned count = 0;
+      for (;;) {
+        while (p < le && Blank(*p)) ++p;
+        if (p == le) break;
+        if (++count > 4) return give_up();  // assimp's ear clipping
+        int64_t v = 0, vt = 0, vn = 0;
+        if (!ParseIndex(p, le, &v)) return give_up();
+        if (p < le && *p == '/') {
+          ++p;
+          if (p < le && *p != '/' && !ParseIndex(p, le, &vt)) return give_up();
+          if (p < le && *p == '/') {
+            ++p;
+            if (!ParseIndex(p, le, &vn)) return give_up();
+          } else if (vt == 0) {
+            return give_up();  // "1/" 
+          }
+        }
+        if (p < le && !Blank(*p)) return give_up();
+        piece.cornerV.push_back(Code(v, piece.v.size()));
+        if (vn != 0) {
+          piece.cornerN.push_back(Code(vn, piece.vn.size()));
+          piece.anyNormal = true;
+        } else {
+          piece.cornerN.push_back(kNoIndex);
+          piece.allNormals = false;
+        }
+      }
+      if (count < 3) return give_up();  // the precheck's "truncated file?"
+      piece.faceSize.push_back(static_cast<uint8_t>(count));
+      piece.triangles += count - 2;
+    } else if (word == "o" || word == "g" || word == "vt" || word == "s" || word == "usemtl" ||
+               word == "mtllib") {
+      // No place in the mesh for texture coordinates, smoothing groups or materials; the
+      // object and group names only decide whether the file is plain.
+      const char* const rest = p;
+      if (std::memchr(rest, '#', static_cast<size_t>(le - rest)) != nullptr) return give_up();
+      const char* last = le;
+      while (last > rest && last[-1] == ' ') --last;
+      if (last > rest && last[-1] == '\\') return give_up();  // a continued line
+      if (word == "o" || word == "g") {
+        while (p < le && Blank(*p)) ++p;
+        const char* const name = p;
+        while (p < le && !Blank(*p)) ++p;
+        piece.names.emplace_back(word[0], std::string_view(name, static_cast<size_t>(p - name)));
+        while (p < le && Blank(*p)) ++p;
+        if (p != le) return give_up();  // several names
+      }
+    } else {
+      return give_up();  // lines, points, free-form geometry, anything unknown
+    }
+    p = next;
+  }
+}
+
+}  // namespace
+
+std::optional<Mesh> LoadObjParallel(const std::string& text, const LoadOptions& options) {
+  // Pieces of about 512 KiB, each starting at a line start.
+  constexpr size_t kPieceBytes = size_t{1} << 19;
+  const char* const begin = text.data();
+  const char* const end = begin + text.size();
+  std::vector<ObjPiece> pieces;
+  for (const char* p = begin; p < end;) {
+    const char* cut = p + std::min(kPieceBytes, static_cast<size_t>(end - p));
+    if (cut < end) {
+      const void* nl = std::memchr(cut, '\n', static_cast<size_t>(end - cut));
+      cut = nl == nullptr ? end : static_cast<const char*>(nl) + 1;
+    }
+    pieces.emplace_back();
+    pieces.back().begin = p;
+    pieces.back().end = cut;
+    p = cut;
+  }
+  std::atomic<bool> taken = true;
+  parallel::ForRanges(0, pieces.size(), 1, [&](size_t lo, size_t hi) {
+    for (size_t i = lo; i < hi && taken.load(std::memory_order_relaxed); ++i) {
+      ParsePiece(pieces[i]);
+      if (!pieces[i].taken) taken = false;
+    }
+  });
+  if (!taken) return std::nullopt;
+
+  // Where each piece's vertices, normals and corners start.
+  const size_t n = pieces.size();
+  std::vector<size_t> firstV(n + 1, 0), firstN(n + 1, 0), firstCorner(n + 1, 0);
+  uint64_t triangles = 0;
+  bool anyNormal = false, allNormals = true;
+  std::set<std::string_view> objectNames, groupNames;
+  for (size_t i = 0; i < n; ++i) {
+    const ObjPiece& piece = pieces[i];
+    firstV[i + 1] = firstV[i] + piece.v.size();
+    firstN[i + 1] = firstN[i] + piece.vn.size();
+    firstCorner[i + 1] = firstCorner[i] + 3 * piece.triangles;
+    triangles += piece.triangles;
+    anyNormal |= piece.anyNormal;
+    allNormals &= piece.allNormals;
+    // A repeated name merges meshes in assimp, which the plain path does not model.
+    for (const auto& [kind, name] : piece.names) {
+      if (!(kind == 'o' ? objectNames : groupNames).insert(name).second) return std::nullopt;
+    }
+  }
+  // No triangles, over the budget, normals on some corners only: the serial path's.
+  if (triangles == 0 || triangles > options.max_triangles || (anyNormal && !allNormals)) {
+    return std::nullopt;
+  }
+  const size_t vertexCount = firstV[n], normalCount = firstN[n];
+  if (vertexCount > UINT32_MAX || normalCount > UINT32_MAX || 3 * triangles > UINT32_MAX) {
+    return std::nullopt;
+  }
+
+  // The positions through the identity node transform, as MergeInstances computes them
+  // (1 * -0 + 0 is +0), and the file normals to unit length as the tinyobjloader reader
+  // does, every one here; an unusable one fails only when a corner uses it.
+  std::vector<aiVector3D> raw(vertexCount);
+  std::vector<Vec3> positions(vertexCount);
+  std::vector<Vec3> unit(normalCount);
+  std::vector<uint8_t> unusable(normalCount, 0);
+  const aiMatrix4x4 transform;
+  aiMatrix3x3 normalMatrix(transform);
+  normalMatrix.Inverse().Transpose();
+  parallel::ForRanges(0, n, 1, [&](size_t lo, size_t hi) {
+    for (size_t i = lo; i < hi; ++i) {
+      const ObjPiece& piece = pieces[i];
+      for (size_t k = 0; k < piece.v.size(); ++k) {
+        raw[firstV[i] + k] = piece.v[k];
+        const aiVector3D p = transform * piece.v[k];
+        positions[firstV[i] + k] = Vec3(p.x, p.y, p.z);
+      }
+      for (size_t k = 0; k < piece.vn.size(); ++k) {
+        aiVector3D v = piece.vn[k];
+        if (!Finite(v) || !(v.SquareLength() > 1e-24f)) {
+          unusable[firstN[i] + k] = 1;
+          continue;
+        }
+        v = normalMatrix * v;
+        const float len = v.Length();
+        v = len > 0.0f ? v / len : aiVector3D(0, 1, 0);
+        unit[firstN[i] + k] = Vec3(v.x, v.y, v.z);
+      }
+    }
+  });
+
+  // The corners of the triangles in file order, quads split as assimp splits them.
+  std::vector<uint32_t> vertexOf(firstCorner[n]), normalOf(anyNormal ? firstCorner[n] : 0);
+  parallel::ForRanges(0, n, 1, [&](size_t lo, size_t hi) {
+    for (size_t i = lo; i < hi && taken.load(std::memory_order_relaxed); ++i) {
+      const ObjPiece& piece = pieces[i];
+      const auto vStart = static_cast<int64_t>(firstV[i]), nStart = static_cast<int64_t>(firstN[i]);
+      size_t at = 0, out = firstCorner[i];
+      for (const uint8_t count : piece.faceSize) {
+        uint32_t v[4], vn[4] = {0, 0, 0, 0};
+        for (unsigned k = 0; k < count; ++k) {
+          const int64_t a = Resolve(piece.cornerV[at + k], vStart);
+          if (a < 0 || a >= static_cast<int64_t>(vertexCount)) {
+            taken = false;  // the precheck's message
+            return;
+          }
+          v[k] = static_cast<uint32_t>(a);
+          if (anyNormal) {
+            const int64_t b = Resolve(piece.cornerN[at + k], nStart);
+            if (b < 0 || b >= static_cast<int64_t>(normalCount) || unusable[static_cast<size_t>(b)]) {
+              taken = false;  // assimp's
+              return;
+            }
+            vn[k] = static_cast<uint32_t>(b);
+          }
+        }
+        unsigned order[6] = {0, 1, 2, 0, 1, 2};
+        unsigned corners = 3;
+        if (count == 4) {
+          const aiVector3D* quad[4] = {&raw[v[0]], &raw[v[1]], &raw[v[2]], &raw[v[3]]};
+          const unsigned s = QuadStart(quad);
+          const unsigned split[6] = {s, (s + 1) % 4, (s + 2) % 4, s, (s + 2) % 4, (s + 3) % 4};
+          std::copy(split, split + 6, order);
+          corners = 6;
+        }
+        for (unsigned k = 0; k < corners; ++k) {
+          vertexOf[out] = v[order[k]];
+          if (anyNormal) normalOf[out] = vn[order[k]];
+          ++out;
+        }
+        at += count;
+      }
+    }
+  });
+  if (!taken) return std::nullopt;
+  pieces = {};
+  raw = {};
+
+  if (!anyNormal) {
+    Mesh mesh;
+    mesh.positions = std::move(positions);
+    mesh.indices = std::move(vertexOf);
+    ComputeSmoothNormals(mesh, options.crease_angle_deg);
+    return mesh;
+  }
+  return io::JoinIdenticalVertices({positions, vertexOf, unit, normalOf});
+}
+
 }  // namespace fastshade::detail
 
 namespace fastshade::io {
@@ -256,8 +584,10 @@ bool PlainIndex(std::string_view part) {
   return std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
-Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
-  std::string text = ReadBytes(path);
+}  // namespace
+
+Prechecked PrecheckObjSerial(const std::string& path, std::string text,
+                             const LoadOptions& options) {
   const std::string& data = text;
   bool plain = true;
   std::set<std::string, std::less<>> objectNames, groupNames;
@@ -373,6 +703,25 @@ Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
   }};
 }
 
+namespace {
+
+constexpr std::string_view kBom = "\xEF\xBB\xBF";
+
+Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
+  std::string text = ReadBytes(path);
+  // A UTF-8 byte order mark (Windows editors write one) is not part of the first line.
+  if (std::string_view(text).starts_with(kBom)) text.erase(0, kBom.size());
+  // The parallel reader checks as it parses; whatever it does not take, a broken file
+  // included, goes through the serial precheck, which words the errors and picks
+  // tinyobjloader or assimp as before.
+  if (std::optional<Mesh> mesh = detail::LoadObjParallel(text, options)) {
+    auto shared = std::make_shared<Mesh>(std::move(*mesh));
+    return {[shared]() -> std::optional<Mesh> { return std::move(*shared); },
+            MeshCheck::kValidByConstruction};
+  }
+  return PrecheckObjSerial(path, std::move(text), options);
+}
+
 constexpr std::string_view kObjExtensions[] = {".obj"};
 
 }  // namespace
@@ -380,3 +729,16 @@ constexpr std::string_view kObjExtensions[] = {".obj"};
 constinit const ModelReader kObjReader = {kObjExtensions, PrecheckObj};
 
 }  // namespace fastshade::io
+
+namespace fastshade::detail {
+
+Mesh LoadObjSerial(const std::string& path, const LoadOptions& options) {
+  io::Prechecked prechecked = io::PrecheckObjSerial(path, io::ReadBytes(path), options);
+  std::optional<Mesh> mesh;
+  if (prechecked.readDirectly) mesh = prechecked.readDirectly();
+  if (!mesh) mesh = io::ReadWithAssimp(path, options);
+  ValidateMesh(*mesh, path);
+  return std::move(*mesh);
+}
+
+}  // namespace fastshade::detail

@@ -61,6 +61,21 @@ SCENES = {
     "missing.json": {"models": [{"file": "nope.obj"}]},
 }
 
+# What the parallel OBJ reader (src/io/obj_reader.cc) cuts, resolves and splits: relative
+# indices, quads (one concave), every corner form, CRLF with a byte order mark, groups and
+# materials (tests/test_obj_reader.cc has the same cases at size).
+OBJ_SEEDS = {
+    "parallel_relative_quads.obj": "o a\nv 0 0 0\nv 1 0 0.1\nv 1 1 0\nv 0 1 0.2\nf -4 -3 -2 -1\n"
+                                   "v 0 3 0\nv 2 3 0\nv 1 3 0.25\nv 1 3 2\nf -4 -1 -3 -2\nf 1 2 -1\n",
+    "parallel_forms.obj": "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                          "vn 0 0 1\nvn 0 0.6 0.8\ng one\nusemtl red\ns 1\nf 1/1/1 2/2/1 3/3/2\n"
+                          "g two\nf 2//1 4//2 3//2\n",
+    "parallel_texcoords.obj": "v -0 .5 5.\nv 1e2 -1.5E-2 2.e1\nv 0.1234567890123456789 3 -.25e+1\n"
+                              "vt 0 0\nvt 1 0\nf 1/1 2/2 3/-1\n",
+    "parallel_crlf_bom.obj": "\ufeffv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nvn 0 0 1\r\n"
+                             "f 1//1 2//1 3//1\r\n",
+}
+
 
 def copy(src, target, name=None):
     os.makedirs(os.path.join(OUT, target), exist_ok=True)
@@ -126,6 +141,9 @@ def main():
             target = {".obj": "obj", ".ply": "ply", ".stl": "stl", ".gltf": "gltf", ".glb": "gltf"}.get(ext)
             if target:
                 copy(os.path.join(base, name), target, folder.replace("/", "_") + "_" + name)
+    for name, text in OBJ_SEEDS.items():
+        with open(os.path.join(OUT, "obj", name), "w", encoding="utf-8", newline="") as f:
+            f.write(text)
     os.makedirs(os.path.join(OUT, "scene"), exist_ok=True)
     for name, doc in SCENES.items():
         with open(os.path.join(OUT, "scene", name), "w") as f:

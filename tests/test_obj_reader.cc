@@ -1,0 +1,278 @@
+// The parallel OBJ reader (src/io/obj_reader.cc, detail::LoadObjParallel) against the OBJ
+// path it replaced (detail::LoadObjSerial: the serial precheck, then tinyobjloader or
+// assimp): the same mesh, bit for bit, or the same message, on every OBJ of
+// tests/data/models, tests/data/bad, bench/models and assimp's test models
+// (/usr/share/assimp/models/OBJ, Debian's assimp-testmodels), and on generated files
+// for what those do not cover (relative indices across the pieces the file is cut into,
+// quads, every index form, CRLF, a byte order mark), on 1 and 2 threads.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fastshade/error.h"
+#include "fastshade/io.h"
+#include "fastshade/mesh.h"
+#include "io/model_reader.h"
+#include "util/parallel.h"
+
+namespace fastshade {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = FASTSHADE_TEST_DATA;
+const std::string kOut = FASTSHADE_TEST_OUT;
+const std::string kBenchModels = std::string(FASTSHADE_TEST_DATA) + "/../../bench/models";
+const std::string kAssimpModels = "/usr/share/assimp/models/OBJ";
+
+void ExpectSameMesh(const Mesh& a, const Mesh& b, const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  ASSERT_EQ(a.normals.size(), b.normals.size());
+  ASSERT_EQ(a.indices, b.indices);
+  // Bit for bit: the image must not depend on which reader ran.
+  EXPECT_EQ(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)), 0);
+}
+
+struct Outcome {
+  std::optional<Mesh> mesh;
+  std::string error;
+};
+
+template <class Load>
+Outcome Attempt(Load&& load) {
+  Outcome out;
+  try {
+    out.mesh = load();
+  } catch (const Error& e) {
+    out.error = e.what();
+  }
+  return out;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::string WriteText(const std::string& name, const std::string& text) {
+  const std::string path = kOut + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+// The OBJ files under `dir`, up to 8 MB each (the 1M-triangle benchmark tori are
+// measured, not tested).
+std::vector<std::string> ObjFilesUnder(const std::string& dir) {
+  std::vector<std::string> files;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    std::string ext = entry.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (entry.is_regular_file() && ext == ".obj" && entry.file_size() <= (8u << 20)) {
+      files.push_back(entry.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// LoadModel (the parallel reader where it takes the file) against the serial path, on
+// `threads` threads. Returns whether the parallel reader took the file.
+bool ExpectSameAsSerial(const std::string& path, int threads, const LoadOptions& options = {}) {
+  SCOPED_TRACE(path + " on " + std::to_string(threads) + " threads");
+  bool taken = false;
+  parallel::WithThreads(threads, [&] {
+    std::string text = ReadText(path);
+    if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
+    taken = detail::LoadObjParallel(text, options).has_value();
+    const Outcome fresh = Attempt([&] { return LoadModel(path, options); });
+    const Outcome serial = Attempt([&] { return detail::LoadObjSerial(path, options); });
+    EXPECT_EQ(fresh.error, serial.error);
+    EXPECT_EQ(fresh.mesh.has_value(), serial.mesh.has_value());
+    if (fresh.mesh && serial.mesh) ExpectSameMesh(*fresh.mesh, *serial.mesh, path);
+    // A file the parallel reader takes loads without an error.
+    if (taken) {
+      EXPECT_TRUE(fresh.mesh.has_value());
+    }
+  });
+  return taken;
+}
+
+TEST(ObjReader, SameAsTheSerialPathOnEveryModel) {
+  std::vector<std::string> files;
+  for (const std::string& dir : {kData + "/models", kData + "/bad", kBenchModels, kAssimpModels}) {
+    const auto found = ObjFilesUnder(dir);
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  ASSERT_GE(files.size(), 10u);
+  size_t taken = 0;
+  for (const std::string& path : files) {
+    bool took = false;
+    for (int threads : {1, 2}) took = ExpectSameAsSerial(path, threads);
+    taken += took;
+    if (!took) std::printf("left to the serial path: %s\n", path.c_str());
+  }
+  // The parallel reader is not bypassed: it takes the plain files of the test set and of
+  // the benchmarks (bench/models' icospheres and bunny at least).
+  EXPECT_GE(taken, 6u) << "of " << files.size();
+  std::printf("parallel reader took %zu of %zu OBJ files\n", taken, files.size());
+}
+
+TEST(ObjReader, ItTakesThePlainTestModels) {
+  for (const char* name : {"cube.obj", "tetra_nonormals.obj", "multi_group.obj"}) {
+    const std::string path = kData + "/models/" + name;
+    EXPECT_TRUE(detail::LoadObjParallel(ReadText(path), {}).has_value()) << name;
+  }
+}
+
+// A bumpy grid (non-planar quads, so the split matters; one concave quad) of rows x
+// columns quads and triangles, with `form` the corner form: "v", "v/vt", "v//vn",
+// "v/vt/vn", or "mixed" (each face another form, all with normals or all without), and
+// relative (negative) indices on every other row.
+std::string Grid(int rows, int columns, const std::string& form, const std::string& eol = "\n") {
+  const bool normals = form == "v//vn" || form == "v/vt/vn" || form == "mixed";
+  std::string text = "mtllib grid.mtl" + eol + "o grid" + eol;
+  auto num = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6f", x);
+    return std::string(buf);
+  };
+  std::string faces;
+  size_t vertices = 0;
+  int face = 0;
+  for (int j = 0; j <= rows; ++j) {
+    for (int i = 0; i <= columns; ++i) {
+      const double y = ((i * 7 + j * 3) % 5) / 7.0 + 0.001 * i;
+      text += "v " + num(i * 0.37) + " " + num(y) + " " + num(j * 0.41) + eol;
+      if (normals) text += "vn " + num(0.1 * (i % 3)) + " 1 " + num(0.05 * (j % 4)) + eol;
+      text += "vt " + num(i / double(columns)) + " " + num(j / double(rows)) + eol;
+      ++vertices;
+    }
+    if (j == 0) continue;
+    if (j == rows / 2) text += "g second" + eol + "usemtl other" + eol + "s 1" + eol;
+    // The quads between the row above and this one, written right after this row so that
+    // relative indices reach back across the pieces the reader cuts the file into.
+    const bool relative = j % 2 == 1;
+    auto id = [&](int i, int jj) -> std::string {
+      const long absolute = long(jj) * (columns + 1) + i + 1;
+      return std::to_string(relative ? absolute - long(vertices) - 1 : absolute);
+    };
+    auto corner = [&](int i, int jj) {
+      const std::string v = id(i, jj);
+      std::string f = form == "mixed" ? std::vector<std::string>{"v//vn", "v/vt/vn"}[face % 2] : form;
+      if (f == "v") return v;
+      if (f == "v/vt") return v + "/" + v;
+      if (f == "v//vn") return v + "//" + v;
+      return v + "/" + v + "/" + v;
+    };
+    for (int i = 0; i < columns; ++i, ++face) {
+      if ((i + j) % 3 == 0) {
+        text += "f " + corner(i, j - 1) + " " + corner(i, j) + " " + corner(i + 1, j - 1) + eol;
+        text += "f " + corner(i + 1, j - 1) + "\t" + corner(i, j) + " " + corner(i + 1, j) + " " + eol;
+      } else {
+        text += "f " + corner(i, j - 1) + " " + corner(i, j) + " " + corner(i + 1, j) + "  " +
+                corner(i + 1, j - 1) + eol;
+      }
+    }
+  }
+  // A concave quad: the dent at its third corner.
+  text += "# a dent" + eol + "v 0 3 0" + eol + "v 2 3 0" + eol + "v 1 3 0.25" + eol + "v 1 3 2" + eol;
+  if (normals) text += "vn 0 1 0" + eol;
+  const std::string n = normals ? "//-1" : "";
+  text += "f -4" + n + " -1" + n + " -3" + n + " -2" + n + eol;
+  return text;
+}
+
+TEST(ObjReader, GeneratedCasesOnOneAndTwoThreads) {
+  struct Case {
+    std::string name, text;
+  };
+  std::vector<Case> cases;
+  for (const char* form : {"v", "v/vt", "v//vn", "v/vt/vn", "mixed"}) {
+    std::string name = form;
+    std::replace(name.begin(), name.end(), '/', '_');
+    cases.push_back({"grid_" + name + ".obj", Grid(12, 12, form)});
+    // Several MB: many pieces, relative indices reaching into the piece before.
+    cases.push_back({"big_grid_" + name + ".obj", Grid(150, 150, form)});
+    EXPECT_GT(cases.back().text.size(), size_t{3} << 19) << "fewer than 3 pieces";
+  }
+  cases.push_back({"grid_crlf.obj", Grid(40, 40, "v//vn", "\r\n")});
+  cases.push_back({"no_final_newline.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3"});
+  cases.push_back({"numbers.obj", "v -0 .5 5.\nv 1e2 -1.5E-2 2.e1\nv 0.1234567890123456789 3 -.25e+1\n"
+                                  "f 1 2 3\n"});
+  for (const Case& c : cases) {
+    const std::string path = WriteText(c.name, c.text);
+    for (int threads : {1, 2}) {
+      EXPECT_TRUE(ExpectSameAsSerial(path, threads)) << c.name << " not taken";
+      LoadOptions creased;
+      creased.crease_angle_deg = 30.0f;
+      ExpectSameAsSerial(path, threads, creased);
+    }
+  }
+}
+
+TEST(ObjReader, ByteOrderMarkIsSkipped) {
+  const std::string text = Grid(6, 6, "v//vn");
+  const std::string plain = WriteText("bomless.obj", text);
+  const std::string bom = WriteText("bom.obj", "\xEF\xBB\xBF" + text);
+  ExpectSameMesh(LoadModel(bom), detail::LoadObjSerial(plain), bom);
+}
+
+// What the parallel reader leaves to the serial path: the same errors, the same meshes.
+TEST(ObjReader, LeavesTheRestToTheSerialPath) {
+  struct Case {
+    const char* name;
+    const char* text;
+  };
+  const Case cases[] = {
+      {"some_normals.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2 4 3\n"},
+      {"zero_normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n"},
+      {"pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\nf 1 2 3 4 5\n"},
+      {"continued.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n 3\n"},
+      {"repeated.obj", "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\no b\nf 2 4 3\no a\nf 1 3 4\n"},
+      {"comment_after.obj", "v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"w.obj", "v 0 0 0 1\nv 1 0 0 2\nv 0 1 0 1\nf 1 2 3\n"},
+      {"nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"lone_cr.obj", "v 0 0 0\rv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nf 1 2 3\n"},
+      {"relative_too_far.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n"},
+      {"index_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
+      {"out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+      {"normal_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n"},
+      {"texcoord_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/0 2/1 3/1\n"},
+      {"short_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"},
+      {"short_vertex.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"},
+      {"bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"},
+      {"comma.obj", "v 0,5 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"empty_texcoord.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/ 2/ 3/\n"},
+      {"control.obj", "v 0 0 0\nv 1 0 0\x01\nv 0 1 0\nf 1 2 3\n"},
+      {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = WriteText(c.name, c.text);
+    EXPECT_FALSE(detail::LoadObjParallel(c.text, {}).has_value()) << c.name;
+    for (int threads : {1, 2}) ExpectSameAsSerial(path, threads);
+  }
+}
+
+TEST(ObjReader, TriangleBudgetIsTheSerialPathsMessage) {
+  const std::string path = WriteText("budget.obj", Grid(4, 4, "v"));
+  LoadOptions options;
+  options.max_triangles = 5;
+  EXPECT_FALSE(detail::LoadObjParallel(ReadText(path), options).has_value());
+  ExpectSameAsSerial(path, 2, options);
+}
+
+}  // namespace
+}  // namespace fastshade
