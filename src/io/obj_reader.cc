@@ -24,10 +24,12 @@
 #include <algorithm>
 #include <atomic>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <istream>
 #include <memory>
 #include <optional>
@@ -44,6 +46,7 @@
 #include "io/ai_vector.h"
 #include "io/model_reader.h"
 #include "io/reader_util.h"
+#include "util/fresh_memory.h"
 #include "util/parallel.h"
 
 namespace fastshade::detail {
@@ -242,34 +245,35 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
 
 // --- the parallel reader ------------------------------------------------------------------
 //
-// The file is cut at line starts into pieces that are parsed on every thread into arrays
-// of their own (coordinates, faces with their index tokens as written); the pieces' counts
-// then give each piece its first vertex and normal, which resolve the relative indices,
-// and a second parallel pass writes the triangles' corners where the triangle counts put
-// them. It takes only what it reproduces exactly, the plain files of the tinyobjloader
-// reader above (the same numbers, through assimp's parser; the same quad split; the same
-// welds), and gives up (nullopt) on anything else, errors included: the serial precheck
-// then words the error or hands the file to tinyobjloader or assimp as before, so that a
-// file gives the same mesh or the same message whichever path runs.
+// The file is cut at line starts into pieces that are read on every thread, twice: a
+// first pass counts each piece's vertices, normals and triangles (and checks that it is
+// text), which gives every piece where its vertices, normals and corners go in the
+// mesh's arrays and the vertex and normal counts that resolve its relative indices; the
+// second parses the piece straight into those arrays. Then the quads are split (they may
+// name vertices further on) and the coordinates transformed, in parallel too. Nothing is
+// allocated per piece: on these VMs fresh memory costs more to fault in than to fill
+// (util/fresh_memory.h), so the arrays are the mesh's own, allocated once, advised for
+// huge pages.
+//
+// It takes only what it reproduces exactly, the plain files of the tinyobjloader reader
+// above (the same numbers, through assimp's parser; the same quad split; the same welds),
+// and gives up (nullopt) on anything else, errors included: the serial precheck then
+// words the error or hands the file to tinyobjloader or assimp as before, so that a file
+// gives the same mesh or the same message whichever path runs.
 
 namespace {
 
-// A corner's index as written: absolute (1-based in the file, stored 0-based) or relative
-// to the piece's count so far, resolved once the pieces before it are counted.
-constexpr int64_t kNoIndex = INT64_MIN;
-constexpr int64_t Absolute(int64_t zeroBased) { return zeroBased * 2; }
-constexpr int64_t Relative(int64_t fromPieceStart) { return fromPieceStart * 2 + 1; }
-inline int64_t Resolve(int64_t code, int64_t pieceStart) {
-  return (code & 1) != 0 ? pieceStart + (code >> 1) : code >> 1;
-}
+// The first corner of a quad's six slots until the quads are split: the slots hold the
+// marker, the four corners as written, and one unused.
+constexpr uint32_t kQuad = UINT32_MAX;
 
 struct ObjPiece {
   const char* begin = nullptr;
   const char* end = nullptr;
-  std::vector<aiVector3D> v, vn;
-  std::vector<uint8_t> faceSize;       // 3 or 4 corners
-  std::vector<int64_t> cornerV, cornerN;  // per corner, coded as above (kNoIndex: none)
-  uint64_t triangles = 0;
+  // From the first pass.
+  size_t vertices = 0, normals = 0, triangles = 0;
+  bool quads = false;
+  // From the second.
   bool anyNormal = false, allNormals = true;
   std::vector<std::pair<char, std::string_view>> names;  // 'o' or 'g', in file order
   bool taken = true;  // false: something only the serial path handles
@@ -277,6 +281,55 @@ struct ObjPiece {
 
 inline bool Blank(char c) { return c == ' ' || c == '\t'; }
 inline bool Digit(char c) { return c >= '0' && c <= '9'; }
+
+// The line at p: its end without the '\r' of a CRLF (le), the next line's start (returned).
+inline const char* LineEnd(const char* p, const char* end, const char** le) {
+  const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+  if (eol == nullptr) eol = end;
+  *le = eol > p && eol[-1] == '\r' ? eol - 1 : eol;
+  return eol + 1;
+}
+
+// Skips blanks, then the word there; returns it.
+inline std::string_view Word(const char*& p, const char* le) {
+  while (p < le && Blank(*p)) ++p;
+  const char* const start = p;
+  while (p < le && !Blank(*p)) ++p;
+  return {start, static_cast<size_t>(p - start)};
+}
+
+// The first pass: text only, with '\r' only before '\n' (tinyobjloader ends lines at a
+// lone '\r', the precheck does not; vertical tabs and form feeds split words differently
+// too), the counts, faces of 3 or 4 corners (assimp ear-clips the others).
+void CountPiece(ObjPiece& piece) {
+  for (const char* q = piece.begin; q < piece.end; ++q) {
+    const auto c = static_cast<unsigned char>(*q);
+    if (c < 0x20 && c != '\t' && c != '\n' && !(c == '\r' && q + 1 < piece.end && q[1] == '\n')) {
+      piece.taken = false;
+      return;
+    }
+  }
+  for (const char* p = piece.begin; p < piece.end;) {
+    const char* le;
+    const char* const next = LineEnd(p, piece.end, &le);
+    const std::string_view word = Word(p, le);
+    if (word == "v") {
+      ++piece.vertices;
+    } else if (word == "vn") {
+      ++piece.normals;
+    } else if (word == "f") {
+      size_t corners = 0;
+      while (!Word(p, le).empty()) ++corners;
+      if (corners < 3 || corners > 4) {
+        piece.taken = false;
+        return;
+      }
+      piece.triangles += corners - 2;
+      piece.quads |= corners == 4;
+    }
+    p = next;
+  }
+}
 
 // One coordinate: an optional minus, digits with an optional point (or a point and
 // digits), an optional exponent of up to 3 digits, then a blank or the line's end. The
@@ -313,89 +366,105 @@ inline bool ParseCoordinate(const char*& p, const char* le, float* out) {
   return true;
 }
 
-// One index of a face corner: an optional minus and 1 to 10 digits, not zero, below 2^32.
-inline bool ParseIndex(const char*& p, const char* le, int64_t* out) {
+// One index of a face corner, 0-based: an optional minus and 1 to 10 digits, not zero;
+// a negative one counts back from `before` (the count so far), and the result must lie
+// in [0, count).
+inline bool ParseIndex(const char*& p, const char* le, size_t before, size_t count, uint32_t* out) {
   const bool negative = p < le && *p == '-';
   const char* q = p + negative;
   const char* digits = q;
   int64_t value = 0;
   while (q < le && Digit(*q) && q - digits < 11) value = value * 10 + (*q++ - '0');
-  if (q == digits || q - digits > 10 || value == 0 || value > UINT32_MAX) return false;
-  *out = negative ? -value : value;
+  if (q == digits || q - digits > 10 || value == 0) return false;
+  const int64_t index = negative ? static_cast<int64_t>(before) - value : value - 1;
+  if (index < 0 || index >= static_cast<int64_t>(count)) return false;
+  *out = static_cast<uint32_t>(index);
   p = q;
   return true;
 }
 
-inline int64_t Code(int64_t index, size_t countSoFar) {
-  return index > 0 ? Absolute(index - 1) : Relative(static_cast<int64_t>(countSoFar) + index);
+// A texture coordinate index, unused but checked as tinyobjloader checks it (not zero).
+inline bool SkipIndex(const char*& p, const char* le) {
+  const char* q = p + (p < le && *p == '-');
+  const char* digits = q;
+  bool nonZero = false;
+  while (q < le && Digit(*q)) nonZero |= *q++ != '0';
+  if (q == digits || q - digits > 10 || !nonZero) return false;
+  p = q;
+  return true;
 }
 
-void ParsePiece(ObjPiece& piece) {
-  const char* p = piece.begin;
-  const char* const end = piece.end;
-  // Text only, with '\r' only before '\n': tinyobjloader ends lines at a lone '\r', the
-  // precheck does not; vertical tabs and form feeds split words differently too.
-  for (const char* q = p; q < end; ++q) {
-    const auto c = static_cast<unsigned char>(*q);
-    if (c < 0x20 && c != '\t' && c != '\n' && !(c == '\r' && q + 1 < end && q[1] == '\n')) {
-      piece.taken = false;
-      return;
-    }
-  }
+// Where the second pass writes a piece: the mesh's arrays at the piece's offsets.
+struct ObjOutput {
+  Vec3* positions;  // the file's coordinates until the transform
+  Vec3* normals;    // likewise
+  uint32_t* vertexOf;
+  uint32_t* normalOf;  // null when the file has no normals
+  size_t vertexCount, normalCount;
+};
+
+void ParsePiece(ObjPiece& piece, size_t firstV, size_t firstN, size_t firstCorner,
+                const ObjOutput& out) {
   auto give_up = [&] { piece.taken = false; };
-  while (p < end) {
-    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
-    if (eol == nullptr) eol = end;
-    const char* le = eol > p && eol[-1] == '\r' ? eol - 1 : eol;
-    const char* const next = eol + 1;
+  size_t v = firstV, n = firstN, corner = firstCorner;
+  for (const char* p = piece.begin; p < piece.end;) {
+    const char* le;
+    const char* const next = LineEnd(p, piece.end, &le);
     while (p < le && Blank(*p)) ++p;
     if (p == le || *p == '#') {
       p = next;
       continue;
     }
-    const char* const keyword = p;
-    while (p < le && !Blank(*p)) ++p;
-    const std::string_view word(keyword, static_cast<size_t>(p - keyword));
+    const std::string_view word = Word(p, le);
     if (word == "v" || word == "vn") {
-      aiVector3D xyz;
-      for (int k = 0; k < 3; ++k) {
+      float xyz[3];
+      for (float& c : xyz) {
         while (p < le && Blank(*p)) ++p;
-        if (!ParseCoordinate(p, le, &xyz[static_cast<unsigned>(k)])) return give_up();
+        if (!ParseCoordinate(p, le, &c)) return give_up();
       }
       while (p < le && Blank(*p)) ++p;
       if (p != le) return give_up();  // a fourth coordinate, a comment
-      (word.size() == 1 ? piece.v : piece.vn).push_back(xyz);
+      (word.size() == 1 ? out.positions[v++] : out.normals[n++]) = Vec3(xyz[0], xyz[1], xyz[2]);
     } else if (word == "f") {
+      uint32_t vi[4], ni[4];
       unsigned count = 0;
       for (;;) {
         while (p < le && Blank(*p)) ++p;
         if (p == le) break;
-        if (++count > 4) return give_up();  // assimp's ear clipping
-        int64_t v = 0, vt = 0, vn = 0;
-        if (!ParseIndex(p, le, &v)) return give_up();
+        // The first pass counted 3 or 4 words on this line.
+        bool normal = false;
+        if (!ParseIndex(p, le, v, out.vertexCount, &vi[count])) return give_up();
         if (p < le && *p == '/') {
           ++p;
-          if (p < le && *p != '/' && !ParseIndex(p, le, &vt)) return give_up();
+          const bool texcoord = p < le && *p != '/';
+          if (texcoord && !SkipIndex(p, le)) return give_up();
           if (p < le && *p == '/') {
             ++p;
-            if (!ParseIndex(p, le, &vn)) return give_up();
-          } else if (vt == 0) {
-            return give_up();  // "1/" 
+            if (!ParseIndex(p, le, n, out.normalCount, &ni[count])) return give_up();
+            normal = true;
+          } else if (!texcoord) {
+            return give_up();  // "1/"
           }
         }
         if (p < le && !Blank(*p)) return give_up();
-        piece.cornerV.push_back(Code(v, piece.v.size()));
-        if (vn != 0) {
-          piece.cornerN.push_back(Code(vn, piece.vn.size()));
+        if (normal) {
           piece.anyNormal = true;
         } else {
-          piece.cornerN.push_back(kNoIndex);
           piece.allNormals = false;
+          ni[count] = 0;
         }
+        ++count;
       }
-      if (count < 3) return give_up();  // the precheck's "truncated file?"
-      piece.faceSize.push_back(static_cast<uint8_t>(count));
-      piece.triangles += count - 2;
+      if (count == 3) {
+        std::copy(vi, vi + 3, out.vertexOf + corner);
+        if (out.normalOf != nullptr) std::copy(ni, ni + 3, out.normalOf + corner);
+        corner += 3;
+      } else {
+        out.vertexOf[corner] = kQuad;
+        std::copy(vi, vi + 4, out.vertexOf + corner + 1);
+        if (out.normalOf != nullptr) std::copy(ni, ni + 4, out.normalOf + corner + 1);
+        corner += 6;
+      }
     } else if (word == "o" || word == "g" || word == "vt" || word == "s" || word == "usemtl" ||
                word == "mtllib") {
       // No place in the mesh for texture coordinates, smoothing groups or materials; the
@@ -406,17 +475,18 @@ void ParsePiece(ObjPiece& piece) {
       while (last > rest && last[-1] == ' ') --last;
       if (last > rest && last[-1] == '\\') return give_up();  // a continued line
       if (word == "o" || word == "g") {
-        while (p < le && Blank(*p)) ++p;
-        const char* const name = p;
-        while (p < le && !Blank(*p)) ++p;
-        piece.names.emplace_back(word[0], std::string_view(name, static_cast<size_t>(p - name)));
-        while (p < le && Blank(*p)) ++p;
-        if (p != le) return give_up();  // several names
+        piece.names.emplace_back(word[0], Word(p, le));
+        if (!Word(p, le).empty()) return give_up();  // several names
       }
     } else {
       return give_up();  // lines, points, free-form geometry, anything unknown
     }
     p = next;
+  }
+  // The two passes agree on every line they both take; defensive.
+  if (v != firstV + piece.vertices || n != firstN + piece.normals ||
+      corner != firstCorner + 3 * piece.triangles) {
+    give_up();
   }
 }
 
@@ -439,27 +509,50 @@ std::optional<Mesh> LoadObjParallel(const std::string& text, const LoadOptions& 
     pieces.back().end = cut;
     p = cut;
   }
+  const size_t n = pieces.size();
   std::atomic<bool> taken = true;
-  parallel::ForRanges(0, pieces.size(), 1, [&](size_t lo, size_t hi) {
-    for (size_t i = lo; i < hi && taken.load(std::memory_order_relaxed); ++i) {
-      ParsePiece(pieces[i]);
-      if (!pieces[i].taken) taken = false;
-    }
-  });
+  auto eachPiece = [&](auto&& body) {
+    parallel::ForRanges(0, n, 1, [&](size_t lo, size_t hi) {
+      for (size_t i = lo; i < hi && taken.load(std::memory_order_relaxed); ++i) {
+        body(i);
+        if (!pieces[i].taken) taken = false;
+      }
+    });
+  };
+  eachPiece([&](size_t i) { CountPiece(pieces[i]); });
   if (!taken) return std::nullopt;
 
   // Where each piece's vertices, normals and corners start.
-  const size_t n = pieces.size();
   std::vector<size_t> firstV(n + 1, 0), firstN(n + 1, 0), firstCorner(n + 1, 0);
-  uint64_t triangles = 0;
+  bool quads = false;
+  for (size_t i = 0; i < n; ++i) {
+    firstV[i + 1] = firstV[i] + pieces[i].vertices;
+    firstN[i + 1] = firstN[i] + pieces[i].normals;
+    firstCorner[i + 1] = firstCorner[i] + 3 * pieces[i].triangles;
+    quads |= pieces[i].quads;
+  }
+  const size_t vertexCount = firstV[n], normalCount = firstN[n], corners = firstCorner[n];
+  // No triangles or over the budget: the serial path's messages. The indices must leave
+  // kQuad free.
+  if (corners == 0 || corners / 3 > options.max_triangles || vertexCount >= kQuad ||
+      normalCount >= kQuad || corners >= kQuad) {
+    return std::nullopt;
+  }
+
+  std::vector<Vec3> positions, normals;
+  std::vector<uint32_t> vertexOf, normalOf;
+  ResizeFresh(positions, vertexCount);
+  ResizeFresh(normals, normalCount);
+  ResizeFresh(vertexOf, corners);
+  if (normalCount > 0) ResizeFresh(normalOf, corners);
+  const ObjOutput out{positions.data(), normals.data(), vertexOf.data(),
+                      normalCount > 0 ? normalOf.data() : nullptr, vertexCount, normalCount};
+  eachPiece([&](size_t i) { ParsePiece(pieces[i], firstV[i], firstN[i], firstCorner[i], out); });
+  if (!taken) return std::nullopt;
+
   bool anyNormal = false, allNormals = true;
   std::set<std::string_view> objectNames, groupNames;
-  for (size_t i = 0; i < n; ++i) {
-    const ObjPiece& piece = pieces[i];
-    firstV[i + 1] = firstV[i] + piece.v.size();
-    firstN[i + 1] = firstN[i] + piece.vn.size();
-    firstCorner[i + 1] = firstCorner[i] + 3 * piece.triangles;
-    triangles += piece.triangles;
+  for (const ObjPiece& piece : pieces) {
     anyNormal |= piece.anyNormal;
     allNormals &= piece.allNormals;
     // A repeated name merges meshes in assimp, which the plain path does not model.
@@ -467,102 +560,81 @@ std::optional<Mesh> LoadObjParallel(const std::string& text, const LoadOptions& 
       if (!(kind == 'o' ? objectNames : groupNames).insert(name).second) return std::nullopt;
     }
   }
-  // No triangles, over the budget, normals on some corners only: the serial path's.
-  if (triangles == 0 || triangles > options.max_triangles || (anyNormal && !allNormals)) {
-    return std::nullopt;
-  }
-  const size_t vertexCount = firstV[n], normalCount = firstN[n];
-  if (vertexCount > UINT32_MAX || normalCount > UINT32_MAX || 3 * triangles > UINT32_MAX) {
-    return std::nullopt;
-  }
+  // Normals on some corners only: assimp decides per mesh.
+  if (anyNormal && !allNormals) return std::nullopt;
 
-  // The positions through the identity node transform, as MergeInstances computes them
-  // (1 * -0 + 0 is +0), and the file normals to unit length as the tinyobjloader reader
-  // does, every one here; an unusable one fails only when a corner uses it.
-  std::vector<aiVector3D> raw(vertexCount);
-  std::vector<Vec3> positions(vertexCount);
-  std::vector<Vec3> unit(normalCount);
-  std::vector<uint8_t> unusable(normalCount, 0);
+  // The file normals to unit length as the tinyobjloader reader does them, every one
+  // here; an unusable one fails the file only where a corner uses it (below).
   const aiMatrix4x4 transform;
   aiMatrix3x3 normalMatrix(transform);
   normalMatrix.Inverse().Transpose();
-  parallel::ForRanges(0, n, 1, [&](size_t lo, size_t hi) {
-    for (size_t i = lo; i < hi; ++i) {
-      const ObjPiece& piece = pieces[i];
-      for (size_t k = 0; k < piece.v.size(); ++k) {
-        raw[firstV[i] + k] = piece.v[k];
-        const aiVector3D p = transform * piece.v[k];
-        positions[firstV[i] + k] = Vec3(p.x, p.y, p.z);
-      }
-      for (size_t k = 0; k < piece.vn.size(); ++k) {
-        aiVector3D v = piece.vn[k];
+  std::vector<uint8_t> unusable(anyNormal ? normalCount : 0, 0);
+  if (anyNormal) {
+    parallel::ForRanges(0, normalCount, size_t{1} << 15, [&](size_t lo, size_t hi) {
+      for (size_t k = lo; k < hi; ++k) {
+        aiVector3D v(normals[k].x, normals[k].y, normals[k].z);
         if (!Finite(v) || !(v.SquareLength() > 1e-24f)) {
-          unusable[firstN[i] + k] = 1;
+          unusable[k] = 1;
           continue;
         }
         v = normalMatrix * v;
         const float len = v.Length();
         v = len > 0.0f ? v / len : aiVector3D(0, 1, 0);
-        unit[firstN[i] + k] = Vec3(v.x, v.y, v.z);
+        normals[k] = Vec3(v.x, v.y, v.z);
+      }
+    });
+  }
+
+  // The quads split as assimp splits them, on the file's coordinates; the normals used
+  // checked.
+  eachPiece([&](size_t i) {
+    for (size_t c = firstCorner[i]; c < firstCorner[i + 1];) {
+      if (quads && vertexOf[c] == kQuad) {
+        uint32_t q[4], qn[4] = {0, 0, 0, 0};
+        std::copy(&vertexOf[c + 1], &vertexOf[c + 5], q);
+        if (anyNormal) std::copy(&normalOf[c + 1], &normalOf[c + 5], qn);
+        aiVector3D corner[4];
+        for (unsigned k = 0; k < 4; ++k) corner[k] = aiVector3D(positions[q[k]].x, positions[q[k]].y, positions[q[k]].z);
+        const aiVector3D* quad[4] = {&corner[0], &corner[1], &corner[2], &corner[3]};
+        const unsigned s = QuadStart(quad);
+        const unsigned split[6] = {s, (s + 1) % 4, (s + 2) % 4, s, (s + 2) % 4, (s + 3) % 4};
+        for (unsigned k = 0; k < 6; ++k) {
+          vertexOf[c + k] = q[split[k]];
+          if (anyNormal) normalOf[c + k] = qn[split[k]];
+        }
+        c += 6;
+      } else {
+        c += 3;
       }
     }
-  });
-
-  // The corners of the triangles in file order, quads split as assimp splits them.
-  std::vector<uint32_t> vertexOf(firstCorner[n]), normalOf(anyNormal ? firstCorner[n] : 0);
-  parallel::ForRanges(0, n, 1, [&](size_t lo, size_t hi) {
-    for (size_t i = lo; i < hi && taken.load(std::memory_order_relaxed); ++i) {
-      const ObjPiece& piece = pieces[i];
-      const auto vStart = static_cast<int64_t>(firstV[i]), nStart = static_cast<int64_t>(firstN[i]);
-      size_t at = 0, out = firstCorner[i];
-      for (const uint8_t count : piece.faceSize) {
-        uint32_t v[4], vn[4] = {0, 0, 0, 0};
-        for (unsigned k = 0; k < count; ++k) {
-          const int64_t a = Resolve(piece.cornerV[at + k], vStart);
-          if (a < 0 || a >= static_cast<int64_t>(vertexCount)) {
-            taken = false;  // the precheck's message
-            return;
-          }
-          v[k] = static_cast<uint32_t>(a);
-          if (anyNormal) {
-            const int64_t b = Resolve(piece.cornerN[at + k], nStart);
-            if (b < 0 || b >= static_cast<int64_t>(normalCount) || unusable[static_cast<size_t>(b)]) {
-              taken = false;  // assimp's
-              return;
-            }
-            vn[k] = static_cast<uint32_t>(b);
-          }
-        }
-        unsigned order[6] = {0, 1, 2, 0, 1, 2};
-        unsigned corners = 3;
-        if (count == 4) {
-          const aiVector3D* quad[4] = {&raw[v[0]], &raw[v[1]], &raw[v[2]], &raw[v[3]]};
-          const unsigned s = QuadStart(quad);
-          const unsigned split[6] = {s, (s + 1) % 4, (s + 2) % 4, s, (s + 2) % 4, (s + 3) % 4};
-          std::copy(split, split + 6, order);
-          corners = 6;
-        }
-        for (unsigned k = 0; k < corners; ++k) {
-          vertexOf[out] = v[order[k]];
-          if (anyNormal) normalOf[out] = vn[order[k]];
-          ++out;
-        }
-        at += count;
+    if (anyNormal) {
+      for (size_t c = firstCorner[i]; c < firstCorner[i + 1]; ++c) {
+        if (unusable[normalOf[c]]) pieces[i].taken = false;  // assimp computes them
       }
     }
   });
   if (!taken) return std::nullopt;
+
+  // The positions through the identity node transform, as MergeInstances computes them
+  // (1 * -0 + 0 is +0).
+  parallel::ForRanges(0, vertexCount, size_t{1} << 15, [&](size_t lo, size_t hi) {
+    for (size_t k = lo; k < hi; ++k) {
+      const aiVector3D p = transform * aiVector3D(positions[k].x, positions[k].y, positions[k].z);
+      positions[k] = Vec3(p.x, p.y, p.z);
+    }
+  });
   pieces = {};
-  raw = {};
 
   if (!anyNormal) {
+    // As the assimp path: every corner to ComputeSmoothNormals, which welds by position in
+    // corner order (unused vertices drop out).
     Mesh mesh;
     mesh.positions = std::move(positions);
     mesh.indices = std::move(vertexOf);
     ComputeSmoothNormals(mesh, options.crease_angle_deg);
     return mesh;
   }
-  return io::JoinIdenticalVertices({positions, vertexOf, unit, normalOf});
+  return io::JoinIdenticalVertices({positions, vertexOf, normals, normalOf});
 }
 
 }  // namespace fastshade::detail
@@ -707,8 +779,25 @@ namespace {
 
 constexpr std::string_view kBom = "\xEF\xBB\xBF";
 
+// ReadBytes, into memory advised for huge pages: a big file's text is the biggest array
+// of the load, and its page faults cost more than the read.
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<size_t>(in.tellg());
+  in.seekg(0);
+  std::string text;
+  text.reserve(size);
+  detail::AdviseHugePages(text.data(), size);
+  text.resize(size);
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (static_cast<size_t>(in.gcount()) != size) Fail(path, "read error");
+  return text;
+}
+
 Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
-  std::string text = ReadBytes(path);
+  std::string text = ReadText(path);
   // A UTF-8 byte order mark (Windows editors write one) is not part of the first line.
   if (std::string_view(text).starts_with(kBom)) text.erase(0, kBom.size());
   // The parallel reader checks as it parses; whatever it does not take, a broken file
