@@ -211,6 +211,14 @@ TEST(ObjReader, GeneratedCasesOnOneAndTwoThreads) {
   cases.push_back({"no_final_newline.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3"});
   cases.push_back({"numbers.obj", "v -0 .5 5.\nv 1e2 -1.5E-2 2.e1\nv 0.1234567890123456789 3 -.25e+1\n"
                                   "f 1 2 3\n"});
+  // A page-sized file (the reader maps the file) ending in a digit, read instead, and one
+  // ending in a line feed.
+  for (const char* tail : {"f 1 2 3", "f 1 2 3\n"}) {
+    std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n#";
+    text += std::string(4096 - text.size() - std::strlen(tail) - 1, 'x') + "\n" + tail;
+    ASSERT_EQ(text.size(), 4096u);
+    cases.push_back({std::strlen(tail) == 7 ? "page_digit.obj" : "page_newline.obj", text});
+  }
   for (const Case& c : cases) {
     const std::string path = WriteText(c.name, c.text);
     for (int threads : {1, 2}) {

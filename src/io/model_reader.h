@@ -91,12 +91,13 @@ Mesh LoadBinaryStl(const std::string& path, uint32_t triangles, const LoadOption
 std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::string& data,
                                        const LoadOptions& options);
 
-// The parallel OBJ reader (io/obj_reader.cc) on a file's text (NUL-terminated, as a
-// std::string is; a UTF-8 byte order mark already removed): the mesh LoadObjWithTinyobj
-// gives after the serial precheck passes the text, bit for bit, for the files it takes;
-// nullopt for every other file, broken ones included, which the caller then hands to
-// io::PrecheckObjSerial.
-std::optional<Mesh> LoadObjParallel(const std::string& text, const LoadOptions& options);
+// The parallel OBJ reader (io/obj_reader.cc) on a file's text (a UTF-8 byte order mark
+// already removed), which must end in a line feed or be followed by a readable byte that
+// is not part of a number (the NUL of a std::string, a map's zero padding): the mesh
+// LoadObjWithTinyobj gives after the serial precheck passes the text, bit for bit, for
+// the files it takes; nullopt for every other file, broken ones included, which the
+// caller then hands to io::PrecheckObjSerial.
+std::optional<Mesh> LoadObjParallel(std::string_view text, const LoadOptions& options);
 
 // The OBJ path before the parallel reader, for the tests and measurements that compare
 // the two: the serial precheck, then tinyobjloader or assimp, then ValidateMesh; throws

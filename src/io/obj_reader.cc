@@ -21,6 +21,11 @@
 #include <assimp/types.h>  // aiVector3D and the matrices, with their inline operators
 #include <tiny_obj_loader.h>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -302,12 +307,20 @@ inline std::string_view Word(const char*& p, const char* le) {
 // lone '\r', the precheck does not; vertical tabs and form feeds split words differently
 // too), the counts, faces of 3 or 4 corners (assimp ear-clips the others).
 void CountPiece(ObjPiece& piece) {
+  // Without an early exit, so that the compiler vectorizes it; the '\r's after.
+  unsigned bad = 0;
   for (const char* q = piece.begin; q < piece.end; ++q) {
     const auto c = static_cast<unsigned char>(*q);
-    if (c < 0x20 && c != '\t' && c != '\n' && !(c == '\r' && q + 1 < piece.end && q[1] == '\n')) {
-      piece.taken = false;
-      return;
-    }
+    bad |= static_cast<unsigned>(c < 0x20) & (c != '\t') & (c != '\n') & (c != '\r');
+  }
+  for (const char* q = piece.begin; bad == 0 && q < piece.end; ++q) {
+    q = static_cast<const char*>(std::memchr(q, '\r', static_cast<size_t>(piece.end - q)));
+    if (q == nullptr) break;
+    bad = q + 1 == piece.end || q[1] != '\n';
+  }
+  if (bad != 0) {
+    piece.taken = false;
+    return;
   }
   for (const char* p = piece.begin; p < piece.end;) {
     const char* le;
@@ -492,7 +505,7 @@ void ParsePiece(ObjPiece& piece, size_t firstV, size_t firstN, size_t firstCorne
 
 }  // namespace
 
-std::optional<Mesh> LoadObjParallel(const std::string& text, const LoadOptions& options) {
+std::optional<Mesh> LoadObjParallel(std::string_view text, const LoadOptions& options) {
   // Pieces of about 512 KiB, each starting at a line start.
   constexpr size_t kPieceBytes = size_t{1} << 19;
   const char* const begin = text.data();
@@ -777,33 +790,63 @@ Prechecked PrecheckObjSerial(const std::string& path, std::string text,
 
 namespace {
 
+// The file's bytes where the page cache holds them, mapped: a big file's text is the
+// biggest array of the load, and reading it into fresh memory costs a page fault and a
+// zeroed page per 4 KiB, more than the parse. Null (and the caller reads the file) where
+// a map cannot be had, and for a file whose last byte is neither a line feed nor followed
+// by the map's zero padding, since the parser reads one byte past a number.
+struct MappedText {
+  const char* data = nullptr;
+  size_t size = 0;
+  MappedText(const MappedText&) = delete;
+  MappedText& operator=(const MappedText&) = delete;
+  explicit MappedText(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st;
+    const long page = ::sysconf(_SC_PAGESIZE);
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 && page > 0) {
+      const auto bytes = static_cast<size_t>(st.st_size);
+      void* p = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      if (p != MAP_FAILED) {
+        data = static_cast<const char*>(p);
+        size = bytes;
+        if (bytes % static_cast<size_t>(page) == 0 && data[bytes - 1] != '\n') Unmap();
+      }
+    }
+    ::close(fd);
+  }
+  ~MappedText() { Unmap(); }
+  void Unmap() {
+    if (data != nullptr) ::munmap(const_cast<char*>(data), size);
+    data = nullptr;
+    size = 0;
+  }
+};
+
 constexpr std::string_view kBom = "\xEF\xBB\xBF";
 
-// ReadBytes, into memory advised for huge pages: a big file's text is the biggest array
-// of the load, and its page faults cost more than the read.
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<size_t>(in.tellg());
-  in.seekg(0);
-  std::string text;
-  text.reserve(size);
-  detail::AdviseHugePages(text.data(), size);
-  text.resize(size);
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  if (static_cast<size_t>(in.gcount()) != size) Fail(path, "read error");
-  return text;
-}
-
 Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
-  std::string text = ReadText(path);
-  // A UTF-8 byte order mark (Windows editors write one) is not part of the first line.
-  if (std::string_view(text).starts_with(kBom)) text.erase(0, kBom.size());
-  // The parallel reader checks as it parses; whatever it does not take, a broken file
-  // included, goes through the serial precheck, which words the errors and picks
-  // tinyobjloader or assimp as before.
-  if (std::optional<Mesh> mesh = detail::LoadObjParallel(text, options)) {
+  std::string text;
+  std::string_view view;
+  std::optional<Mesh> mesh;
+  {
+    const MappedText mapped(path);
+    if (mapped.data != nullptr) {
+      view = std::string_view(mapped.data, mapped.size);
+    } else {
+      text = ReadBytes(path);
+      view = text;
+    }
+    // A UTF-8 byte order mark (Windows editors write one) is not part of the first line.
+    if (view.starts_with(kBom)) view.remove_prefix(kBom.size());
+    // The parallel reader checks as it parses; whatever it does not take, a broken file
+    // included, goes through the serial precheck, which words the errors and picks
+    // tinyobjloader or assimp as before.
+    mesh = detail::LoadObjParallel(view, options);
+    if (!mesh) text = std::string(view);  // the map goes; the serial path keeps its text
+  }
+  if (mesh) {
     auto shared = std::make_shared<Mesh>(std::move(*mesh));
     return {[shared]() -> std::optional<Mesh> { return std::move(*shared); },
             MeshCheck::kValidByConstruction};
