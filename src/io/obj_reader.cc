@@ -1,25 +1,27 @@
 // OBJ. It is free-form text with no counts, so a cut-off file is only visible in its last
 // line; assimp turns a face cut to two vertices into a line (which we would then drop)
-// and random bytes into an empty scene. The precheck (PrecheckObj, at the end of this
-// file) checks that the file is text and that every v/vn/f line is complete. The same
-// pass counts triangles for an early budget check, and tells whether the file is plain
-// enough for the tinyobjloader reader: what only assimp reads as the assimp path would
-// (line continuations, comments after data, polygons of more than 4 corners, repeated
-// object or group names, coordinates that are not three plain finite decimals such as
-// "nan") goes to assimp.
+// and random bytes into an empty scene.
 //
-// A plain file is read through tinyobjloader: assimp's OBJ importer takes longer than the
-// whole render even for small files (most of it first-touch page faults of its buffers;
-// docs/PERFORMANCE.md), and tinyobjloader parses the text into flat arrays. The mesh is
-// built as the assimp path builds it (io/assimp_reader.cc, MergeInstances): the corners
-// of every triangle in file order, positions through the identity node transform, file
-// normals through its inverse transpose and to unit length, then the same welds (by
-// position and normal, or by position with computed smooth normals). The tests hold the
-// two paths to the same mesh.
-
-#include <assimp/fast_atof.h>
-#include <assimp/types.h>  // aiVector3D and the matrices, with their inline operators
-#include <tiny_obj_loader.h>
+// Most files are read by the parallel reader (LoadObjParallel, in the middle of this
+// file): assimp's OBJ importer takes longer than the whole render even for small files,
+// and a serial parse of a big file takes several times the render. It takes only what
+// it reproduces bit for bit (the "plain" files below) and checks as it parses.
+//
+// Every other file, broken ones included, goes through the serial precheck
+// (PrecheckObjSerial, at the end of this file), as all of them did before the parallel
+// reader: it checks that the file is text and that every v/vn/f line is complete, counts
+// triangles for the budget, and words the errors; it tells whether the file is plain
+// enough for the tinyobjloader reader, and what only assimp reads as the assimp path
+// would (line continuations, comments after data, polygons of more than 4 corners,
+// repeated object or group names, coordinates that are not three plain finite decimals
+// such as "nan") goes to assimp.
+//
+// Both of our readers build the mesh as the assimp path builds it (io/assimp_reader.cc,
+// MergeInstances): the corners of every triangle in file order, positions through the
+// identity node transform, file normals through its inverse transpose and to unit length,
+// then the same welds (by position and normal, or by position with computed smooth
+// normals). The tests hold the three to the same mesh (tests/test_loaders.cc,
+// tests/test_obj_reader.cc).
 
 #include <fcntl.h>
 #include <sys/mman.h>
