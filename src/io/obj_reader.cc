@@ -23,20 +23,21 @@
 // normals). The tests hold the three to the same mesh (tests/test_loaders.cc,
 // tests/test_obj_reader.cc).
 
+#include <assimp/fast_atof.h>
+#include <assimp/types.h>  // aiVector3D and the matrices, with their inline operators
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <tiny_obj_loader.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <charconv>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <istream>
 #include <memory>
 #include <optional>
