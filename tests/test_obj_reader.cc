@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -211,6 +212,34 @@ TEST(ObjReader, GeneratedCasesOnOneAndTwoThreads) {
   cases.push_back({"no_final_newline.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3"});
   cases.push_back({"numbers.obj", "v -0 .5 5.\nv 1e2 -1.5E-2 2.e1\nv 0.1234567890123456789 3 -.25e+1\n"
                                   "f 1 2 3\n"});
+  // Numbers of every length and form the reader takes, against assimp's parser (which the
+  // serial path calls): long fractions (past its 15 digits), exponents, no integer part.
+  {
+    std::mt19937 random(16);
+    std::string text;
+    for (int k = 0; k < 3000; ++k) {
+      text += "v";
+      for (int c = 0; c < 3; ++c) {
+        std::string number = random() % 4 == 0 ? "-" : "";
+        const unsigned intDigits = random() % 8, fracDigits = random() % 22;
+        for (unsigned d = 0; d < intDigits; ++d) number += char('0' + random() % 10);
+        if (fracDigits > 0 || intDigits == 0) number += ".";
+        for (unsigned d = 0; d < std::max(fracDigits, intDigits == 0 ? 1u : 0u); ++d) {
+          number += char('0' + random() % 10);
+        }
+        if (random() % 5 == 0) {
+          number += std::string(random() % 2 ? "e" : "E") + (random() % 2 ? "-" : random() % 2 ? "+" : "") +
+                    std::to_string(random() % 30);
+        }
+        text += " " + number;
+      }
+      text += "\n";
+    }
+    for (int k = 1; k + 2 <= 3000; k += 3) {
+      text += "f " + std::to_string(k) + " " + std::to_string(k + 1) + " " + std::to_string(k + 2) + "\n";
+    }
+    cases.push_back({"random_numbers.obj", text});
+  }
   // A page-sized file (the reader maps the file) ending in a digit, read instead, and one
   // ending in a line feed.
   for (const char* tail : {"f 1 2 3", "f 1 2 3\n"}) {

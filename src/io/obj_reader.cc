@@ -348,36 +348,52 @@ void CountPiece(ObjPiece& piece) {
 }
 
 // One coordinate: an optional minus, digits with an optional point (or a point and
-// digits), an optional exponent of up to 3 digits, then a blank or the line's end. The
-// value is assimp's (fast_atoreal_move, as ReadCoordinates above); the grammar is a
+// digits), an optional exponent of up to 3 digits, then a blank or the line's end; a
 // subset of what the serial precheck calls a plain number, without the integer overflows
-// where assimp's parser warns.
+// where assimp's parser warns. The value is assimp's, computed as its fast_atoreal_move
+// computes it (what ReadCoordinates above calls) in the same pass as the check: the
+// integer part as a float, plus the first 15 digits of the fraction scaled in double and
+// rounded to float, times powf(10, exponent).
 inline bool ParseCoordinate(const char*& p, const char* le, float* out) {
   const char* q = p;
-  if (q < le && *q == '-') ++q;
-  const char* digits = q;
-  while (q < le && Digit(*q)) ++q;
-  const size_t intDigits = static_cast<size_t>(q - digits);
-  size_t fracDigits = 0;
+  const bool negative = q < le && *q == '-';
+  q += negative;
+  const char* const digits = q;
+  uint64_t whole = 0;
+  while (q < le && Digit(*q)) whole = whole * 10 + static_cast<uint64_t>(*q++ - '0');
+  const auto intDigits = static_cast<size_t>(q - digits);
+  if (intDigits > 18) return false;
+  float f = static_cast<float>(whole);
+  bool fraction = false;
   if (q < le && *q == '.') {
     ++q;
-    const char* frac = q;
-    while (q < le && Digit(*q)) ++q;
-    fracDigits = static_cast<size_t>(q - frac);
+    uint64_t frac = 0;
+    unsigned used = 0;
+    for (; q < le && Digit(*q); ++q) {
+      if (used < 15) frac = frac * 10 + static_cast<uint64_t>(*q - '0'), ++used;
+    }
+    if (used > 0) {
+      fraction = true;
+      f += static_cast<float>(static_cast<double>(frac) * Assimp::fast_atof_table[used]);
+    }
   }
-  if ((intDigits == 0 && fracDigits == 0) || intDigits > 18) return false;
+  if (intDigits == 0 && !fraction) return false;
   if (q < le && (*q == 'e' || *q == 'E')) {
     ++q;
+    const bool down = q < le && *q == '-';
     if (q < le && (*q == '-' || *q == '+')) ++q;
-    const char* exp = q;
-    while (q < le && Digit(*q)) ++q;
+    const char* const exp = q;
+    uint64_t e = 0;
+    while (q < le && Digit(*q)) e = e * 10 + static_cast<uint64_t>(*q++ - '0');
     if (q == exp || q - exp > 3) return false;
+    float power = static_cast<float>(e);
+    if (down) power = -power;
+    f *= std::pow(static_cast<float>(10.0), power);
   }
   if (q < le && !Blank(*q)) return false;
-  // The token ends before a blank, a '\r', a '\n' or the string's terminating NUL, none
-  // of which assimp's parser reads as part of a number.
-  Assimp::fast_atoreal_move<float, NumberError>(p, *out);
-  if (!std::isfinite(*out)) return false;
+  if (negative) f = -f;
+  if (!std::isfinite(f)) return false;
+  *out = f;
   p = q;
   return true;
 }
