@@ -303,6 +303,35 @@ TEST(ObjReader, LeavesTheRestToTheSerialPath) {
   }
 }
 
+// Small random edits of small files (the characters the grammar turns on), each given to
+// both paths: the parallel reader must never take a file the serial path reads otherwise
+// or refuses.
+TEST(ObjReader, MutatedFilesGiveTheSerialPathsOutcome) {
+  std::vector<std::string> seeds = {Grid(3, 3, "v"), Grid(3, 3, "v/vt/vn"), Grid(2, 3, "mixed"),
+                                    ReadText(kData + "/models/cube.obj")};
+  const std::string alphabet = "0123456789-+./ \t\n\r#eEvnftgo\\";
+  std::mt19937 random(1616);
+  for (int round = 0; round < 400; ++round) {
+    std::string text = seeds[static_cast<size_t>(round) % seeds.size()];
+    const int edits = 1 + static_cast<int>(random() % 3);
+    for (int e = 0; e < edits && !text.empty(); ++e) {
+      const size_t at = random() % text.size();
+      const char c = alphabet[random() % alphabet.size()];
+      switch (random() % 3) {
+        case 0: text[at] = c; break;
+        case 1: text.insert(text.begin() + static_cast<std::ptrdiff_t>(at), c); break;
+        default: text.erase(at, 1 + random() % 4); break;
+      }
+    }
+    const std::string path = WriteText("mutated.obj", text);
+    ExpectSameAsSerial(path, 2);
+    if (HasFailure()) {
+      WriteText("mutated_failure.obj", text);
+      FAIL() << "round " << round << ", the file is in " << kOut << "/mutated_failure.obj";
+    }
+  }
+}
+
 TEST(ObjReader, TriangleBudgetIsTheSerialPathsMessage) {
   const std::string path = WriteText("budget.obj", Grid(4, 4, "v"));
   LoadOptions options;
