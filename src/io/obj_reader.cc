@@ -813,7 +813,10 @@ namespace {
 // biggest array of the load, and reading it into fresh memory costs a page fault and a
 // zeroed page per 4 KiB, more than the parse. Null (and the caller reads the file) where
 // a map cannot be had, and for a file whose last byte is neither a line feed nor followed
-// by the map's zero padding, since the parser reads one byte past a number.
+// by the map's zero padding, since the parser reads one byte past a number. (A file cut
+// shorter by another process while it is mapped raises SIGBUS on the pages it lost, where
+// a read would have seen a torn file: a file rewritten under the loader is not defended
+// against on either path.)
 struct MappedText {
   const char* data = nullptr;
   size_t size = 0;
