@@ -1,33 +1,45 @@
 // OBJ. It is free-form text with no counts, so a cut-off file is only visible in its last
 // line; assimp turns a face cut to two vertices into a line (which we would then drop)
-// and random bytes into an empty scene. The precheck (PrecheckObj, at the end of this
-// file) checks that the file is text and that every v/vn/f line is complete. The same
-// pass counts triangles for an early budget check, and tells whether the file is plain
-// enough for the tinyobjloader reader: what only assimp reads as the assimp path would
-// (line continuations, comments after data, polygons of more than 4 corners, repeated
-// object or group names, coordinates that are not three plain finite decimals such as
-// "nan") goes to assimp.
+// and random bytes into an empty scene.
 //
-// A plain file is read through tinyobjloader: assimp's OBJ importer takes longer than the
-// whole render even for small files (most of it first-touch page faults of its buffers;
-// docs/PERFORMANCE.md), and tinyobjloader parses the text into flat arrays. The mesh is
-// built as the assimp path builds it (io/assimp_reader.cc, MergeInstances): the corners
-// of every triangle in file order, positions through the identity node transform, file
-// normals through its inverse transpose and to unit length, then the same welds (by
-// position and normal, or by position with computed smooth normals). The tests hold the
-// two paths to the same mesh.
+// Most files are read by the parallel reader (LoadObjParallel, in the middle of this
+// file): assimp's OBJ importer takes longer than the whole render even for small files,
+// and a serial parse of a big file takes several times the render. It takes only what
+// it reproduces bit for bit (the "plain" files below) and checks as it parses.
+//
+// Every other file, broken ones included, goes through the serial precheck
+// (PrecheckObjSerial, at the end of this file), as all of them did before the parallel
+// reader: it checks that the file is text and that every v/vn/f line is complete, counts
+// triangles for the budget, and words the errors; it tells whether the file is plain
+// enough for the tinyobjloader reader, and what only assimp reads as the assimp path
+// would (line continuations, comments after data, polygons of more than 4 corners,
+// repeated object or group names, coordinates that are not three plain finite decimals
+// such as "nan") goes to assimp.
+//
+// Both of our readers build the mesh as the assimp path builds it (io/assimp_reader.cc,
+// MergeInstances): the corners of every triangle in file order, positions through the
+// identity node transform, file normals through its inverse transpose and to unit length,
+// then the same welds (by position and normal, or by position with computed smooth
+// normals). The tests hold the three to the same mesh (tests/test_loaders.cc,
+// tests/test_obj_reader.cc).
 
 #include <assimp/fast_atof.h>
 #include <assimp/types.h>  // aiVector3D and the matrices, with their inline operators
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <tiny_obj_loader.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <istream>
+#include <memory>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -42,6 +54,8 @@
 #include "io/ai_vector.h"
 #include "io/model_reader.h"
 #include "io/reader_util.h"
+#include "util/fresh_memory.h"
+#include "util/parallel.h"
 
 namespace fastshade::detail {
 
@@ -237,6 +251,424 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
   return io::JoinIdenticalVertices({positions, vertexOf, unit, normalOf});
 }
 
+// --- the parallel reader ------------------------------------------------------------------
+//
+// The file is cut at line starts into pieces that are read on every thread, twice: a
+// first pass counts each piece's vertices, normals and triangles (and checks that it is
+// text), which gives every piece where its vertices, normals and corners go in the
+// mesh's arrays and the vertex and normal counts that resolve its relative indices; the
+// second parses the piece straight into those arrays. Then the quads are split (they may
+// name vertices further on) and the coordinates transformed, in parallel too. Nothing is
+// allocated per piece: on these VMs fresh memory costs more to fault in than to fill
+// (util/fresh_memory.h), so the arrays are the mesh's own, allocated once, advised for
+// huge pages.
+//
+// It takes only what it reproduces exactly, the plain files of the tinyobjloader reader
+// above (the same numbers, through assimp's parser; the same quad split; the same welds),
+// and gives up (nullopt) on anything else, errors included: the serial precheck then
+// words the error or hands the file to tinyobjloader or assimp as before, so that a file
+// gives the same mesh or the same message whichever path runs.
+
+namespace {
+
+// The first corner of a quad's six slots until the quads are split: the slots hold the
+// marker, the four corners as written, and one unused.
+constexpr uint32_t kQuad = UINT32_MAX;
+
+struct ObjPiece {
+  const char* begin = nullptr;
+  const char* end = nullptr;
+  // From the first pass.
+  size_t vertices = 0, normals = 0, triangles = 0;
+  bool quads = false;
+  // From the second.
+  bool anyNormal = false, allNormals = true;
+  std::vector<std::pair<char, std::string_view>> names;  // 'o' or 'g', in file order
+  bool taken = true;  // false: something only the serial path handles
+};
+
+inline bool Blank(char c) { return c == ' ' || c == '\t'; }
+inline bool Digit(char c) { return c >= '0' && c <= '9'; }
+
+// The line at p: its end without the '\r' of a CRLF (le), the next line's start (returned).
+inline const char* LineEnd(const char* p, const char* end, const char** le) {
+  const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+  if (eol == nullptr) eol = end;
+  *le = eol > p && eol[-1] == '\r' ? eol - 1 : eol;
+  return eol + 1;
+}
+
+// Skips blanks, then the word there; returns it.
+inline std::string_view Word(const char*& p, const char* le) {
+  while (p < le && Blank(*p)) ++p;
+  const char* const start = p;
+  while (p < le && !Blank(*p)) ++p;
+  return {start, static_cast<size_t>(p - start)};
+}
+
+// The first pass: text only, with '\r' only before '\n' (tinyobjloader ends lines at a
+// lone '\r', the precheck does not; vertical tabs and form feeds split words differently
+// too), the counts, faces of 3 or 4 corners (assimp ear-clips the others).
+void CountPiece(ObjPiece& piece) {
+  // Without an early exit, so that the compiler vectorizes it; the '\r's after.
+  unsigned bad = 0;
+  for (const char* q = piece.begin; q < piece.end; ++q) {
+    const auto c = static_cast<unsigned char>(*q);
+    bad |= static_cast<unsigned>(c < 0x20) & (c != '\t') & (c != '\n') & (c != '\r');
+  }
+  for (const char* q = piece.begin; bad == 0 && q < piece.end; ++q) {
+    q = static_cast<const char*>(std::memchr(q, '\r', static_cast<size_t>(piece.end - q)));
+    if (q == nullptr) break;
+    bad = q + 1 == piece.end || q[1] != '\n';
+  }
+  if (bad != 0) {
+    piece.taken = false;
+    return;
+  }
+  for (const char* p = piece.begin; p < piece.end;) {
+    const char* le;
+    const char* const next = LineEnd(p, piece.end, &le);
+    const std::string_view word = Word(p, le);
+    if (word == "v") {
+      ++piece.vertices;
+    } else if (word == "vn") {
+      ++piece.normals;
+    } else if (word == "f") {
+      size_t corners = 0;
+      while (!Word(p, le).empty()) ++corners;
+      if (corners < 3 || corners > 4) {
+        piece.taken = false;
+        return;
+      }
+      piece.triangles += corners - 2;
+      piece.quads |= corners == 4;
+    }
+    p = next;
+  }
+}
+
+// One coordinate: an optional minus, digits with an optional point (or a point and
+// digits), an optional exponent of up to 3 digits, then a blank or the line's end; a
+// subset of what the serial precheck calls a plain number, without the integer overflows
+// where assimp's parser warns. The value is assimp's, computed as its fast_atoreal_move
+// computes it (what ReadCoordinates above calls) in the same pass as the check: the
+// integer part as a float, plus the first 15 digits of the fraction scaled in double and
+// rounded to float, times powf(10, exponent).
+inline bool ParseCoordinate(const char*& p, const char* le, float* out) {
+  const char* q = p;
+  const bool negative = q < le && *q == '-';
+  q += negative;
+  const char* const digits = q;
+  uint64_t whole = 0;
+  while (q < le && Digit(*q)) whole = whole * 10 + static_cast<uint64_t>(*q++ - '0');
+  const auto intDigits = static_cast<size_t>(q - digits);
+  if (intDigits > 18) return false;
+  float f = static_cast<float>(whole);
+  bool fraction = false;
+  if (q < le && *q == '.') {
+    ++q;
+    uint64_t frac = 0;
+    unsigned used = 0;
+    for (; q < le && Digit(*q); ++q) {
+      if (used < 15) frac = frac * 10 + static_cast<uint64_t>(*q - '0'), ++used;
+    }
+    if (used > 0) {
+      fraction = true;
+      f += static_cast<float>(static_cast<double>(frac) * Assimp::fast_atof_table[used]);
+    }
+  }
+  if (intDigits == 0 && !fraction) return false;
+  if (q < le && (*q == 'e' || *q == 'E')) {
+    ++q;
+    const bool down = q < le && *q == '-';
+    if (q < le && (*q == '-' || *q == '+')) ++q;
+    const char* const exp = q;
+    uint64_t e = 0;
+    while (q < le && Digit(*q)) e = e * 10 + static_cast<uint64_t>(*q++ - '0');
+    if (q == exp || q - exp > 3) return false;
+    float power = static_cast<float>(e);
+    if (down) power = -power;
+    f *= std::pow(static_cast<float>(10.0), power);
+  }
+  if (q < le && !Blank(*q)) return false;
+  if (negative) f = -f;
+  if (!std::isfinite(f)) return false;
+  *out = f;
+  p = q;
+  return true;
+}
+
+// One index of a face corner, 0-based: an optional minus and 1 to 10 digits, not zero;
+// a negative one counts back from `before` (the count so far), and the result must lie
+// in [0, count).
+inline bool ParseIndex(const char*& p, const char* le, size_t before, size_t count, uint32_t* out) {
+  const bool negative = p < le && *p == '-';
+  const char* q = p + negative;
+  const char* digits = q;
+  int64_t value = 0;
+  while (q < le && Digit(*q) && q - digits < 11) value = value * 10 + (*q++ - '0');
+  if (q == digits || q - digits > 10 || value == 0) return false;
+  const int64_t index = negative ? static_cast<int64_t>(before) - value : value - 1;
+  if (index < 0 || index >= static_cast<int64_t>(count)) return false;
+  *out = static_cast<uint32_t>(index);
+  p = q;
+  return true;
+}
+
+// A texture coordinate index, unused but checked as tinyobjloader checks it (not zero).
+inline bool SkipIndex(const char*& p, const char* le) {
+  const char* q = p + (p < le && *p == '-');
+  const char* digits = q;
+  bool nonZero = false;
+  while (q < le && Digit(*q)) nonZero |= *q++ != '0';
+  if (q == digits || q - digits > 10 || !nonZero) return false;
+  p = q;
+  return true;
+}
+
+// Where the second pass writes a piece: the mesh's arrays at the piece's offsets.
+struct ObjOutput {
+  Vec3* positions;  // the file's coordinates until the transform
+  Vec3* normals;    // likewise
+  uint32_t* vertexOf;
+  uint32_t* normalOf;  // null when the file has no normals
+  size_t vertexCount, normalCount;
+};
+
+void ParsePiece(ObjPiece& piece, size_t firstV, size_t firstN, size_t firstCorner,
+                const ObjOutput& out) {
+  auto give_up = [&] { piece.taken = false; };
+  size_t v = firstV, n = firstN, corner = firstCorner;
+  for (const char* p = piece.begin; p < piece.end;) {
+    const char* le;
+    const char* const next = LineEnd(p, piece.end, &le);
+    while (p < le && Blank(*p)) ++p;
+    if (p == le || *p == '#') {
+      p = next;
+      continue;
+    }
+    const std::string_view word = Word(p, le);
+    if (word == "v" || word == "vn") {
+      float xyz[3];
+      for (float& c : xyz) {
+        while (p < le && Blank(*p)) ++p;
+        if (!ParseCoordinate(p, le, &c)) return give_up();
+      }
+      while (p < le && Blank(*p)) ++p;
+      if (p != le) return give_up();  // a fourth coordinate, a comment
+      (word.size() == 1 ? out.positions[v++] : out.normals[n++]) = Vec3(xyz[0], xyz[1], xyz[2]);
+    } else if (word == "f") {
+      uint32_t vi[4], ni[4];
+      unsigned count = 0;
+      for (;;) {
+        while (p < le && Blank(*p)) ++p;
+        if (p == le) break;
+        // The first pass counted 3 or 4 words on this line.
+        bool normal = false;
+        if (!ParseIndex(p, le, v, out.vertexCount, &vi[count])) return give_up();
+        if (p < le && *p == '/') {
+          ++p;
+          const bool texcoord = p < le && *p != '/';
+          if (texcoord && !SkipIndex(p, le)) return give_up();
+          if (p < le && *p == '/') {
+            ++p;
+            if (!ParseIndex(p, le, n, out.normalCount, &ni[count])) return give_up();
+            normal = true;
+          } else if (!texcoord) {
+            return give_up();  // "1/"
+          }
+        }
+        if (p < le && !Blank(*p)) return give_up();
+        if (normal) {
+          piece.anyNormal = true;
+        } else {
+          piece.allNormals = false;
+          ni[count] = 0;
+        }
+        ++count;
+      }
+      if (count == 3) {
+        std::copy(vi, vi + 3, out.vertexOf + corner);
+        if (out.normalOf != nullptr) std::copy(ni, ni + 3, out.normalOf + corner);
+        corner += 3;
+      } else {
+        out.vertexOf[corner] = kQuad;
+        std::copy(vi, vi + 4, out.vertexOf + corner + 1);
+        if (out.normalOf != nullptr) std::copy(ni, ni + 4, out.normalOf + corner + 1);
+        corner += 6;
+      }
+    } else if (word == "o" || word == "g" || word == "vt" || word == "s" || word == "usemtl" ||
+               word == "mtllib") {
+      // No place in the mesh for texture coordinates, smoothing groups or materials; the
+      // object and group names only decide whether the file is plain.
+      const char* const rest = p;
+      if (std::memchr(rest, '#', static_cast<size_t>(le - rest)) != nullptr) return give_up();
+      const char* last = le;
+      while (last > rest && last[-1] == ' ') --last;
+      if (last > rest && last[-1] == '\\') return give_up();  // a continued line
+      if (word == "o" || word == "g") {
+        piece.names.emplace_back(word[0], Word(p, le));
+        if (!Word(p, le).empty()) return give_up();  // several names
+      }
+    } else {
+      return give_up();  // lines, points, free-form geometry, anything unknown
+    }
+    p = next;
+  }
+  // The two passes agree on every line they both take; defensive.
+  if (v != firstV + piece.vertices || n != firstN + piece.normals ||
+      corner != firstCorner + 3 * piece.triangles) {
+    give_up();
+  }
+}
+
+}  // namespace
+
+std::optional<Mesh> LoadObjParallel(std::string_view text, const LoadOptions& options) {
+  // Pieces of about 512 KiB, each starting at a line start.
+  constexpr size_t kPieceBytes = size_t{1} << 19;
+  const char* const begin = text.data();
+  const char* const end = begin + text.size();
+  std::vector<ObjPiece> pieces;
+  for (const char* p = begin; p < end;) {
+    const char* cut = p + std::min(kPieceBytes, static_cast<size_t>(end - p));
+    if (cut < end) {
+      const void* nl = std::memchr(cut, '\n', static_cast<size_t>(end - cut));
+      cut = nl == nullptr ? end : static_cast<const char*>(nl) + 1;
+    }
+    pieces.emplace_back();
+    pieces.back().begin = p;
+    pieces.back().end = cut;
+    p = cut;
+  }
+  const size_t n = pieces.size();
+  std::atomic<bool> taken = true;
+  auto eachPiece = [&](auto&& body) {
+    parallel::ForRanges(0, n, 1, [&](size_t lo, size_t hi) {
+      for (size_t i = lo; i < hi && taken.load(std::memory_order_relaxed); ++i) {
+        body(i);
+        if (!pieces[i].taken) taken = false;
+      }
+    });
+  };
+  eachPiece([&](size_t i) { CountPiece(pieces[i]); });
+  if (!taken) return std::nullopt;
+
+  // Where each piece's vertices, normals and corners start.
+  std::vector<size_t> firstV(n + 1, 0), firstN(n + 1, 0), firstCorner(n + 1, 0);
+  bool quads = false;
+  for (size_t i = 0; i < n; ++i) {
+    firstV[i + 1] = firstV[i] + pieces[i].vertices;
+    firstN[i + 1] = firstN[i] + pieces[i].normals;
+    firstCorner[i + 1] = firstCorner[i] + 3 * pieces[i].triangles;
+    quads |= pieces[i].quads;
+  }
+  const size_t vertexCount = firstV[n], normalCount = firstN[n], corners = firstCorner[n];
+  // No triangles or over the budget: the serial path's messages. The indices must leave
+  // kQuad free.
+  if (corners == 0 || corners / 3 > options.max_triangles || vertexCount >= kQuad ||
+      normalCount >= kQuad || corners >= kQuad) {
+    return std::nullopt;
+  }
+
+  std::vector<Vec3> positions, normals;
+  std::vector<uint32_t> vertexOf, normalOf;
+  ResizeFresh(positions, vertexCount);
+  ResizeFresh(normals, normalCount);
+  ResizeFresh(vertexOf, corners);
+  if (normalCount > 0) ResizeFresh(normalOf, corners);
+  const ObjOutput out{positions.data(), normals.data(), vertexOf.data(),
+                      normalCount > 0 ? normalOf.data() : nullptr, vertexCount, normalCount};
+  eachPiece([&](size_t i) { ParsePiece(pieces[i], firstV[i], firstN[i], firstCorner[i], out); });
+  if (!taken) return std::nullopt;
+
+  bool anyNormal = false, allNormals = true;
+  std::set<std::string_view> objectNames, groupNames;
+  for (const ObjPiece& piece : pieces) {
+    anyNormal |= piece.anyNormal;
+    allNormals &= piece.allNormals;
+    // A repeated name merges meshes in assimp, which the plain path does not model.
+    for (const auto& [kind, name] : piece.names) {
+      if (!(kind == 'o' ? objectNames : groupNames).insert(name).second) return std::nullopt;
+    }
+  }
+  // Normals on some corners only: assimp decides per mesh.
+  if (anyNormal && !allNormals) return std::nullopt;
+
+  // The file normals to unit length as the tinyobjloader reader does them, every one
+  // here; an unusable one fails the file only where a corner uses it (below).
+  const aiMatrix4x4 transform;
+  aiMatrix3x3 normalMatrix(transform);
+  normalMatrix.Inverse().Transpose();
+  std::vector<uint8_t> unusable(anyNormal ? normalCount : 0, 0);
+  if (anyNormal) {
+    parallel::ForRanges(0, normalCount, size_t{1} << 15, [&](size_t lo, size_t hi) {
+      for (size_t k = lo; k < hi; ++k) {
+        aiVector3D v(normals[k].x, normals[k].y, normals[k].z);
+        if (!Finite(v) || !(v.SquareLength() > 1e-24f)) {
+          unusable[k] = 1;
+          continue;
+        }
+        v = normalMatrix * v;
+        const float len = v.Length();
+        v = len > 0.0f ? v / len : aiVector3D(0, 1, 0);
+        normals[k] = Vec3(v.x, v.y, v.z);
+      }
+    });
+  }
+
+  // The quads split as assimp splits them, on the file's coordinates; the normals used
+  // checked.
+  eachPiece([&](size_t i) {
+    for (size_t c = firstCorner[i]; c < firstCorner[i + 1];) {
+      if (quads && vertexOf[c] == kQuad) {
+        uint32_t q[4], qn[4] = {0, 0, 0, 0};
+        std::copy(&vertexOf[c + 1], &vertexOf[c + 5], q);
+        if (anyNormal) std::copy(&normalOf[c + 1], &normalOf[c + 5], qn);
+        aiVector3D corner[4];
+        for (unsigned k = 0; k < 4; ++k) corner[k] = aiVector3D(positions[q[k]].x, positions[q[k]].y, positions[q[k]].z);
+        const aiVector3D* quad[4] = {&corner[0], &corner[1], &corner[2], &corner[3]};
+        const unsigned s = QuadStart(quad);
+        const unsigned split[6] = {s, (s + 1) % 4, (s + 2) % 4, s, (s + 2) % 4, (s + 3) % 4};
+        for (unsigned k = 0; k < 6; ++k) {
+          vertexOf[c + k] = q[split[k]];
+          if (anyNormal) normalOf[c + k] = qn[split[k]];
+        }
+        c += 6;
+      } else {
+        c += 3;
+      }
+    }
+    if (anyNormal) {
+      for (size_t c = firstCorner[i]; c < firstCorner[i + 1]; ++c) {
+        if (unusable[normalOf[c]]) pieces[i].taken = false;  // assimp computes them
+      }
+    }
+  });
+  if (!taken) return std::nullopt;
+
+  // The positions through the identity node transform, as MergeInstances computes them
+  // (1 * -0 + 0 is +0).
+  parallel::ForRanges(0, vertexCount, size_t{1} << 15, [&](size_t lo, size_t hi) {
+    for (size_t k = lo; k < hi; ++k) {
+      const aiVector3D p = transform * aiVector3D(positions[k].x, positions[k].y, positions[k].z);
+      positions[k] = Vec3(p.x, p.y, p.z);
+    }
+  });
+  pieces = {};
+
+  if (!anyNormal) {
+    // As the assimp path: every corner to ComputeSmoothNormals, which welds by position in
+    // corner order (unused vertices drop out).
+    Mesh mesh;
+    mesh.positions = std::move(positions);
+    mesh.indices = std::move(vertexOf);
+    ComputeSmoothNormals(mesh, options.crease_angle_deg);
+    return mesh;
+  }
+  return io::JoinIdenticalVertices({positions, vertexOf, normals, normalOf});
+}
+
 }  // namespace fastshade::detail
 
 namespace fastshade::io {
@@ -256,8 +688,10 @@ bool PlainIndex(std::string_view part) {
   return std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
-Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
-  std::string text = ReadBytes(path);
+}  // namespace
+
+Prechecked PrecheckObjSerial(const std::string& path, std::string text,
+                             const LoadOptions& options) {
   const std::string& data = text;
   bool plain = true;
   std::set<std::string, std::less<>> objectNames, groupNames;
@@ -373,6 +807,75 @@ Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
   }};
 }
 
+namespace {
+
+// The file's bytes where the page cache holds them, mapped: a big file's text is the
+// biggest array of the load, and reading it into fresh memory costs a page fault and a
+// zeroed page per 4 KiB, more than the parse. Null (and the caller reads the file) where
+// a map cannot be had, and for a file whose last byte is neither a line feed nor followed
+// by the map's zero padding, since the parser reads one byte past a number. (A file cut
+// shorter by another process while it is mapped raises SIGBUS on the pages it lost, where
+// a read would have seen a torn file: a file rewritten under the loader is not defended
+// against on either path.)
+struct MappedText {
+  const char* data = nullptr;
+  size_t size = 0;
+  MappedText(const MappedText&) = delete;
+  MappedText& operator=(const MappedText&) = delete;
+  explicit MappedText(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st;
+    const long page = ::sysconf(_SC_PAGESIZE);
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 && page > 0) {
+      const auto bytes = static_cast<size_t>(st.st_size);
+      void* p = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      if (p != MAP_FAILED) {
+        data = static_cast<const char*>(p);
+        size = bytes;
+        if (bytes % static_cast<size_t>(page) == 0 && data[bytes - 1] != '\n') Unmap();
+      }
+    }
+    ::close(fd);
+  }
+  ~MappedText() { Unmap(); }
+  void Unmap() {
+    if (data != nullptr) ::munmap(const_cast<char*>(data), size);
+    data = nullptr;
+    size = 0;
+  }
+};
+
+constexpr std::string_view kBom = "\xEF\xBB\xBF";
+
+Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
+  std::string text;
+  std::string_view view;
+  std::optional<Mesh> mesh;
+  {
+    const MappedText mapped(path);
+    if (mapped.data != nullptr) {
+      view = std::string_view(mapped.data, mapped.size);
+    } else {
+      text = ReadBytes(path);
+      view = text;
+    }
+    // A UTF-8 byte order mark (Windows editors write one) is not part of the first line.
+    if (view.starts_with(kBom)) view.remove_prefix(kBom.size());
+    // The parallel reader checks as it parses; whatever it does not take, a broken file
+    // included, goes through the serial precheck, which words the errors and picks
+    // tinyobjloader or assimp as before.
+    mesh = detail::LoadObjParallel(view, options);
+    if (!mesh) text = std::string(view);  // the map goes; the serial path keeps its text
+  }
+  if (mesh) {
+    auto shared = std::make_shared<Mesh>(std::move(*mesh));
+    return {[shared]() -> std::optional<Mesh> { return std::move(*shared); },
+            MeshCheck::kValidByConstruction};
+  }
+  return PrecheckObjSerial(path, std::move(text), options);
+}
+
 constexpr std::string_view kObjExtensions[] = {".obj"};
 
 }  // namespace
@@ -380,3 +883,16 @@ constexpr std::string_view kObjExtensions[] = {".obj"};
 constinit const ModelReader kObjReader = {kObjExtensions, PrecheckObj};
 
 }  // namespace fastshade::io
+
+namespace fastshade::detail {
+
+Mesh LoadObjSerial(const std::string& path, const LoadOptions& options) {
+  io::Prechecked prechecked = io::PrecheckObjSerial(path, io::ReadBytes(path), options);
+  std::optional<Mesh> mesh;
+  if (prechecked.readDirectly) mesh = prechecked.readDirectly();
+  if (!mesh) mesh = io::ReadWithAssimp(path, options);
+  ValidateMesh(*mesh, path);
+  return std::move(*mesh);
+}
+
+}  // namespace fastshade::detail
