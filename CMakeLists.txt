@@ -90,7 +90,7 @@ add_library(fastshade STATIC
   src/render/tile_worker.cc
   src/render/renderer.cc
   src/io/model_loader.cc src/io/reader_util.cc src/io/assimp_reader.cc src/io/obj_reader.cc
-  src/io/ply_reader.cc src/io/stl_reader.cc src/io/gltf_reader.cc
+  src/io/ply_reader.cc src/io/stl_reader.cc src/io/gltf_reader.cc src/io/assimp_formats.cc
   src/io/gltf_mesh.cc src/io/gltf_draco.cc
   src/io/scene_json.cc
   src/io/image_io.cc
@@ -109,7 +109,7 @@ target_link_libraries(fastshade
   PUBLIC TBB::tbb)
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
 
-add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc tools/fastshade/methods.cc
+add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc tools/fastshade/methods.cc tools/fastshade/formats.cc
   tools/fastshade/huge_pages.cc)
 set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -36,6 +36,7 @@ fastshade_add_test(test_methods test_methods.cc)
 # --- io (loaders, scene file, images, CLI errors) ---
 fastshade_add_test(test_loaders test_loaders.cc)
 fastshade_add_test(test_gltf_reader test_gltf_reader.cc)
+fastshade_add_test(test_formats test_formats.cc)
 fastshade_add_test(test_scene_json test_scene_json.cc)
 fastshade_add_test(test_image_io test_image_io.cc)
 fastshade_add_test(test_teapot test_teapot.cc)

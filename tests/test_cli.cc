@@ -258,6 +258,48 @@ TEST_F(CliTest, MethodsTableInTheDocsIsTheRegistry) {
   }
 }
 
+// `fastshade formats`: a comment line, then one line per extension with its reader, the
+// own readers' first; `render --help` says where the list is; a format that only assimp
+// reads renders; a material that cannot be read is one warning line, and the picture.
+TEST_F(CliTest, FormatsListsEveryExtensionAndItsReader) {
+  std::string out;
+  const Result r = Run("formats", &out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(out.rfind("# ", 0), 0u) << out;
+  for (const std::string line : {"\n.obj       fastshade\n", "\n.ply       fastshade\n", "\n.stl       fastshade\n",
+                                 "\n.gltf      fastshade\n", "\n.glb       fastshade\n", "\n.fbx       assimp\n",
+                                 "\n.dae       assimp\n", "\n.3ds       assimp\n"}) {
+    EXPECT_THAT(out, HasSubstr(line));
+  }
+  EXPECT_LT(out.find(".glb "), out.find(".fbx "));
+  std::string help;
+  ASSERT_EQ(Run("render --help", &help).status, 0);
+  EXPECT_THAT(help, HasSubstr("fastshade formats"));
+
+  const fs::path png = dir_ / "cube.png";
+  const Result dae = Run("render " + Data("models/other/cube.dae") + " --size 64x48 -o " + png.string());
+  EXPECT_EQ(dae.status, 0) << dae.err;
+  EXPECT_EQ(dae.err, "");
+  EXPECT_TRUE(fs::exists(png));
+
+  const Result material =
+      Run("render " + Data("models/other/cube_bad_material.gltf") + " --size 64x48 -o " + png.string());
+  EXPECT_EQ(material.status, 0) << material.err;
+  EXPECT_EQ(std::count(material.err.begin(), material.err.end(), '\n'), 1) << material.err;
+  EXPECT_THAT(material.err, HasSubstr("fastshade: warning: " + Data("models/other/cube_bad_material.gltf") +
+                                      ": glTF material 0 cannot be read"));
+}
+
+// One triangle facing away from the three-quarter view is drawn, not culled to an empty
+// picture (the automatic camera looks from its front).
+TEST_F(CliTest, TriangleSeenFromBehindIsNotEmpty) {
+  const Result r = Run("render " + Data("models/other/back_triangle.obj") + " --size 64x48 -o " +
+                       (dir_ / "t.png").string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("nothing visible")));
+}
+
 TEST_F(CliTest, UnwritableOutputLeavesNothing) {
   ExpectFailure("render " + Data("models/cube.obj") + " -o " + (dir_ / "missing_dir" / "out.png").string(), 1,
                 {"out.png"});

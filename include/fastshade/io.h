@@ -1,6 +1,8 @@
 #pragma once
 
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "fastshade/mesh.h"
 #include "fastshade/scene.h"
@@ -12,12 +14,32 @@ struct LoadOptions {
   float crease_angle_deg = 180.0f;
   // Refuse a model with more triangles than this (a resource budget, not a format limit).
   size_t max_triangles = 50'000'000;
+  // Called with "PATH: problem", one line, for what the loader skips instead of refusing
+  // the model (a material it cannot read: the mesh is still drawn). When empty, the line
+  // goes to stderr as "fastshade: warning: PATH: problem".
+  std::function<void(const std::string& message)> warning;
 };
 
-// Loads OBJ, PLY (ascii/binary), STL (ascii/binary), glTF 2.0 (.gltf/.glb) through assimp.
-// All meshes of the file are merged into one with their node transforms applied.
-// Throws Error ("PATH: problem") on a missing, unknown, malformed or empty file.
+// Loads a model file: OBJ, PLY, STL and glTF 2.0 (.gltf/.glb) with fastshade's own
+// readers (assimp for what they hand on), every other format the installed assimp
+// imports (FBX, Collada, 3DS, ...; ModelFormats lists them) through assimp. All meshes
+// of the file are merged into one with their node transforms applied. Throws Error
+// ("PATH: problem") on a missing, unknown, malformed or empty file.
 Mesh LoadModel(const std::string& path, const LoadOptions& options = {});
+
+// An extension LoadModel takes (lower case, with the dot) and which reader takes it.
+struct ModelFormat {
+  enum class Reader {
+    kOwn,     // fastshade's own reader (it may hand a file it does not read to assimp)
+    kAssimp,  // the assimp import
+  };
+  std::string extension;
+  Reader reader;
+};
+// Every extension LoadModel takes: the own readers' first, then assimp's, sorted.
+std::vector<ModelFormat> ModelFormats();
+// The version of the assimp library the formats come from, as "MAJOR.MINOR.PATCH".
+std::string AssimpVersion();
 
 // Parses a scene file (docs/scene-format.md) and loads its models; paths are relative to
 // the scene file. Unknown keys and wrong types are errors naming the key.

@@ -3,6 +3,8 @@
 // steps that trust it run (indices, finite numbers, triangle budget); then its meshes are
 // triangulated and merged into one with their node transforms.
 
+#include <assimp/DefaultIOSystem.h>
+#include <assimp/MemoryIOWrapper.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -13,8 +15,10 @@
 #include <exception>
 #include <filesystem>
 #include <new>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -44,6 +48,68 @@ std::string ExplainAssimpError(const std::string& why) {
 
 using detail::Finite;
 using detail::Format3;
+
+// Text behind a byte order mark, as exporters on Windows write it: UTF-16 (either byte
+// order) as UTF-8, and UTF-8 without its mark. Some of assimp's text importers decode
+// UTF-16 themselves, others (Collada's XML parser) refuse it as malformed; all of them read
+// UTF-8. nullopt for a file without a mark, which is read as it is; throws Error for
+// UTF-16 that is cut short or has an unpaired surrogate.
+std::optional<std::string> DecodeMarkedText(const std::string& path) {
+  const std::string head = ReadBytes(path, 3);
+  const bool utf8 = head.size() == 3 && head == "\xEF\xBB\xBF";
+  const bool le = head.size() >= 2 && head[0] == '\xFF' && head[1] == '\xFE';
+  const bool be = head.size() >= 2 && head[0] == '\xFE' && head[1] == '\xFF';
+  if (!utf8 && !le && !be) return std::nullopt;
+  const std::string bytes = ReadBytes(path);
+  if (utf8) return bytes.substr(3);
+  if (bytes.size() % 2 != 0) Fail(path, "UTF-16 text with an odd number of bytes (cut short?)");
+  std::string out;
+  out.reserve(bytes.size() / 2);
+  auto unit = [&](size_t i) {
+    const auto a = static_cast<unsigned char>(bytes[i]), b = static_cast<unsigned char>(bytes[i + 1]);
+    return le ? uint32_t(a) | uint32_t(b) << 8 : uint32_t(a) << 8 | uint32_t(b);
+  };
+  for (size_t i = 2; i < bytes.size(); i += 2) {
+    uint32_t c = unit(i);
+    if (c >= 0xDC00 && c < 0xE000) Fail(path, "malformed UTF-16 text (unpaired surrogate)");
+    if (c >= 0xD800 && c < 0xDC00) {
+      const uint32_t low = i + 2 < bytes.size() ? unit(i + 2) : 0;
+      if (low < 0xDC00 || low >= 0xE000) Fail(path, "malformed UTF-16 text (unpaired surrogate)");
+      c = 0x10000 + ((c - 0xD800) << 10) + (low - 0xDC00);
+      i += 2;
+    }
+    if (c < 0x80) {
+      out += char(c);
+    } else if (c < 0x800) {
+      out += char(0xC0 | c >> 6), out += char(0x80 | (c & 0x3F));
+    } else if (c < 0x10000) {
+      out += char(0xE0 | c >> 12), out += char(0x80 | (c >> 6 & 0x3F)), out += char(0x80 | (c & 0x3F));
+    } else {
+      out += char(0xF0 | c >> 18), out += char(0x80 | (c >> 12 & 0x3F));
+      out += char(0x80 | (c >> 6 & 0x3F)), out += char(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
+}
+
+// The file system as assimp sees it, except that the model file itself reads as `text`
+// (DecodeMarkedText's): the files it names (textures, .mtl, .bin) are still found beside it.
+class DecodedModelIOSystem : public Assimp::DefaultIOSystem {
+ public:
+  DecodedModelIOSystem(std::string path, std::string text)
+      : path_(std::move(path)), text_(std::move(text)) {}
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    std::error_code ec;
+    if (file == path_ || std::filesystem::equivalent(file, path_, ec)) {
+      return new Assimp::MemoryIOStream(reinterpret_cast<const uint8_t*>(text_.data()), text_.size());
+    }
+    return DefaultIOSystem::Open(file, mode);
+  }
+
+ private:
+  std::string path_;
+  std::string text_;
+};
 
 // One mesh reference of a node, with the node's accumulated transform.
 struct Instance {
@@ -81,6 +147,7 @@ std::vector<Instance> CollectInstances(const aiScene* scene) {
 // also means the message is about the file's data, not a derived mesh.
 void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOptions& options) {
   uint64_t triangles = 0;
+  bool pointsOrLines = false;
   for (const Instance& inst : CollectInstances(scene)) {
     const aiMesh* mesh = inst.mesh;
     uint64_t meshTriangles = 0;
@@ -90,6 +157,7 @@ void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOpti
       // of length 0: tests/data/bad/zero_index_face.ply, docs/ROBUSTNESS.md).
       if (face.mNumIndices == 0) Fail(path, "face " + Str(f) + " has no vertex indices");
       if (face.mNumIndices >= 3) meshTriangles += face.mNumIndices - 2;
+      pointsOrLines = pointsOrLines || face.mNumIndices < 3;
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices) {
           Fail(path, "face " + Str(f) + " has vertex index " + Str(face.mIndices[k]) +
@@ -106,7 +174,10 @@ void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOpti
     }
     triangles += meshTriangles;
   }
-  if (triangles == 0) Fail(path, "contains no triangles");
+  if (triangles == 0) {
+    Fail(path, pointsOrLines ? "contains no triangles, only points or lines (which are not drawn)"
+                             : "contains no triangles");
+  }
   CheckTriangleBudget(path, triangles, options);
 }
 
@@ -207,6 +278,9 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = nullptr;
   try {
+    if (std::optional<std::string> text = DecodeMarkedText(path)) {
+      importer.SetIOHandler(new DecodedModelIOSystem(path, std::move(*text)));  // it owns it
+    }
     // Read without post-processing first, so the raw data can be checked before the
     // steps that trust it run.
     scene = importer.ReadFile(path, 0);

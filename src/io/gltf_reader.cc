@@ -2,8 +2,9 @@
 // itself, but a cut-off file only gets "no suitable reader found" (its glTF readers refuse
 // it in their format sniffing), so the precheck checks the container for a message that
 // says what is wrong, and what assimp's importer would trust (buffer URIs, the accessors
-// of every primitive). Then the file is read directly (detail::LoadGltf, io/gltf_mesh.cc);
-// only a file that is not glTF 2 (glTF 1.0) goes on to assimp.
+// of every primitive, by glTF 2's rules or glTF 1.0's). Then the file is read directly
+// (detail::LoadGltf, io/gltf_mesh.cc); only a file that is not glTF 2 (glTF 1.0) goes on
+// to assimp's glTF 1 importer.
 
 #include <cstdint>
 #include <cstring>
@@ -76,6 +77,135 @@ void CheckPrimitives(const std::string& path, const nlohmann::json& doc) {
   }
 }
 
+// glTF 1.0 names its objects by string ids (meshes, accessors are objects keyed by id).
+// assimp's glTF 1 importer reads these files; its lookups of a missing id throw, but a
+// primitive without POSITION is as much a mesh without positions there as in glTF 2, so
+// the same facts are checked, with ids for indices.
+void CheckPrimitivesV1(const std::string& path, const nlohmann::json& doc) {
+  if (!doc.contains("meshes")) return;
+  const nlohmann::json& meshes = doc["meshes"];
+  if (!meshes.is_object()) Fail(path, "glTF 1.0 'meshes' is not an object");
+  const bool haveAccessors = doc.contains("accessors") && doc["accessors"].is_object();
+  auto validAccessor = [&](const nlohmann::json& v) {
+    return v.is_string() && haveAccessors && doc["accessors"].contains(v.get<std::string>());
+  };
+  for (const auto& [id, mesh] : meshes.items()) {
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) {
+      Fail(path, "glTF mesh '" + OneLine(id) + "' has no primitives array");
+    }
+    const nlohmann::json& primitives = mesh["primitives"];
+    for (size_t p = 0; p < primitives.size(); ++p) {
+      const nlohmann::json& prim = primitives[p];
+      const std::string where = "glTF mesh '" + OneLine(id) + "' primitive " + Str(p);
+      if (!prim.is_object() || !prim.contains("attributes") || !prim["attributes"].is_object()) {
+        Fail(path, where + " has no attributes");
+      }
+      const nlohmann::json& attributes = prim["attributes"];
+      if (!attributes.contains("POSITION")) Fail(path, where + " has no POSITION attribute");
+      for (const auto& [name, accessor] : attributes.items()) {
+        if (!validAccessor(accessor))
+          Fail(path, where + " attribute " + OneLine(name) + " names no valid accessor");
+      }
+      if (prim.contains("indices") && !validAccessor(prim["indices"])) {
+        Fail(path, where + " indices name no valid accessor");
+      }
+    }
+  }
+}
+
+// assimp's glTF 2 importer refuses a whole file for a material member of the wrong type
+// (a string where a number is due). Materials are not read here, so such a file's mesh
+// loads; each such material costs a warning that names its first wrong member, so that
+// what the next reader of materials will have to skip is said, not hidden.
+void WarnAboutMaterials(const std::string& path, const nlohmann::json& doc,
+                        const LoadOptions& options) {
+  if (!doc.is_object() || !doc.contains("materials")) return;
+  const nlohmann::json& materials = doc["materials"];
+  if (!materials.is_array()) {
+    Warn(path, "glTF 'materials' is not an array (ignored: the default material is used)", options);
+    return;
+  }
+  auto numbers = [](const nlohmann::json& v, size_t n) {
+    if (!v.is_array() || v.size() != n) return false;
+    for (const auto& x : v) {
+      if (!x.is_number()) return false;
+    }
+    return true;
+  };
+  auto textureInfo = [](const nlohmann::json& v) {
+    return v.is_object() && v.contains("index") && v["index"].is_number_unsigned() &&
+           (!v.contains("texCoord") || v["texCoord"].is_number_unsigned());
+  };
+  for (size_t m = 0; m < materials.size(); ++m) {
+    const nlohmann::json& material = materials[m];
+    std::string wrong;
+    auto check = [&](const nlohmann::json& object, const char* key, bool ok, const char* what,
+                     const std::string& prefix = "") {
+      if (wrong.empty() && object.contains(key) && !ok) wrong = "'" + prefix + key + "' is not " + what;
+    };
+    if (!material.is_object()) {
+      wrong = "it is not an object";
+    } else {
+      check(material, "name", material.contains("name") && material["name"].is_string(), "a string");
+      if (material.contains("pbrMetallicRoughness")) {
+        const nlohmann::json& pbr = material["pbrMetallicRoughness"];
+        if (!pbr.is_object()) {
+          wrong = "'pbrMetallicRoughness' is not an object";
+        } else {
+          const std::string p = "pbrMetallicRoughness.";
+          check(pbr, "baseColorFactor", pbr.contains("baseColorFactor") && numbers(pbr["baseColorFactor"], 4),
+                "an array of 4 numbers", p);
+          check(pbr, "metallicFactor", pbr.contains("metallicFactor") && pbr["metallicFactor"].is_number(),
+                "a number", p);
+          check(pbr, "roughnessFactor", pbr.contains("roughnessFactor") && pbr["roughnessFactor"].is_number(),
+                "a number", p);
+          for (const char* t : {"baseColorTexture", "metallicRoughnessTexture"}) {
+            check(pbr, t, pbr.contains(t) && textureInfo(pbr[t]), "a texture reference", p);
+          }
+        }
+      }
+      for (const char* t : {"normalTexture", "occlusionTexture", "emissiveTexture"}) {
+        check(material, t, material.contains(t) && textureInfo(material[t]), "a texture reference");
+      }
+      check(material, "emissiveFactor",
+            material.contains("emissiveFactor") && numbers(material["emissiveFactor"], 3),
+            "an array of 3 numbers");
+      check(material, "alphaMode", material.contains("alphaMode") && material["alphaMode"].is_string(),
+            "a string");
+      check(material, "alphaCutoff",
+            material.contains("alphaCutoff") && material["alphaCutoff"].is_number(), "a number");
+      check(material, "doubleSided",
+            material.contains("doubleSided") && material["doubleSided"].is_boolean(), "a boolean");
+      check(material, "extensions",
+            material.contains("extensions") && material["extensions"].is_object(), "an object");
+    }
+    if (!wrong.empty()) {
+      Warn(path, "glTF material " + Str(m) + " cannot be read: " + wrong +
+                     " (ignored: the default material is used)",
+           options);
+    }
+  }
+}
+
+// What LoadGltf reads itself (asset.version 2.x) is checked as glTF 2; everything else
+// (glTF 1.0, which may have no asset at all) goes to assimp's glTF 1 importer and is
+// checked as glTF 1.
+void CheckDocument(const std::string& path, const nlohmann::json& doc, const LoadOptions& options) {
+  CheckBufferUris(path, doc);
+  bool version2 = false;
+  if (doc.is_object() && doc.contains("asset") && doc["asset"].is_object() &&
+      doc["asset"].contains("version") && doc["asset"]["version"].is_string()) {
+    const std::string version = doc["asset"]["version"].get<std::string>();
+    version2 = !version.empty() && version[0] == '2';
+  }
+  if (version2 || !doc.is_object()) {
+    CheckPrimitives(path, doc);
+    WarnAboutMaterials(path, doc, options);
+  } else {
+    CheckPrimitivesV1(path, doc);
+  }
+}
+
 // The direct read; it hands back to assimp what is not glTF 2.
 Prechecked ReadDirectly(const std::string& path, const LoadOptions& options) {
   return {[path, options] { return detail::LoadGltf(path, options); }};
@@ -93,16 +223,21 @@ Prechecked PrecheckGlb(const std::string& path, const LoadOptions& options) {
     Fail(path, std::string(length > size ? "truncated" : "malformed") + " GLB: header says " +
                    Str(length) + " bytes, the file has " + Str(size));
   }
-  // The JSON chunk comes first; assimp reports its own errors, we only look at the URIs.
+  // The JSON comes first: in GLB 2 the first chunk (length, "JSON"); in GLB 1
+  // (KHR_binary_glTF) the content (length, format 0). assimp reports its own errors; we
+  // look at the URIs and the primitives.
   const std::string chunk = ReadBytes(path, 20);
-  uint32_t jsonLength = 0;
-  if (chunk.size() == 20) std::memcpy(&jsonLength, chunk.data() + 12, 4);
-  if (chunk.size() == 20 && chunk.compare(16, 4, "JSON") == 0 &&
-      20 + uint64_t{jsonLength} <= size) {
-    const std::string json = ReadBytes(path, 20 + size_t{jsonLength}).substr(20);
-    const nlohmann::json doc = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
-    CheckBufferUris(path, doc);
-    CheckPrimitives(path, doc);
+  uint32_t version = 0, jsonLength = 0, format = 1;
+  if (chunk.size() == 20) {
+    std::memcpy(&version, chunk.data() + 4, 4);
+    std::memcpy(&jsonLength, chunk.data() + 12, 4);
+    std::memcpy(&format, chunk.data() + 16, 4);
+  }
+  const bool json = version == 1 ? format == 0 : chunk.size() == 20 && chunk.compare(16, 4, "JSON") == 0;
+  if (json && 20 + uint64_t{jsonLength} <= size) {
+    const std::string text = ReadBytes(path, 20 + size_t{jsonLength}).substr(20);
+    const nlohmann::json doc = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    CheckDocument(path, doc, options);
   }
   return ReadDirectly(path, options);
 }
@@ -112,8 +247,7 @@ Prechecked PrecheckGltf(const std::string& path, const LoadOptions& options) {
   // accept() validates without building a document; parse() only to explain a failure.
   if (nlohmann::json::accept(text)) {
     const nlohmann::json doc = nlohmann::json::parse(text);
-    CheckBufferUris(path, doc);
-    CheckPrimitives(path, doc);
+    CheckDocument(path, doc, options);
     return ReadDirectly(path, options);
   }
   try {

@@ -32,33 +32,35 @@ using io::Fail;
 // assimp for every file (after the same prechecks), for the tests that compare the two.
 enum class ReaderChoice { kDirectWhereTheyCan, kAssimpOnly };
 
+// The direct readers, tried first; then assimp's other formats (io::kAssimpReader).
 constexpr const io::ModelReader* kReaders[] = {&io::kObjReader, &io::kPlyReader, &io::kStlReader,
                                                &io::kGltfReader, &io::kGlbReader};
 
-const io::ModelReader* ReaderFor(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+bool EndsWith(std::string_view s, std::string_view end) {
+  return s.size() >= end.size() && s.substr(s.size() - end.size()) == end;
+}
+
+const io::ModelReader* ReaderFor(const std::string& path) {
+  const std::string ext = Lower(std::filesystem::path(path).extension().string());
   for (const io::ModelReader* reader : kReaders) {
     for (const std::string_view known : reader->extensions) {
       if (ext == known) return reader;
     }
   }
+  if (ext.empty()) return nullptr;
+  // By the end of the name, not the last extension: assimp lists some of two parts
+  // (Ogre's ".mesh.xml").
+  const std::string name = Lower(std::filesystem::path(path).filename().string());
+  for (const std::string& known : io::AssimpExtensions()) {
+    if (EndsWith(name, known) && name.size() > known.size()) return &io::kAssimpReader;
+  }
   return nullptr;
-}
-
-// "(expected .obj, .ply, .stl, .gltf or .glb)", from the readers' extensions.
-std::string ExpectedExtensions() {
-  std::vector<std::string_view> all;
-  for (const io::ModelReader* reader : kReaders) {
-    all.insert(all.end(), reader->extensions.begin(), reader->extensions.end());
-  }
-  std::string out = " (expected ";
-  for (size_t i = 0; i < all.size(); ++i) {
-    if (i > 0) out += i + 1 == all.size() ? " or " : ", ";
-    out += all[i];
-  }
-  return out + ")";
 }
 
 Mesh Load(const std::string& path, const LoadOptions& options, ReaderChoice choice) {
@@ -70,9 +72,10 @@ Mesh Load(const std::string& path, const LoadOptions& options, ReaderChoice choi
   const io::ModelReader* reader = ReaderFor(path);
   if (reader == nullptr) {
     const std::string ext = std::filesystem::path(path).extension().string();
-    Fail(path,
-         (ext.empty() ? std::string("no file extension") : "unknown model format '" + ext + "'") +
-             ExpectedExtensions());
+    // The list is long (every format of assimp's), so the message names where to find it.
+    Fail(path, (ext.empty() ? std::string("no file extension")
+                            : "unknown model format '" + ext + "'") +
+                   " (`fastshade formats` lists the extensions LoadModel takes)");
   }
   io::Prechecked prechecked;
   try {
@@ -104,6 +107,23 @@ Mesh Load(const std::string& path, const LoadOptions& options, ReaderChoice choi
 }
 
 }  // namespace
+
+std::vector<ModelFormat> ModelFormats() {
+  std::vector<ModelFormat> formats;
+  for (const io::ModelReader* reader : kReaders) {
+    for (const std::string_view ext : reader->extensions) {
+      formats.push_back({std::string(ext), ModelFormat::Reader::kOwn});
+    }
+  }
+  for (const std::string& ext : io::AssimpExtensions()) {
+    const bool taken = std::any_of(formats.begin(), formats.end(),
+                                   [&](const ModelFormat& f) { return f.extension == ext; });
+    if (!taken) formats.push_back({ext, ModelFormat::Reader::kAssimp});
+  }
+  return formats;
+}
+
+std::string AssimpVersion() { return io::AssimpVersion(); }
 
 Mesh LoadModel(const std::string& path, const LoadOptions& options) {
   return Load(path, options, ReaderChoice::kDirectWhereTheyCan);

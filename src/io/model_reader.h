@@ -1,5 +1,6 @@
 // The model readers behind LoadModel: one per format, each in a file of its own
-// (io/obj_reader.cc, io/ply_reader.cc, io/stl_reader.cc, io/gltf_reader.cc). A reader
+// (io/obj_reader.cc, io/ply_reader.cc, io/stl_reader.cc, io/gltf_reader.cc), and one
+// for every other format assimp reads (io/assimp_formats.cc). A reader
 // prechecks its files for what assimp trusts or misreads (counts in headers, truncation,
 // malformed numbers) and may read a file itself; whatever it does not read goes to the
 // assimp import (io/assimp_reader.cc). io/model_loader.cc picks the reader by extension
@@ -12,6 +13,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
@@ -54,6 +56,16 @@ extern const ModelReader kPlyReader;   // io/ply_reader.cc
 extern const ModelReader kStlReader;   // io/stl_reader.cc
 extern const ModelReader kGltfReader;  // io/gltf_reader.cc
 extern const ModelReader kGlbReader;   // io/gltf_reader.cc
+
+// Every other extension the installed assimp imports goes to this reader, after the
+// direct readers' table (io/assimp_formats.cc): its `extensions` span is empty, since
+// assimp's list is known only at run time.
+extern const ModelReader kAssimpReader;
+// The extensions assimp imports (Assimp::Importer::GetExtensionList): lower case, with
+// the dot, sorted; built on first use.
+const std::vector<std::string>& AssimpExtensions();
+// "5.2.5".
+std::string AssimpVersion();
 
 // The assimp import of a prechecked file, its scene checked before post-processing and its
 // meshes merged with their node transforms (io/assimp_reader.cc); throws Error. The

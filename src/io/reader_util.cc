@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 
@@ -12,6 +13,15 @@ namespace fastshade::io {
 
 void Fail(const std::string& path, const std::string& problem) {
   throw Error(path + ": " + problem);
+}
+
+void Warn(const std::string& path, const std::string& problem, const LoadOptions& options) {
+  const std::string message = path + ": " + OneLine(problem);
+  if (options.warning) {
+    options.warning(message);
+  } else {
+    std::fprintf(stderr, "fastshade: warning: %s\n", message.c_str());
+  }
 }
 
 std::string OneLine(std::string_view text) {

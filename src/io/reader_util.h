@@ -19,6 +19,9 @@ namespace fastshade::io {
 // Throws Error "PATH: problem", the form of every loader message.
 [[noreturn]] void Fail(const std::string& path, const std::string& problem);
 
+// Hands "PATH: problem" to options.warning, or writes it to stderr where there is none.
+void Warn(const std::string& path, const std::string& problem, const LoadOptions& options);
+
 // `text` as one line of at most 300 characters: runs of white space become one space,
 // other control characters are dropped. assimp's messages and quoted file content can
 // span lines and carry trailing white space; ours are one line.

@@ -54,6 +54,9 @@ int RunBrdf(const BrdfOptions& options);
 // docs/scene-format.md).
 int RunMethods(bool markdown);
 
+// fastshade formats: the model file extensions and the reader of each (formats.cc).
+int RunFormats();
+
 // Restricts the dynamic dispatch to the compiled target named `name` (bench --simd-target);
 // a usage error for a name this binary lacks or this CPU cannot run.
 void SelectSimdTarget(const std::string& name);

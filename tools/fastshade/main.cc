@@ -2,6 +2,8 @@
 //   fastshade render [SCENE.json | MODEL] [-o out.png] [overrides]
 //   fastshade bench  [SCENE.json | MODEL] [--frames N] [--json] [overrides]
 //   fastshade brdf   [--csv | --samples [--n N]]
+//   fastshade methods [--markdown]
+//   fastshade formats
 // Every option's range or set is checked by its CLI11 validator, so that a bad value is a
 // parse error: one line, exit status 2, before any work.
 #include <CLI/CLI.hpp>
@@ -154,7 +156,8 @@ const std::map<std::string, CullMode> kCullModes{{"back", CullMode::kBack},
                                                  {"none", CullMode::kNone}};
 
 void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
-  cmd->add_option("input", o->input, "Scene file (.json) or model (.obj .ply .stl .gltf .glb); none: the built-in teapot scene");
+  cmd->add_option("input", o->input, "Scene file (.json) or model file (.obj .ply .stl .gltf .glb .fbx .dae .3ds ..., every "
+                  "format assimp imports: `fastshade formats` lists them); none: the built-in teapot scene");
   cmd->add_option_function<std::string>(
          "--size", [o](const std::string& text) { ParseImageSize(text, &o->width, &o->height); },
          "Image size WIDTHxHEIGHT")
@@ -303,6 +306,9 @@ int main(int argc, char** argv) {
   CLI::App* methods = app.add_subcommand("methods", "List the shading methods of every shading model (--method)");
   methods->add_flag("--markdown", methodsMarkdown, "As the markdown table of docs/scene-format.md");
 
+  CLI::App* formats = app.add_subcommand(
+      "formats", "List the model file extensions render takes and which reader takes each");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -316,7 +322,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fastshade: %s (see fastshade --help)\n", e.what());
     return 2;
   }
-  if (!*render && !*bench && !*brdf && !*methods) {
+  if (!*render && !*bench && !*brdf && !*methods && !*formats) {
     std::fprintf(stderr, "%s", app.help().c_str());
     return 2;
   }
@@ -324,6 +330,7 @@ int main(int argc, char** argv) {
   try {
     if (*brdf) return cli::RunBrdf(brdfOpts);
     if (*methods) return cli::RunMethods(methodsMarkdown);
+    if (*formats) return cli::RunFormats();
     if (*bench && !benchTarget.empty()) cli::SelectSimdTarget(benchTarget);
     if (*bench) {
       benchAll.tolerances = {benchOpts.tolerance.value_or(1.0f / 255.0f)};

@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""Renders every model file of a corpus with `fastshade render` and prints the tally.
+
+Walks ROOT (default: /usr/share/assimp/models, Debian's assimp-testmodels), renders each
+file whose extension fastshade takes at a small size with a per-file timeout, and counts
+per extension: rendered, empty (rendered, but the warning says nothing was visible),
+refused (exit 1 with an error line), crashed (a signal or any other exit status) and
+timed out. Which extensions are model files comes from `fastshade formats` of
+--formats-from (default: the binary under test), so that a binary from before that
+subcommand can be tallied over the same files.
+
+  python3 bench/corpus_tally.py                       # build/release/fastshade
+  python3 bench/corpus_tally.py --binary /work/main/build/release/fastshade \\
+      --formats-from build/release/fastshade --out /tmp/pictures --details
+"""
+import argparse
+import collections
+import concurrent.futures
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+
+KINDS = ["rendered", "empty", "refused", "crashed", "timed out"]
+
+
+def model_extensions(binary):
+    out = subprocess.run([binary, "formats"], capture_output=True, text=True, timeout=30)
+    if out.returncode != 0:
+        sys.exit(f"corpus_tally: {binary} formats failed (exit {out.returncode}): "
+                 f"{out.stderr.strip()} (use --formats-from with a newer binary)")
+    exts = set()
+    for line in out.stdout.splitlines():
+        parts = line.split()
+        if parts and parts[0].startswith("."):
+            exts.add(parts[0].lower())
+    return exts
+
+
+def render(binary, path, png, size, timeout):
+    """(kind, first line of stderr)."""
+    cmd = [binary, "render", path, "-o", png, "--size", size, "--threads", "1"]
+    try:
+        # A process group of its own, so that a timeout kills the renderer and nothing else.
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                text=True, errors="replace", start_new_session=True)
+        try:
+            _, err = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+            return "timed out", f"no answer in {timeout} s"
+    except OSError as e:
+        sys.exit(f"corpus_tally: cannot run {binary}: {e}")
+    line = next((l for l in err.splitlines() if l.strip()), "")
+    if proc.returncode == 0:
+        return ("empty" if "nothing visible" in err else "rendered"), line
+    if proc.returncode == 1 and line.startswith("fastshade: error:"):
+        return "refused", line
+    return "crashed", f"exit {proc.returncode}: {line}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--binary", default="build/release/fastshade")
+    ap.add_argument("--formats-from", help="binary whose `formats` lists the model extensions")
+    ap.add_argument("--root", default="/usr/share/assimp/models")
+    ap.add_argument("--size", default="160x120")
+    ap.add_argument("--timeout", type=float, default=20.0, help="seconds per file")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", help="folder for the pictures (default: a temporary one)")
+    ap.add_argument("--details", action="store_true", help="one line per file that was not rendered")
+    args = ap.parse_args()
+
+    exts = model_extensions(args.formats_from or args.binary)
+    files = []
+    for dirpath, _, names in os.walk(args.root):
+        for name in sorted(names):
+            ext = os.path.splitext(name)[1].lower()
+            if ext in exts:
+                files.append(os.path.join(dirpath, name))
+    files.sort()
+
+    tmp = None
+    out = args.out
+    if out is None:
+        tmp = tempfile.TemporaryDirectory()
+        out = tmp.name
+    os.makedirs(out, exist_ok=True)
+
+    def job(path):
+        rel = os.path.relpath(path, args.root)
+        png = os.path.join(out, rel.replace(os.sep, "__") + ".png")
+        return path, rel, render(args.binary, path, png, args.size, args.timeout)
+
+    tally = collections.defaultdict(collections.Counter)
+    notes = []
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        for path, rel, (kind, line) in pool.map(job, files):
+            ext = os.path.splitext(path)[1].lower()
+            tally[ext][kind] += 1
+            if kind != "rendered":
+                notes.append(f"{kind:9}  {rel}: {line}")
+
+    width = max([len(e) for e in tally] + [5])
+    header = f"{'ext':<{width}}  {'files':>5}  " + "  ".join(f"{k:>9}" for k in KINDS)
+    print(header)
+    print("-" * len(header))
+    total = collections.Counter()
+    for ext in sorted(tally, key=lambda e: (-sum(tally[e].values()), e)):
+        c = tally[ext]
+        total.update(c)
+        print(f"{ext:<{width}}  {sum(c.values()):>5}  " + "  ".join(f"{c[k]:>9}" for k in KINDS))
+    print("-" * len(header))
+    print(f"{'all':<{width}}  {sum(total.values()):>5}  " + "  ".join(f"{total[k]:>9}" for k in KINDS))
+    if args.details:
+        print()
+        for n in sorted(notes):
+            print(n)
+    if args.out:
+        print(f"\npictures in {args.out}")
+    return 1 if total["crashed"] or total["timed out"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

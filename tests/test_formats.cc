@@ -1,0 +1,154 @@
+// The formats without a reader of fastshade's own (assimp reads them, io/assimp_formats.cc)
+// and what real exporters write: the list of extensions, tiny files of a few formats
+// through LoadModel, glTF 1.0, byte order marks, a material that cannot be read (a warning,
+// not a refusal), and the automatic camera on an open mesh seen from behind. The files are
+// written by tests/data/models/make_other_formats.py.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "fastshade/fastshade.h"
+
+namespace fastshade {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+std::string Other(const std::string& name) {
+  return std::string(FASTSHADE_TEST_DATA) + "/models/other/" + name;
+}
+
+std::string LoadError(const std::string& path) {
+  try {
+    LoadModel(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void ExpectUnitCube(const Mesh& mesh) {
+  EXPECT_EQ(mesh.TriangleCount(), 12u);
+  const Bounds b = ComputeBounds(mesh);
+  ASSERT_FALSE(b.Empty());
+  for (const float lo : {b.lo.x, b.lo.y, b.lo.z}) EXPECT_NEAR(lo, -0.5f, 1e-6f);
+  for (const float hi : {b.hi.x, b.hi.y, b.hi.z}) EXPECT_NEAR(hi, 0.5f, 1e-6f);
+  EXPECT_EQ(mesh.normals.size(), mesh.positions.size());
+}
+
+TEST(ModelFormats, ListsTheOwnReadersFirstThenAssimpsFormats) {
+  const std::vector<ModelFormat> formats = ModelFormats();
+  auto readerOf = [&](const std::string& ext) {
+    const auto it = std::find_if(formats.begin(), formats.end(),
+                                 [&](const ModelFormat& f) { return f.extension == ext; });
+    EXPECT_NE(it, formats.end()) << ext << " is not listed";
+    return it == formats.end() ? ModelFormat::Reader::kAssimp : it->reader;
+  };
+  for (const std::string ext : {".obj", ".ply", ".stl", ".gltf", ".glb"}) {
+    EXPECT_EQ(readerOf(ext), ModelFormat::Reader::kOwn) << ext;
+  }
+  for (const std::string ext : {".fbx", ".dae", ".3ds", ".off", ".blend", ".x"}) {
+    EXPECT_EQ(readerOf(ext), ModelFormat::Reader::kAssimp) << ext;
+  }
+  std::set<std::string> seen;
+  bool ownDone = false;
+  for (const ModelFormat& f : formats) {
+    EXPECT_TRUE(seen.insert(f.extension).second) << f.extension << " is listed twice";
+    EXPECT_THAT(f.extension, StartsWith("."));
+    EXPECT_EQ(f.extension, [s = f.extension]() mutable {
+      for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+      return s;
+    }());
+    if (f.reader == ModelFormat::Reader::kAssimp) ownDone = true;
+    EXPECT_FALSE(ownDone && f.reader == ModelFormat::Reader::kOwn) << f.extension;
+  }
+  EXPECT_THAT(AssimpVersion(), ::testing::MatchesRegex("[0-9]+\\.[0-9]+\\.[0-9]+"));
+}
+
+TEST(OtherFormats, OffCube) { ExpectUnitCube(LoadModel(Other("cube.off"))); }
+TEST(OtherFormats, ThreeDsCube) { ExpectUnitCube(LoadModel(Other("cube.3ds"))); }
+TEST(OtherFormats, ColladaCube) { ExpectUnitCube(LoadModel(Other("cube.dae"))); }
+
+TEST(OtherFormats, ExtensionIsCaseInsensitive) {
+  const fs::path upper = fs::path(FASTSHADE_TEST_OUT) / "CUBE.DAE";
+  fs::copy_file(Other("cube.dae"), upper, fs::copy_options::overwrite_existing);
+  ExpectUnitCube(LoadModel(upper.string()));
+}
+
+// What an exporter on Windows may write: the same text behind a UTF-8 byte order mark,
+// or as UTF-16.
+TEST(OtherFormats, ColladaWithByteOrderMarks) {
+  ExpectUnitCube(LoadModel(Other("cube_bom.dae")));
+  ExpectUnitCube(LoadModel(Other("cube_utf16.dae")));
+}
+
+TEST(OtherFormats, GltfOneGoesToAssimp) { ExpectUnitCube(LoadModel(Other("cube_gltf1.gltf"))); }
+
+TEST(OtherFormats, LinesOnlyIsRefusedSayingSo) {
+  const std::string path = Other("lines_only.off");
+  const std::string error = LoadError(path);
+  EXPECT_THAT(error, StartsWith(path + ": "));
+  EXPECT_THAT(error, HasSubstr("only points or lines"));
+}
+
+TEST(OtherFormats, UnknownExtensionNamesTheList) {
+  const fs::path unknown = fs::path(FASTSHADE_TEST_OUT) / "model.nosuchformat";
+  fs::copy_file(Other("cube.off"), unknown, fs::copy_options::overwrite_existing);
+  const std::string error = LoadError(unknown.string());
+  EXPECT_THAT(error, HasSubstr("unknown model format '.nosuchformat'"));
+  EXPECT_THAT(error, HasSubstr("fastshade formats"));
+}
+
+TEST(OtherFormats, EmptyFileIsRefused) {
+  const fs::path empty = fs::path(FASTSHADE_TEST_OUT) / "empty.dae";
+  { std::ofstream(empty.string()); }
+  EXPECT_THAT(LoadError(empty.string()), HasSubstr("empty file"));
+}
+
+// assimp's glTF 2 importer refuses the whole file for a string where metallicFactor's
+// number is due; the mesh does not need the material, so it loads, with one warning.
+TEST(OtherFormats, UnreadableMaterialIsAWarning) {
+  const std::string path = Other("cube_bad_material.gltf");
+  std::vector<std::string> warnings;
+  LoadOptions options;
+  options.warning = [&](const std::string& message) { warnings.push_back(message); };
+  ExpectUnitCube(LoadModel(path, options));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], StartsWith(path + ": glTF material 0"));
+  EXPECT_THAT(warnings[0], HasSubstr("metallicFactor"));
+  EXPECT_EQ(warnings[0].find('\n'), std::string::npos);
+}
+
+// One triangle whose front faces away from the three-quarter view: the automatic camera
+// looks from the other side, so that back-face culling leaves a picture.
+TEST(AutoCameraOpenMesh, TriangleSeenFromBehindIsDrawn) {
+  Scene scene = SceneFromModel(Other("back_triangle.obj"));
+  scene.width = 64;
+  scene.height = 48;
+  const Camera camera = AutoCamera(scene);
+  EXPECT_LT(camera.eye.z, camera.target.z) << "the eye is on the triangle's front side (-z)";
+  RenderStats stats;
+  const Image image = Render(scene, {}, &stats);
+  EXPECT_GT(stats.triangles_setup, 0u);
+  EXPECT_GT(stats.pixels_shaded, 0u);
+}
+
+// A closed mesh shows as much front as back from any direction: the three-quarter view
+// from +z stays.
+TEST(AutoCameraOpenMesh, ClosedMeshKeepsTheThreeQuarterView) {
+  Scene scene = SceneFromModel(Other("cube.off"));
+  const Camera camera = AutoCamera(scene);
+  EXPECT_GT(camera.eye.z, camera.target.z);
+  EXPECT_GT(camera.eye.y, camera.target.y);
+}
+
+}  // namespace
+}  // namespace fastshade
