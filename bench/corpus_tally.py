@@ -53,11 +53,15 @@ def render(binary, path, png, size, timeout):
             return "timed out", f"no answer in {timeout} s"
     except OSError as e:
         sys.exit(f"corpus_tally: cannot run {binary}: {e}")
-    line = next((l for l in err.splitlines() if l.strip()), "")
+    lines = [l for l in err.splitlines() if l.strip()]
+    line = lines[0] if lines else ""
     if proc.returncode == 0:
         return ("empty" if "nothing visible" in err else "rendered"), line
-    if proc.returncode == 1 and line.startswith("fastshade: error:"):
-        return "refused", line
+    # A library inside assimp may print a line of its own first (openddl-parser does).
+    errors = [l for l in lines if l.startswith("fastshade: error:")]
+    if proc.returncode == 1 and errors:
+        extra = f" (after {len(lines) - 1} other line(s) on stderr)" if len(lines) > 1 else ""
+        return "refused", errors[0] + extra
     return "crashed", f"exit {proc.returncode}: {line}"
 
 

@@ -291,8 +291,8 @@ TEST_F(CliTest, FormatsListsEveryExtensionAndItsReader) {
                                       ": glTF material 0 cannot be read"));
 }
 
-// One triangle facing away from the three-quarter view is drawn, not culled to an empty
-// picture (the automatic camera looks from its front).
+// One triangle facing away from the automatic view is drawn, not culled to an empty
+// picture (its scene draws both sides).
 TEST_F(CliTest, TriangleSeenFromBehindIsNotEmpty) {
   const Result r = Run("render " + Data("models/other/back_triangle.obj") + " --size 64x48 -o " +
                        (dir_ / "t.png").string());

@@ -1,7 +1,7 @@
 // The formats without a reader of fastshade's own (assimp reads them, io/assimp_formats.cc)
 // and what real exporters write: the list of extensions, tiny files of a few formats
 // through LoadModel, glTF 1.0, byte order marks, a material that cannot be read (a warning,
-// not a refusal), and the automatic camera on an open mesh seen from behind. The files are
+// not a refusal), and the scene of an open mesh seen from behind. The files are
 // written by tests/data/models/make_other_formats.py.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -113,8 +113,21 @@ TEST(OtherFormats, EmptyFileIsRefused) {
   EXPECT_THAT(LoadError(empty.string()), HasSubstr("empty file"));
 }
 
-// assimp's glTF 2 importer refuses the whole file for a string where metallicFactor's
-// number is due; the mesh does not need the material, so it loads, with one warning.
+// assimp's OFF importer reserves memory for the header's counts before it reads a line;
+// a header claiming more than the file can hold is refused first (assimp-testmodels'
+// invalid/OutOfMemory.off claims 3.5 billion vertices).
+TEST(OtherFormats, OffHeaderClaimBeyondTheFileIsRefused) {
+  const fs::path huge = fs::path(FASTSHADE_TEST_OUT) / "huge_claim.off";
+  {
+    std::ofstream out(huge.string());
+    out << "OFF\n# a comment\n3535235358 6 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  }
+  const std::string error = LoadError(huge.string());
+  EXPECT_THAT(error, StartsWith(huge.string() + ": truncated OFF: header claims 3535235358 vertices"));
+}
+
+// assimp's glTF 2 importer refuses the whole file for a string where a normal texture's
+// scale is due; the mesh does not need the material, so it loads, with one warning.
 TEST(OtherFormats, UnreadableMaterialIsAWarning) {
   const std::string path = Other("cube_bad_material.gltf");
   std::vector<std::string> warnings;
@@ -123,31 +136,34 @@ TEST(OtherFormats, UnreadableMaterialIsAWarning) {
   ExpectUnitCube(LoadModel(path, options));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], StartsWith(path + ": glTF material 0"));
-  EXPECT_THAT(warnings[0], HasSubstr("metallicFactor"));
+  EXPECT_THAT(warnings[0], HasSubstr("'normalTexture.scale' is not a number"));
   EXPECT_EQ(warnings[0].find('\n'), std::string::npos);
 }
 
-// One triangle whose front faces away from the three-quarter view: the automatic camera
-// looks from the other side, so that back-face culling leaves a picture.
-TEST(AutoCameraOpenMesh, TriangleSeenFromBehindIsDrawn) {
+// One triangle whose front faces away from the automatic view: its scene draws both sides
+// and lights them as fronts, so that it is neither culled away nor lit from behind.
+TEST(SceneFromModelOpenMesh, TriangleSeenFromBehindIsDrawnAndLit) {
   Scene scene = SceneFromModel(Other("back_triangle.obj"));
+  EXPECT_EQ(scene.cull, CullMode::kNone);
+  EXPECT_TRUE(scene.two_sided);
   scene.width = 64;
   scene.height = 48;
-  const Camera camera = AutoCamera(scene);
-  EXPECT_LT(camera.eye.z, camera.target.z) << "the eye is on the triangle's front side (-z)";
   RenderStats stats;
   const Image image = Render(scene, {}, &stats);
-  EXPECT_GT(stats.triangles_setup, 0u);
   EXPECT_GT(stats.pixels_shaded, 0u);
+  // Lit by the default light, not only by the ambient term (0.1 x the material's 0.8).
+  int brightest = 0;
+  for (const uint8_t v : image.rgb) brightest = std::max(brightest, int(v));
+  EXPECT_GT(brightest, 100);
 }
 
-// A closed mesh shows as much front as back from any direction: the three-quarter view
-// from +z stays.
-TEST(AutoCameraOpenMesh, ClosedMeshKeepsTheThreeQuarterView) {
-  Scene scene = SceneFromModel(Other("cube.off"));
-  const Camera camera = AutoCamera(scene);
-  EXPECT_GT(camera.eye.z, camera.target.z);
-  EXPECT_GT(camera.eye.y, camera.target.y);
+// A closed mesh shows as much front as back from any direction: culled as usual.
+TEST(SceneFromModelOpenMesh, ClosedMeshKeepsBackFaceCulling) {
+  for (const std::string name : {"cube.off", "cube.dae"}) {
+    const Scene scene = SceneFromModel(Other(name));
+    EXPECT_EQ(scene.cull, CullMode::kBack) << name;
+    EXPECT_FALSE(scene.two_sided) << name;
+  }
 }
 
 }  // namespace

@@ -48,7 +48,10 @@ Scene LoadScene(const std::string& path, const LoadOptions& options = {});
 Scene ParseScene(const std::string& jsonText, const std::string& baseDir,
                  const std::string& source, const LoadOptions& options = {});
 
-// A scene with one model from a file, the automatic camera and the default light.
+// A scene with one model from a file, the automatic camera and the default light. A mesh
+// that turns its faces away from the automatic view (less than a quarter of its projected
+// area front-facing: an open mesh seen from behind) gets both sides drawn and lit (cull
+// none, two_sided), so that it is not culled to an empty picture.
 Scene SceneFromModel(const std::string& path, const LoadOptions& options = {});
 
 // The Utah teapot, tessellated from its 32 public-domain Bezier patches with `segments`

@@ -92,10 +92,7 @@ std::optional<ShadingModel> ParseShadingModel(const std::string& name);
 std::vector<std::string> SupportedMethods(ShadingModel model);
 
 // The automatic camera: a three-quarter view (azimuth 35 degrees, elevation 25 degrees
-// above the +z side) that frames the bounding sphere of all models in world space. With
-// back faces culled, a scene that turns most of its faces away from that view (less than
-// a quarter of its projected area facing it: an open mesh seen from behind) is seen from
-// the opposite direction instead, so that it is not culled to an empty picture.
+// above the +z side) that frames the bounding sphere of all models in world space.
 Camera AutoCamera(const Scene& scene);
 
 }  // namespace fastshade

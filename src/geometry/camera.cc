@@ -7,6 +7,7 @@
 
 #include "fastshade/render.h"
 #include "fastshade/scene.h"
+#include "geometry/auto_view.h"
 #include "util/parallel.h"
 
 namespace fastshade {
@@ -29,40 +30,35 @@ void ForPositionBlocks(size_t n, const F& f) {
   });
 }
 
-// The projected areas (twice over) of the scene's triangles along `toEye`, as an
-// orthographic camera there would see them: front (counter-clockwise) and back facing.
-// In parallel blocks of triangles, summed in block order, so the same at any thread count.
-struct FacingAreas {
-  double front = 0, back = 0;
-};
-FacingAreas ProjectedAreas(const Scene& scene, Vec3 toEye) {
-  FacingAreas total;
-  for (const Model& model : scene.models) {
-    const Mat4 worldFromObject = model.transform.WorldFromObject();
-    const std::vector<Vec3>& p = model.mesh.positions;
-    const std::vector<uint32_t>& idx = model.mesh.indices;
-    const size_t triangles = idx.size() / 3;
-    std::vector<FacingAreas> blocks((triangles + kBoundsBlock - 1) / kBoundsBlock);
-    ForPositionBlocks(triangles, [&](size_t b, size_t lo, size_t hi) {
-      FacingAreas sum;
-      for (size_t t = lo; t < hi; ++t) {
-        const uint32_t i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
-        if (i0 >= p.size() || i1 >= p.size() || i2 >= p.size()) continue;  // Render refuses it
-        const Vec3 a = worldFromObject.TransformPoint(p[i0]);
-        const Vec3 e1 = worldFromObject.TransformPoint(p[i1]) - a;
-        const Vec3 e2 = worldFromObject.TransformPoint(p[i2]) - a;
-        const double area = Dot(Cross(e1, e2), toEye);
-        if (area > 0) sum.front += area;
-        if (area < 0) sum.back -= area;
-      }
-      blocks[b] = sum;
-    });
-    for (const FacingAreas& block : blocks) total.front += block.front, total.back += block.back;
-  }
-  return total;
+}  // namespace
+
+Vec3 AutoViewDirection() {
+  constexpr float kAzimuth = 35.0f * std::numbers::pi_v<float> / 180.0f;
+  constexpr float kElevation = 25.0f * std::numbers::pi_v<float> / 180.0f;
+  return {std::cos(kElevation) * std::sin(kAzimuth), std::sin(kElevation),
+          std::cos(kElevation) * std::cos(kAzimuth)};
 }
 
-}  // namespace
+FacingAreas ProjectedAreas(const Mesh& mesh, Vec3 toEye) {
+  const std::vector<Vec3>& p = mesh.positions;
+  const std::vector<uint32_t>& idx = mesh.indices;
+  const size_t triangles = idx.size() / 3;
+  std::vector<FacingAreas> blocks((triangles + kBoundsBlock - 1) / kBoundsBlock);
+  ForPositionBlocks(triangles, [&](size_t b, size_t lo, size_t hi) {
+    FacingAreas sum;
+    for (size_t t = lo; t < hi; ++t) {
+      const uint32_t i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
+      if (i0 >= p.size() || i1 >= p.size() || i2 >= p.size()) continue;  // ValidateMesh refuses it
+      const double area = Dot(Cross(p[i1] - p[i0], p[i2] - p[i0]), toEye);
+      if (area > 0) sum.front += area;
+      if (area < 0) sum.back -= area;
+    }
+    blocks[b] = sum;
+  });
+  FacingAreas total;
+  for (const FacingAreas& block : blocks) total.front += block.front, total.back += block.back;
+  return total;
+}
 
 Camera AutoCamera(const Scene& scene) {
   // Bounding sphere of all models in world space: centre of the world-space box, radius
@@ -121,20 +117,7 @@ Camera AutoCamera(const Scene& scene) {
   const float halfFovY = camera.fov_y * 0.5f * std::numbers::pi_v<float> / 180.0f;
   const float halfFovX = std::atan(std::tan(halfFovY) * aspect);
   const float distance = 1.05f * radius / std::sin(std::min(halfFovY, halfFovX));
-  constexpr float kAzimuth = 35.0f * std::numbers::pi_v<float> / 180.0f;
-  constexpr float kElevation = 25.0f * std::numbers::pi_v<float> / 180.0f;
-  Vec3 toEye{std::cos(kElevation) * std::sin(kAzimuth), std::sin(kElevation),
-             std::cos(kElevation) * std::cos(kAzimuth)};
-  // With back faces culled, a model that turns its faces away from the three-quarter view
-  // (an open mesh: one triangle, a terrain or a panel seen from behind) would be an empty
-  // picture. Such a model is seen from the opposite direction, which shows the faces that
-  // were turned away as front faces. A closed mesh shows as much front as back area from
-  // any direction, so it keeps the three-quarter view; the margin (less than a quarter of
-  // the projected area facing the eye) keeps rounding and small holes from flipping it.
-  if (scene.cull == CullMode::kBack) {
-    const FacingAreas areas = ProjectedAreas(scene, toEye);
-    if (areas.back > 3.0 * areas.front) toEye = -toEye;
-  }
+  const Vec3 toEye = AutoViewDirection();
   camera.target = centre;
   camera.eye = centre + toEye * distance;
   camera.up = {0, 1, 0};

@@ -352,6 +352,8 @@ class GltfFile {
   std::vector<Instance> CollectInstances();
   std::vector<Primitive>& MeshPrimitives(uint64_t mesh);
   const std::string& path() const { return path_; }
+  // Whether a mesh read so far had points or lines (modes 0 to 3), which are skipped.
+  bool SkippedPointsOrLines() const { return skippedPointsOrLines_; }
 
  private:
   struct BufferSource;
@@ -384,6 +386,7 @@ class GltfFile {
   std::vector<std::optional<std::span<const uint8_t>>> viewBytes_;
   std::vector<std::optional<AccessorView>> accessorViews_;
   std::vector<std::optional<std::vector<Primitive>>> meshPrimitives_;
+  bool skippedPointsOrLines_ = false;
   // The model (first) and the files beside it, open while the load runs; the bufferViews
   // read from them, decoded data URIs, sparse and draco accessors: owned here, read in
   // place through the views. Deques, so what is kept never moves.
@@ -769,6 +772,8 @@ std::vector<Primitive>& GltfFile::MeshPrimitives(uint64_t mesh) {
     const uint64_t mode = OptionalUint(primWhere, json, "mode").value_or(kTriangles);
     if (mode == kTriangles || mode == kTriangleStrip || mode == kTriangleFan) {
       primitives.push_back(ReadPrimitive(mesh, p, json));
+    } else if (mode < kTriangles) {
+      skippedPointsOrLines_ = true;
     }
     ++p;
   }
@@ -1174,7 +1179,11 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
     ++partCount;
   });
   if (emptyPart) failOnAPrimitiveWithoutTriangles();
-  if (triangles == 0) Fail(path, "contains no triangles");
+  if (triangles == 0) {
+    Fail(path, file.SkippedPointsOrLines()
+                   ? "contains no triangles, only points or lines (which are not drawn)"
+                   : "contains no triangles");
+  }
   // Every part has a triangle (or is refused) by the time the parts are stored, so more
   // parts than the budget allows triangles is over the budget too.
   if (triangles > options.max_triangles || partCount > options.max_triangles) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -113,6 +114,14 @@ void CheckPrimitivesV1(const std::string& path, const nlohmann::json& doc) {
   }
 }
 
+bool IsNumbers(const nlohmann::json& v, size_t n) {
+  if (!v.is_array() || v.size() != n) return false;
+  for (const auto& x : v) {
+    if (!x.is_number()) return false;
+  }
+  return true;
+}
+
 // assimp's glTF 2 importer refuses a whole file for a material member of the wrong type
 // (a string where a number is due). Materials are not read here, so such a file's mesh
 // loads; each such material costs a warning that names its first wrong member, so that
@@ -125,59 +134,81 @@ void WarnAboutMaterials(const std::string& path, const nlohmann::json& doc,
     Warn(path, "glTF 'materials' is not an array (ignored: the default material is used)", options);
     return;
   }
-  auto numbers = [](const nlohmann::json& v, size_t n) {
-    if (!v.is_array() || v.size() != n) return false;
-    for (const auto& x : v) {
-      if (!x.is_number()) return false;
+  // A member's key, the test of its type and the type in words.
+  struct Member {
+    const char* key;
+    bool (*ok)(const nlohmann::json&);
+    const char* what;
+  };
+  // The first member of `object` (named with `prefix` in the message) of the wrong type.
+  auto firstWrong = [](const nlohmann::json& object, const std::string& prefix,
+                       std::initializer_list<Member> members) -> std::string {
+    for (const Member& member : members) {
+      if (object.contains(member.key) && !member.ok(object[member.key])) {
+        return "'" + prefix + member.key + "' is not " + member.what;
+      }
+    }
+    return "";
+  };
+  auto isNumber = [](const nlohmann::json& v) { return v.is_number(); };
+  auto isUint = [](const nlohmann::json& v) { return v.is_number_unsigned(); };
+  auto isString = [](const nlohmann::json& v) { return v.is_string(); };
+  auto isBool = [](const nlohmann::json& v) { return v.is_boolean(); };
+  // extensions: an object of objects (KHR_texture_transform, KHR_materials_*).
+  auto isExtensions = [](const nlohmann::json& v) {
+    if (!v.is_object()) return false;
+    for (const auto& [name, extension] : v.items()) {
+      if (!extension.is_object()) return false;
     }
     return true;
   };
-  auto textureInfo = [](const nlohmann::json& v) {
-    return v.is_object() && v.contains("index") && v["index"].is_number_unsigned() &&
-           (!v.contains("texCoord") || v["texCoord"].is_number_unsigned());
+  auto isColor4 = [](const nlohmann::json& v) { return IsNumbers(v, 4); };
+  auto isColor3 = [](const nlohmann::json& v) { return IsNumbers(v, 3); };
+  // A textureInfo: its members' types, then the index it must have.
+  auto textureProblem = [&](const nlohmann::json& v, const std::string& name) -> std::string {
+    if (!v.is_object()) return "'" + name + "' is not an object";
+    std::string wrong = firstWrong(v, name + ".",
+                                   {{"index", isUint, "an unsigned integer"},
+                                    {"texCoord", isUint, "an unsigned integer"},
+                                    {"scale", isNumber, "a number"},
+                                    {"strength", isNumber, "a number"},
+                                    {"extensions", isExtensions, "an object of objects"}});
+    if (wrong.empty() && !v.contains("index")) wrong = "'" + name + "' has no texture index";
+    return wrong;
   };
   for (size_t m = 0; m < materials.size(); ++m) {
     const nlohmann::json& material = materials[m];
     std::string wrong;
-    auto check = [&](const nlohmann::json& object, const char* key, bool ok, const char* what,
-                     const std::string& prefix = "") {
-      if (wrong.empty() && object.contains(key) && !ok) wrong = "'" + prefix + key + "' is not " + what;
-    };
     if (!material.is_object()) {
       wrong = "it is not an object";
     } else {
-      check(material, "name", material.contains("name") && material["name"].is_string(), "a string");
-      if (material.contains("pbrMetallicRoughness")) {
+      wrong = firstWrong(material, "",
+                         {{"name", isString, "a string"},
+                          {"emissiveFactor", isColor3, "an array of 3 numbers"},
+                          {"alphaMode", isString, "a string"},
+                          {"alphaCutoff", isNumber, "a number"},
+                          {"doubleSided", isBool, "a boolean"},
+                          {"extensions", isExtensions, "an object of objects"}});
+      if (wrong.empty() && material.contains("pbrMetallicRoughness")) {
         const nlohmann::json& pbr = material["pbrMetallicRoughness"];
         if (!pbr.is_object()) {
           wrong = "'pbrMetallicRoughness' is not an object";
         } else {
-          const std::string p = "pbrMetallicRoughness.";
-          check(pbr, "baseColorFactor", pbr.contains("baseColorFactor") && numbers(pbr["baseColorFactor"], 4),
-                "an array of 4 numbers", p);
-          check(pbr, "metallicFactor", pbr.contains("metallicFactor") && pbr["metallicFactor"].is_number(),
-                "a number", p);
-          check(pbr, "roughnessFactor", pbr.contains("roughnessFactor") && pbr["roughnessFactor"].is_number(),
-                "a number", p);
+          wrong = firstWrong(pbr, "pbrMetallicRoughness.",
+                             {{"baseColorFactor", isColor4, "an array of 4 numbers"},
+                              {"metallicFactor", isNumber, "a number"},
+                              {"roughnessFactor", isNumber, "a number"},
+                              {"extensions", isExtensions, "an object of objects"}});
           for (const char* t : {"baseColorTexture", "metallicRoughnessTexture"}) {
-            check(pbr, t, pbr.contains(t) && textureInfo(pbr[t]), "a texture reference", p);
+            if (wrong.empty() && pbr.contains(t)) {
+              wrong = textureProblem(pbr[t], std::string("pbrMetallicRoughness.") + t);
+            }
           }
         }
       }
       for (const char* t : {"normalTexture", "occlusionTexture", "emissiveTexture"}) {
-        check(material, t, material.contains(t) && textureInfo(material[t]), "a texture reference");
+        if (wrong.empty() && material.contains(t)) wrong = textureProblem(material[t], t);
       }
-      check(material, "emissiveFactor",
-            material.contains("emissiveFactor") && numbers(material["emissiveFactor"], 3),
-            "an array of 3 numbers");
-      check(material, "alphaMode", material.contains("alphaMode") && material["alphaMode"].is_string(),
-            "a string");
-      check(material, "alphaCutoff",
-            material.contains("alphaCutoff") && material["alphaCutoff"].is_number(), "a number");
-      check(material, "doubleSided",
-            material.contains("doubleSided") && material["doubleSided"].is_boolean(), "a boolean");
-      check(material, "extensions",
-            material.contains("extensions") && material["extensions"].is_object(), "an object");
     }
     if (!wrong.empty()) {
       Warn(path, "glTF material " + Str(m) + " cannot be read: " + wrong +

@@ -25,6 +25,7 @@
 #include "fastshade/io.h"
 #include "io/read_file.h"
 #include "fastshade/scene.h"
+#include "geometry/auto_view.h"
 
 namespace fastshade {
 namespace {
@@ -460,6 +461,18 @@ Scene SceneFromModel(const std::string& path, const LoadOptions& options) {
   Model model;
   model.mesh = LoadModel(path, options);
   model.source = path;
+  // A mesh that turns its faces away from the automatic view (an open one seen from
+  // behind: a single triangle, a panel, a terrain from below) would be culled to an empty
+  // picture, or lit from behind if the camera went round to its front. So both of its
+  // sides are drawn and lit, as from the front, from the same view and light as any
+  // model. A closed mesh shows as much front as back area from any direction and keeps
+  // back-face culling; the margin (less than a quarter of the projected area facing the
+  // eye) keeps rounding and small holes from changing that.
+  const FacingAreas areas = ProjectedAreas(model.mesh, AutoViewDirection());
+  if (areas.back > 3.0 * areas.front) {
+    scene.cull = CullMode::kNone;
+    scene.two_sided = true;
+  }
   scene.models.push_back(std::move(model));
   return scene;
 }

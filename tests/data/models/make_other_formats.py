@@ -146,9 +146,10 @@ def main():
     write("cube_bom.dae", b"\xef\xbb\xbf" + cube_dae().encode("utf-8"))
     write("cube_utf16.dae", b"\xff\xfe" + cube_dae().encode("utf-16-le"))
     write("cube_gltf1.gltf", gltf1_cube())
-    # A material whose metallicFactor is a string: assimp refuses the whole file for it.
+    # A material whose normal texture's scale is a string: assimp refuses the whole file
+    # for it (as assimp-testmodels' glTF2/wrongTypes/badNumber.gltf).
     write("cube_bad_material.gltf",
-          gltf2_cube({"name": "m", "pbrMetallicRoughness": {"metallicFactor": "1.0"}}))
+          gltf2_cube({"name": "m", "normalTexture": {"index": 0, "scale": "not a number"}}))
     # One triangle facing -z: the automatic camera's three-quarter view (from +z) sees
     # its back.
     write("back_triangle.obj", "v 0 0 0\nv 0 1 0\nv 1 0 0\nf 1 2 3\n")
