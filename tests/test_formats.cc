@@ -92,6 +92,12 @@ TEST(OtherFormats, ColladaWithByteOrderMarks) {
 
 TEST(OtherFormats, GltfOneGoesToAssimp) { ExpectUnitCube(LoadModel(Other("cube_gltf1.gltf"))); }
 
+// assimp's post-processing refused the whole file for the empty solid's mesh.
+TEST(OtherFormats, AsciiStlWithAnEmptySolid) {
+  const Mesh mesh = LoadModel(Other("triangle_empty_solid.stl"));
+  EXPECT_EQ(mesh.TriangleCount(), 1u);
+}
+
 TEST(OtherFormats, LinesOnlyIsRefusedSayingSo) {
   const std::string path = Other("lines_only.off");
   const std::string error = LoadError(path);
@@ -115,7 +121,7 @@ TEST(OtherFormats, EmptyFileIsRefused) {
 
 // assimp's OFF importer reserves memory for the header's counts before it reads a line;
 // a header claiming more than the file can hold is refused first (assimp-testmodels'
-// invalid/OutOfMemory.off claims 3.5 billion vertices).
+// invalid/OutOfMemory.off claims 353 billion vertices).
 TEST(OtherFormats, OffHeaderClaimBeyondTheFileIsRefused) {
   const fs::path huge = fs::path(FASTSHADE_TEST_OUT) / "huge_claim.off";
   {

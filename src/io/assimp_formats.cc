@@ -80,7 +80,7 @@ std::optional<uint64_t> Count(const std::string& token) {
 }
 
 // assimp's OFF importer reserves memory for the vertex and face counts of the header
-// before it reads a line, so a header claiming 3.5 billion vertices
+// before it reads a line, so a header claiming 353 billion vertices
 // (assimp-testmodels' invalid/OutOfMemory.off) takes every page it can get. Each vertex
 // line holds at least three numbers ("0 0 0\n", 6 bytes) and each face line a count and
 // an index ("1 0\n", 4 bytes): a header claiming more than the file can hold is refused.

@@ -294,6 +294,16 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
       Fail(path, why);
     }
     CheckRawScene(path, scene, options);
+    // A mesh without faces (an empty `solid` of an ASCII STL after a full one) has no
+    // primitive type, which assimp's post-processing refuses the whole file for ("Mesh with
+    // invalid primitive type"). It holds nothing to draw: marked as points, it is removed
+    // with them (AI_CONFIG_PP_SBP_REMOVE).
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+      aiMesh* mesh = scene->mMeshes[m];
+      if (mesh != nullptr && mesh->mNumFaces == 0 && mesh->mPrimitiveTypes == 0) {
+        mesh->mPrimitiveTypes = aiPrimitiveType_POINT;
+      }
+    }
     // Deliberately no aiProcess_GenNormals/GenSmoothNormals: ComputeSmoothNormals is ours.
     // Nor aiProcess_JoinIdenticalVertices: far too slow on big meshes, and both of our
     // paths weld vertices themselves (JoinIdenticalVertices in MergeInstances,

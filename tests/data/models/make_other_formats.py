@@ -153,6 +153,11 @@ def main():
     # One triangle facing -z: the automatic camera's three-quarter view (from +z) sees
     # its back.
     write("back_triangle.obj", "v 0 0 0\nv 0 1 0\nv 1 0 0\nf 1 2 3\n")
+    # An ASCII STL with an empty solid after a full one (as assimp-testmodels'
+    # STL/triangle_with_empty_solid.stl): the empty one's mesh has no primitive type.
+    write("triangle_empty_solid.stl",
+          "solid tri\n facet normal 0 0 1\n  outer loop\n   vertex 1 1 0\n   vertex -1 1 0\n"
+          "   vertex 0 -1 0\n  endloop\n endfacet\nendsolid\nsolid empty\nendsolid\n")
     # Lines only (an OFF or OBJ of a wire frame): refused with a clear message.
     write("lines_only.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n")
 
