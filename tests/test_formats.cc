@@ -92,6 +92,13 @@ TEST(OtherFormats, ColladaWithByteOrderMarks) {
 
 TEST(OtherFormats, GltfOneGoesToAssimp) { ExpectUnitCube(LoadModel(Other("cube_gltf1.gltf"))); }
 
+// A glTF 1.0 buffer outside the model's directory is refused as in glTF 2, before assimp
+// would read it.
+TEST(OtherFormats, GltfOneBufferOutsideTheDirectoryIsRefused) {
+  EXPECT_THAT(LoadError(Other("gltf1_outside_buffer.gltf")),
+              HasSubstr("buffer uri '/etc/passwd' points outside the model's directory"));
+}
+
 // assimp's post-processing refused the whole file for the empty solid's mesh.
 TEST(OtherFormats, AsciiStlWithAnEmptySolid) {
   const Mesh mesh = LoadModel(Other("triangle_empty_solid.stl"));

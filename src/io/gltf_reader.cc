@@ -26,7 +26,8 @@ namespace {
 // checked must not make a server read /etc/passwd or a device as vertex data. (Data URIs
 // are inline; images are never read by fastshade.)
 void CheckBufferUris(const std::string& path, const nlohmann::json& doc) {
-  if (!doc.is_object() || !doc.contains("buffers") || !doc["buffers"].is_array()) return;
+  // An array in glTF 2, an object keyed by id in glTF 1.0: the values either way.
+  if (!doc.is_object() || !doc.contains("buffers") || !doc["buffers"].is_structured()) return;
   for (const auto& buffer : doc["buffers"]) {
     if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string()) continue;
     const std::string uri = buffer["uri"].get<std::string>();

@@ -113,6 +113,12 @@ def gltf1_cube():
     return json.dumps(doc, indent=1) + "\n"
 
 
+def gltf1_escaping_buffer():
+    doc = json.loads(gltf1_cube())
+    doc["buffers"]["buf"]["uri"] = "/etc/passwd"
+    return json.dumps(doc, indent=1) + "\n"
+
+
 def gltf2_cube(material):
     pos, idx = cube_buffer()
     data = pos + idx
@@ -146,6 +152,8 @@ def main():
     write("cube_bom.dae", b"\xef\xbb\xbf" + cube_dae().encode("utf-8"))
     write("cube_utf16.dae", b"\xff\xfe" + cube_dae().encode("utf-16-le"))
     write("cube_gltf1.gltf", gltf1_cube())
+    # glTF 1.0's buffers are an object keyed by id; their URIs are checked all the same.
+    write("gltf1_outside_buffer.gltf", gltf1_escaping_buffer())
     # A material whose normal texture's scale is a string: assimp refuses the whole file
     # for it (as assimp-testmodels' glTF2/wrongTypes/badNumber.gltf).
     write("cube_bad_material.gltf",
