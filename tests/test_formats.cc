@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fastshade/fastshade.h"
+#include "io/model_reader.h"
 
 namespace fastshade {
 namespace {
@@ -124,6 +125,20 @@ TEST(OtherFormats, EmptyFileIsRefused) {
   const fs::path empty = fs::path(FASTSHADE_TEST_OUT) / "empty.dae";
   { std::ofstream(empty.string()); }
   EXPECT_THAT(LoadError(empty.string()), HasSubstr("empty file"));
+}
+
+// What an importer may open besides the model: regular files beside it or below, not a
+// path outside its directory, not a device, not a directory.
+TEST(OtherFormats, AssimpOpensOnlyRegularFilesBesideTheModel) {
+  const std::string model = Other("cube.dae");
+  EXPECT_TRUE(detail::AssimpMayOpen(model, model));
+  EXPECT_TRUE(detail::AssimpMayOpen(model, Other("cube.off")));
+  EXPECT_TRUE(detail::AssimpMayOpen(model, Other("./cube.off")));
+  EXPECT_FALSE(detail::AssimpMayOpen(model, Other("../cube.obj")));
+  EXPECT_FALSE(detail::AssimpMayOpen(model, "/etc/passwd"));
+  EXPECT_FALSE(detail::AssimpMayOpen(model, "/dev/zero"));
+  EXPECT_FALSE(detail::AssimpMayOpen(model, Other(".")));
+  EXPECT_FALSE(detail::AssimpMayOpen(model, Other("missing.bin")));
 }
 
 // assimp's OFF importer reserves memory for the header's counts before it reads a line;

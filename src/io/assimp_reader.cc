@@ -92,23 +92,53 @@ std::optional<std::string> DecodeMarkedText(const std::string& path) {
   return out;
 }
 
-// The file system as assimp sees it, except that the model file itself reads as `text`
-// (DecodeMarkedText's): the files it names (textures, .mtl, .bin) are still found beside it.
-class DecodedModelIOSystem : public Assimp::DefaultIOSystem {
+// The file system as assimp sees it. An importer opens the files a model names (OBJ's
+// mtllib, an IRR scene's meshes, Collada's and FBX's external data, the archive members of
+// .zae and .3mf): a file nobody checked must not make a server read /etc/passwd or block on
+// a device or a FIFO, so only regular files in the model's directory or below are opened
+// for reading (the rule of glTF buffer URIs, src/io/gltf_reader.cc); anything else is
+// missing, which the importers handle as a missing file. And the model itself reads as
+// `text` where DecodeMarkedText decoded it.
+class ModelIOSystem : public Assimp::DefaultIOSystem {
  public:
-  DecodedModelIOSystem(std::string path, std::string text)
-      : path_(std::move(path)), text_(std::move(text)) {}
+  ModelIOSystem(const std::string& path, std::optional<std::string> text)
+      : model_(std::filesystem::absolute(path).lexically_normal()),
+        dir_(model_.parent_path()),
+        text_(std::move(text)) {}
+
+  bool Exists(const char* file) const override {
+    return Allowed(file, "rb") && DefaultIOSystem::Exists(file);
+  }
+
   Assimp::IOStream* Open(const char* file, const char* mode) override {
-    std::error_code ec;
-    if (file == path_ || std::filesystem::equivalent(file, path_, ec)) {
-      return new Assimp::MemoryIOStream(reinterpret_cast<const uint8_t*>(text_.data()), text_.size());
+    if (!Allowed(file, mode)) return nullptr;
+    if (text_ && Normal(file) == model_) {
+      return new Assimp::MemoryIOStream(reinterpret_cast<const uint8_t*>(text_->data()), text_->size());
     }
     return DefaultIOSystem::Open(file, mode);
   }
 
  private:
-  std::string path_;
-  std::string text_;
+  static std::filesystem::path Normal(const char* file) {
+    std::error_code ec;
+    std::filesystem::path p = std::filesystem::absolute(file, ec);
+    return ec ? std::filesystem::path() : p.lexically_normal();
+  }
+
+  bool Allowed(const char* file, const char* mode) const {
+    if (file == nullptr || mode == nullptr || std::string_view(mode).find_first_of("wa+") != std::string_view::npos) {
+      return false;
+    }
+    const std::filesystem::path p = Normal(file);
+    if (p.empty()) return false;
+    const std::filesystem::path rel = p.lexically_relative(dir_);
+    if (rel.empty() || *rel.begin() == "..") return false;
+    std::error_code ec;
+    return std::filesystem::is_regular_file(p, ec);  // follows links: no devices through them
+  }
+
+  std::filesystem::path model_, dir_;
+  std::optional<std::string> text_;
 };
 
 // One mesh reference of a node, with the node's accumulated transform.
@@ -278,9 +308,7 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = nullptr;
   try {
-    if (std::optional<std::string> text = DecodeMarkedText(path)) {
-      importer.SetIOHandler(new DecodedModelIOSystem(path, std::move(*text)));  // it owns it
-    }
+    importer.SetIOHandler(new ModelIOSystem(path, DecodeMarkedText(path)));  // it owns it
     // Read without post-processing first, so the raw data can be checked before the
     // steps that trust it run.
     scene = importer.ReadFile(path, 0);
@@ -324,3 +352,12 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
 }
 
 }  // namespace fastshade::io
+
+namespace fastshade::detail {
+
+bool AssimpMayOpen(const std::string& model, const std::string& file) {
+  const io::ModelIOSystem files(model, std::nullopt);
+  return files.Exists(file.c_str());
+}
+
+}  // namespace fastshade::detail

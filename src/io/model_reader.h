@@ -106,6 +106,10 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
 // glTF file.
 std::optional<Mesh> LoadGltf(const std::string& path, const LoadOptions& options);
 
+// Whether the assimp import of `model` may open `file` (a file the model names): a regular
+// file in the model's directory or below, for reading.
+bool AssimpMayOpen(const std::string& model, const std::string& file);
+
 // LoadModel without the direct readers (binary STL, plain OBJ): every format goes
 // through assimp, after the same prechecks.
 Mesh LoadModelWithAssimp(const std::string& path, const LoadOptions& options = {});
