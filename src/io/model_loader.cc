@@ -5,7 +5,9 @@
 // failures. So before assimp sees a file its reader checks the cheap, format-level facts
 // (size against header counts, text-ness, complete last lines), and after it the assimp
 // reader checks the scene (indices, finite numbers, triangle budget). A reader that can
-// read a file itself (binary STL, plain OBJ) does so instead of assimp.
+// read a file itself (binary STL, plain OBJ) does so instead of assimp. An extension no
+// direct reader takes goes to assimp when the installed assimp imports it
+// (io/assimp_formats.cc).
 
 #include <algorithm>
 #include <cctype>
