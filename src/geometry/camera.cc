@@ -7,6 +7,7 @@
 
 #include "fastshade/render.h"
 #include "fastshade/scene.h"
+#include "geometry/auto_view.h"
 #include "util/parallel.h"
 
 namespace fastshade {
@@ -126,6 +127,46 @@ Mat4 WorldFromModel(const Scene& scene, const Model& model) {
   // -0 into +0, and the models of every scene without `up` keep their exact matrices.
   if (scene.up == UpAxis::kPosY) return model.transform.WorldFromObject();
   return UpTurn(scene.up) * model.transform.WorldFromObject();
+}
+
+Vec3 AutoViewDirection(const AutoView& view) { return FrameOf(view).toEye; }
+
+FacingAreas ProjectedAreas(const Mesh& mesh, Vec3 toEye) {
+  const std::vector<Vec3>& p = mesh.positions;
+  const std::vector<uint32_t>& idx = mesh.indices;
+  const size_t triangles = idx.size() / 3;
+  std::vector<FacingAreas> blocks((triangles + kBoundsBlock - 1) / kBoundsBlock);
+  ForPositionBlocks(triangles, [&](size_t b, size_t lo, size_t hi) {
+    FacingAreas sum;
+    for (size_t t = lo; t < hi; ++t) {
+      const uint32_t i0 = idx[3 * t], i1 = idx[3 * t + 1], i2 = idx[3 * t + 2];
+      if (i0 >= p.size() || i1 >= p.size() || i2 >= p.size()) continue;  // ValidateMesh refuses it
+      const double area = Dot(Cross(p[i1] - p[i0], p[i2] - p[i0]), toEye);
+      if (area > 0) sum.front += area;
+      if (area < 0) sum.back -= area;
+    }
+    blocks[b] = sum;
+  });
+  FacingAreas total;
+  for (const FacingAreas& block : blocks) total.front += block.front, total.back += block.back;
+  return total;
+}
+
+void DrawSidesForAutoView(Scene& scene) {
+  if (scene.models.size() != 1) return;
+  const Model& model = scene.models[0];
+  // The view direction in the model's frame: the world-from-object matrix of a model file
+  // is the up turn, a rotation, so its transpose takes world directions back.
+  const Mat4 worldFromObject = WorldFromModel(scene, model);
+  const Vec3 toEye = AutoViewDirection(scene.view);
+  Vec3 objectToEye;
+  for (int i = 0; i < 3; ++i)
+    objectToEye[i] =
+        worldFromObject.m[i][0] * toEye.x + worldFromObject.m[i][1] * toEye.y + worldFromObject.m[i][2] * toEye.z;
+  const FacingAreas areas = ProjectedAreas(model.mesh, objectToEye);
+  const bool bothSides = areas.back > 3.0 * areas.front;
+  scene.cull = bothSides ? CullMode::kNone : CullMode::kBack;
+  scene.two_sided = bothSides;
 }
 
 Camera AutoCamera(const Scene& scene) {

@@ -3,6 +3,8 @@
 // steps that trust it run (indices, finite numbers, triangle budget); then its meshes are
 // triangulated and merged into one with their node transforms.
 
+#include <assimp/DefaultIOSystem.h>
+#include <assimp/MemoryIOWrapper.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -13,8 +15,10 @@
 #include <exception>
 #include <filesystem>
 #include <new>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -44,6 +48,98 @@ std::string ExplainAssimpError(const std::string& why) {
 
 using detail::Finite;
 using detail::Format3;
+
+// Text behind a byte order mark, as exporters on Windows write it: UTF-16 (either byte
+// order) as UTF-8, and UTF-8 without its mark. Some of assimp's text importers decode
+// UTF-16 themselves, others (Collada's XML parser) refuse it as malformed; all of them read
+// UTF-8. nullopt for a file without a mark, which is read as it is; throws Error for
+// UTF-16 that is cut short or has an unpaired surrogate.
+std::optional<std::string> DecodeMarkedText(const std::string& path) {
+  const std::string head = ReadBytes(path, 3);
+  const bool utf8 = head.size() == 3 && head == "\xEF\xBB\xBF";
+  const bool le = head.size() >= 2 && head[0] == '\xFF' && head[1] == '\xFE';
+  const bool be = head.size() >= 2 && head[0] == '\xFE' && head[1] == '\xFF';
+  if (!utf8 && !le && !be) return std::nullopt;
+  const std::string bytes = ReadBytes(path);
+  if (utf8) return bytes.substr(3);
+  if (bytes.size() % 2 != 0) Fail(path, "UTF-16 text with an odd number of bytes (cut short?)");
+  std::string out;
+  out.reserve(bytes.size() / 2);
+  auto unit = [&](size_t i) {
+    const auto a = static_cast<unsigned char>(bytes[i]), b = static_cast<unsigned char>(bytes[i + 1]);
+    return le ? uint32_t(a) | uint32_t(b) << 8 : uint32_t(a) << 8 | uint32_t(b);
+  };
+  for (size_t i = 2; i < bytes.size(); i += 2) {
+    uint32_t c = unit(i);
+    if (c >= 0xDC00 && c < 0xE000) Fail(path, "malformed UTF-16 text (unpaired surrogate)");
+    if (c >= 0xD800 && c < 0xDC00) {
+      const uint32_t low = i + 2 < bytes.size() ? unit(i + 2) : 0;
+      if (low < 0xDC00 || low >= 0xE000) Fail(path, "malformed UTF-16 text (unpaired surrogate)");
+      c = 0x10000 + ((c - 0xD800) << 10) + (low - 0xDC00);
+      i += 2;
+    }
+    if (c < 0x80) {
+      out += char(c);
+    } else if (c < 0x800) {
+      out += char(0xC0 | c >> 6), out += char(0x80 | (c & 0x3F));
+    } else if (c < 0x10000) {
+      out += char(0xE0 | c >> 12), out += char(0x80 | (c >> 6 & 0x3F)), out += char(0x80 | (c & 0x3F));
+    } else {
+      out += char(0xF0 | c >> 18), out += char(0x80 | (c >> 12 & 0x3F));
+      out += char(0x80 | (c >> 6 & 0x3F)), out += char(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
+}
+
+// The file system as assimp sees it. An importer opens the files a model names (OBJ's
+// mtllib, an IRR scene's meshes, Collada's and FBX's external data, the archive members of
+// .zae and .3mf): a file nobody checked must not make a server read /etc/passwd or block on
+// a device or a FIFO, so only regular files in the model's directory or below are opened
+// for reading (the rule of glTF buffer URIs, src/io/gltf_reader.cc); anything else is
+// missing, which the importers handle as a missing file. And the model itself reads as
+// `text` where DecodeMarkedText decoded it.
+class ModelIOSystem : public Assimp::DefaultIOSystem {
+ public:
+  ModelIOSystem(const std::string& path, std::optional<std::string> text)
+      : model_(std::filesystem::absolute(path).lexically_normal()),
+        dir_(model_.parent_path()),
+        text_(std::move(text)) {}
+
+  bool Exists(const char* file) const override {
+    return Allowed(file, "rb") && DefaultIOSystem::Exists(file);
+  }
+
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (!Allowed(file, mode)) return nullptr;
+    if (text_ && Normal(file) == model_) {
+      return new Assimp::MemoryIOStream(reinterpret_cast<const uint8_t*>(text_->data()), text_->size());
+    }
+    return DefaultIOSystem::Open(file, mode);
+  }
+
+ private:
+  static std::filesystem::path Normal(const char* file) {
+    std::error_code ec;
+    std::filesystem::path p = std::filesystem::absolute(file, ec);
+    return ec ? std::filesystem::path() : p.lexically_normal();
+  }
+
+  bool Allowed(const char* file, const char* mode) const {
+    if (file == nullptr || mode == nullptr || std::string_view(mode).find_first_of("wa+") != std::string_view::npos) {
+      return false;
+    }
+    const std::filesystem::path p = Normal(file);
+    if (p.empty()) return false;
+    const std::filesystem::path rel = p.lexically_relative(dir_);
+    if (rel.empty() || *rel.begin() == "..") return false;
+    std::error_code ec;
+    return std::filesystem::is_regular_file(p, ec);  // follows links: no devices through them
+  }
+
+  std::filesystem::path model_, dir_;
+  std::optional<std::string> text_;
+};
 
 // One mesh reference of a node, with the node's accumulated transform.
 struct Instance {
@@ -81,6 +177,7 @@ std::vector<Instance> CollectInstances(const aiScene* scene) {
 // also means the message is about the file's data, not a derived mesh.
 void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOptions& options) {
   uint64_t triangles = 0;
+  bool pointsOrLines = false;
   for (const Instance& inst : CollectInstances(scene)) {
     const aiMesh* mesh = inst.mesh;
     uint64_t meshTriangles = 0;
@@ -90,6 +187,7 @@ void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOpti
       // of length 0: tests/data/bad/zero_index_face.ply, docs/ROBUSTNESS.md).
       if (face.mNumIndices == 0) Fail(path, "face " + Str(f) + " has no vertex indices");
       if (face.mNumIndices >= 3) meshTriangles += face.mNumIndices - 2;
+      pointsOrLines = pointsOrLines || face.mNumIndices < 3;
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices) {
           Fail(path, "face " + Str(f) + " has vertex index " + Str(face.mIndices[k]) +
@@ -106,7 +204,10 @@ void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOpti
     }
     triangles += meshTriangles;
   }
-  if (triangles == 0) Fail(path, "contains no triangles");
+  if (triangles == 0) {
+    Fail(path, pointsOrLines ? "contains no triangles, only points or lines (which are not drawn)"
+                             : "contains no triangles");
+  }
   CheckTriangleBudget(path, triangles, options);
 }
 
@@ -207,6 +308,7 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = nullptr;
   try {
+    importer.SetIOHandler(new ModelIOSystem(path, DecodeMarkedText(path)));  // it owns it
     // Read without post-processing first, so the raw data can be checked before the
     // steps that trust it run.
     scene = importer.ReadFile(path, 0);
@@ -220,6 +322,16 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
       Fail(path, why);
     }
     CheckRawScene(path, scene, options);
+    // A mesh without faces (an empty `solid` of an ASCII STL after a full one) has no
+    // primitive type, which assimp's post-processing refuses the whole file for ("Mesh with
+    // invalid primitive type"). It holds nothing to draw: marked as points, it is removed
+    // with them (AI_CONFIG_PP_SBP_REMOVE).
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+      aiMesh* mesh = scene->mMeshes[m];
+      if (mesh != nullptr && mesh->mNumFaces == 0 && mesh->mPrimitiveTypes == 0) {
+        mesh->mPrimitiveTypes = aiPrimitiveType_POINT;
+      }
+    }
     // Deliberately no aiProcess_GenNormals/GenSmoothNormals: ComputeSmoothNormals is ours.
     // Nor aiProcess_JoinIdenticalVertices: far too slow on big meshes, and both of our
     // paths weld vertices themselves (JoinIdenticalVertices in MergeInstances,
@@ -240,3 +352,12 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
 }
 
 }  // namespace fastshade::io
+
+namespace fastshade::detail {
+
+bool AssimpMayOpen(const std::string& model, const std::string& file) {
+  const io::ModelIOSystem files(model, std::nullopt);
+  return files.Exists(file.c_str());
+}
+
+}  // namespace fastshade::detail

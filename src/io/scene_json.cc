@@ -25,6 +25,7 @@
 #include "fastshade/io.h"
 #include "io/read_file.h"
 #include "fastshade/scene.h"
+#include "geometry/auto_view.h"
 
 namespace fastshade {
 namespace {
@@ -489,6 +490,7 @@ Scene SceneFromModel(const std::string& path, const LoadOptions& options) {
   model.mesh = LoadModel(path, options);
   model.source = path;
   scene.models.push_back(std::move(model));
+  DrawSidesForAutoView(scene);  // an open mesh seen from behind is not culled away
   return scene;
 }
 

@@ -2,13 +2,14 @@
 //   fastshade render [SCENE.json | MODEL] [-o out.png] [overrides]
 //   fastshade bench  [SCENE.json | MODEL] [--frames N] [--json] [overrides]
 //   fastshade brdf   [--csv | --samples [--n N]]
+//   fastshade methods [--markdown]
+//   fastshade formats
 // Every option's range or set is checked by its CLI11 validator, so that a bad value is a
 // parse error: one line, exit status 2, before any work.
-#include <CLI/CLI.hpp>
-
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "geometry/auto_view.h"
 #include "shade/specular.h"
 
 namespace fastshade::cli {
@@ -47,7 +49,8 @@ void CheckOutputPath(const std::string& output) {
     throw UsageError(std::string("-o: ") + e.what());
   }
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  if (!fs::is_directory(dir, ec)) throw Error(output + ": cannot write: directory '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw Error(output + ": cannot write: directory '" + dir.string() + "' does not exist");
 }
 
 // The ranges and names of the options were checked by their CLI11 validators (main below).
@@ -71,8 +74,7 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
     scene.height = o.height;
   }
   if (o.shading) {
-    if (*o.shading != scene.shading.model)
-      scene.shading.method.clear();  // the scene's method was for another model
+    if (*o.shading != scene.shading.model) scene.shading.method.clear();  // the scene's method was for another model
     scene.shading.model = *o.shading;
   }
   if (!o.method.empty()) scene.shading.method = o.method;
@@ -88,16 +90,16 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   if (o.tolerance) scene.shading.tolerance = *o.tolerance;
   if (o.shininess)
     for (Model& m : scene.models) m.material.shininess = *o.shininess;
-  if (o.background.size() == 3)
-    scene.background = {o.background[0], o.background[1], o.background[2]};
-  if (o.cull) scene.cull = *o.cull;
-  if (o.twoSided) scene.two_sided = true;
+  if (o.background.size() == 3) scene.background = {o.background[0], o.background[1], o.background[2]};
   if (o.perspectiveCorrect) scene.shading.perspective_correct = true;
   if (o.adaptive) scene.shading.adaptive = true;
   if (o.up) scene.up = *o.up;
   const bool moved = !o.view.empty() || o.azimuth || o.elevation || o.zoom;
   if (moved && scene.camera)
-    throw UsageError(std::string(!o.view.empty() ? "--view" : o.azimuth ? "--azimuth" : o.elevation ? "--elevation" : "--zoom") +
+    throw UsageError(std::string(!o.view.empty() ? "--view"
+                                 : o.azimuth     ? "--azimuth"
+                                 : o.elevation   ? "--elevation"
+                                                 : "--zoom") +
                      ": " + o.input + " sets its own camera; the view options place the automatic camera");
   if (!o.view.empty()) scene.view = *ParseViewPreset(o.view);  // the validator checked the name
   if (o.azimuth) scene.view.azimuth_deg = *o.azimuth;
@@ -105,8 +107,13 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   if (o.zoom) scene.view.zoom = *o.zoom;
   // A model file's light is the automatic one: it turns with the camera. A scene's lights
   // are where the scene puts them.
-  if (fromModelFile)
-    for (DirectionalLight& light : scene.lights) light.direction = TurnWithView(light.direction, AutoView{}, scene.view);
+  if (fromModelFile) {
+    for (DirectionalLight& light : scene.lights)
+      light.direction = TurnWithView(light.direction, AutoView{}, scene.view);
+    if (o.up || moved) DrawSidesForAutoView(scene);  // the sides the new view sees
+  }
+  if (o.cull) scene.cull = *o.cull;
+  if (o.twoSided) scene.two_sided = true;
   // Reject an unknown method as a usage error before any work.
   const auto methods = SupportedMethods(scene.shading.model);
   if (!o.method.empty() && std::find(methods.begin(), methods.end(), o.method) == methods.end()) {
@@ -149,8 +156,7 @@ std::string ParseImageSize(const std::string& text, int* width, int* height) {
     return ec == std::errc() && end == digits.data() + digits.size();
   };
   const size_t x = all.find_first_of("xX");
-  if (x == std::string_view::npos || !side(all.substr(0, x), width) ||
-      !side(all.substr(x + 1), height))
+  if (x == std::string_view::npos || !side(all.substr(0, x), width) || !side(all.substr(x + 1), height))
     return "expected WIDTHxHEIGHT, got '" + text + "'";
   if (*width < 1 || *height < 1 || *width > kMaxImageSide || *height > kMaxImageSide)
     return text + " is out of range (1 to " + std::to_string(kMaxImageSide) + " per side)";
@@ -166,11 +172,12 @@ std::string ShadingModelNames() {
   return names;
 }
 
-const std::map<std::string, CullMode> kCullModes{{"back", CullMode::kBack},
-                                                 {"none", CullMode::kNone}};
+const std::map<std::string, CullMode> kCullModes{{"back", CullMode::kBack}, {"none", CullMode::kNone}};
 
 void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
-  cmd->add_option("input", o->input, "Scene file (.json) or model (.obj .ply .stl .gltf .glb); none: the built-in teapot scene");
+  cmd->add_option("input", o->input,
+                  "Scene file (.json) or model file (.obj .ply .stl .gltf .glb .fbx .dae .3ds ..., every "
+                  "format assimp imports: `fastshade formats` lists them); none: the built-in teapot scene");
   cmd->add_option_function<std::string>(
          "--size", [o](const std::string& text) { ParseImageSize(text, &o->width, &o->height); },
          "Image size WIDTHxHEIGHT")
@@ -187,8 +194,7 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
          "Shading model: " + models)
       ->check(CLI::Validator(
           [models](std::string& name) {
-            return ParseShadingModel(name) ? std::string()
-                                           : "expected one of " + models + ", got '" + name + "'";
+            return ParseShadingModel(name) ? std::string() : "expected one of " + models + ", got '" + name + "'";
           },
           ""));
   cmd->add_option("--method", o->method,
@@ -198,10 +204,9 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
   cmd->add_option("--specular", o->specular,
                   "Specular power evaluator: exact, cosk, schlick, schlick-k, poly2, poly3, lyon (NAME:PARAM "
                   "fixes k or j, e.g. cosk:3, lyon:7) or auto (docs/SPECULAR.md)");
-  cmd->add_option(
-         "--specular-tolerance", o->specularTolerance,
-         "Max abs error of the specular power for auto and a NAME without parameter, in (0, 1] "
-         "(default 1/255)")
+  cmd->add_option("--specular-tolerance", o->specularTolerance,
+                  "Max abs error of the specular power for auto and a NAME without parameter, in (0, 1] "
+                  "(default 1/255)")
       ->check(Rule(kUnitInterval, "must be in (0, 1]"));
   cmd->add_option("--tolerance", o->tolerance,
                   "Max intensity error an accelerated Phong method (adaptive-normalize, slerp, "
@@ -284,8 +289,7 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "Render a scene or model to an image (PNG or PPM)");
   AddSceneOptions(render, &renderOpts);
   render->add_option("-o,--output", output, "Output image (.png or .ppm)");
-  render->add_option("--threads", renderThreads, "Worker threads (default 0: all cores)")
-      ->check(threadCount);
+  render->add_option("--threads", renderThreads, "Worker threads (default 0: all cores)")->check(threadCount);
   render->add_flag("--timings", timings, "Print load, render and encode times to stderr");
   render->add_flag("--scalar-reference", renderScalar, "Use the scalar reference kernels instead of SIMD");
 
@@ -297,8 +301,7 @@ int main(int argc, char** argv) {
   cli::BenchAllOptions benchAll;
   CLI::App* bench = app.add_subcommand("bench", "Render repeatedly and report frame time and throughput");
   AddSceneOptions(bench, &benchOpts);
-  bench->add_option("--threads", benchThreads, "Worker threads (default 0: all cores)")
-      ->check(threadCount);
+  bench->add_option("--threads", benchThreads, "Worker threads (default 0: all cores)")->check(threadCount);
   bench->add_option("--frames", frames, "Timed frames (default 20)")
       ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
   bench->add_option("--warmup", warmup, "Untimed frames first (default 2)")
@@ -312,39 +315,38 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->allow_extra_args(false)
       ->type_name("LEVELS")
-      ->check(Rule(CLI::Range(std::numeric_limits<float>::min(), 255.0f),
-                   "levels must be in (0, 255]"));
-  AddRemovedPlot(
-      bench,
-      "bench/plot_quality_speed.py draws the quality-speed plot from --json: fastshade bench ... "
-      "--method all --json > qs.json; python3 bench/plot_quality_speed.py qs.json -o qs.png");
-  bench->add_option("--simd-target", benchTarget,
-                    "Run the SIMD kernels of this target (AVX3, AVX2, SSE4, SSSE3, SCALAR; default: the best this CPU runs)");
+      ->check(Rule(CLI::Range(std::numeric_limits<float>::min(), 255.0f), "levels must be in (0, 255]"));
+  AddRemovedPlot(bench,
+                 "bench/plot_quality_speed.py draws the quality-speed plot from --json: fastshade bench ... "
+                 "--method all --json > qs.json; python3 bench/plot_quality_speed.py qs.json -o qs.png");
+  bench->add_option(
+      "--simd-target", benchTarget,
+      "Run the SIMD kernels of this target (AVX3, AVX2, SSE4, SSSE3, SCALAR; default: the best this CPU runs)");
 
   cli::BrdfOptions brdfOpts;
-  CLI::App* brdf = app.add_subcommand(
-      "brdf", "Error table of the specular power evaluators, and the samples of its plots");
+  CLI::App* brdf =
+      app.add_subcommand("brdf", "Error table of the specular power evaluators, and the samples of its plots");
   CLI::Option* csv = brdf->add_flag("--csv", brdfOpts.csv, "Print the table as CSV");
   brdf->add_flag("--samples", brdfOpts.samples,
                  "Print, as CSV, the curves at --n and the max error against n that "
                  "bench/plot_brdf.py plots")
       ->excludes(csv);
-  AddRemovedPlot(
-      brdf,
-      "bench/plot_brdf.py draws the plots from --samples: fastshade brdf --samples --n 64 > "
-      "samples.csv; python3 bench/plot_brdf.py samples.csv -o plot.png");
+  AddRemovedPlot(brdf,
+                 "bench/plot_brdf.py draws the plots from --samples: fastshade brdf --samples --n 64 > "
+                 "samples.csv; python3 bench/plot_brdf.py samples.csv -o plot.png");
   brdf->add_option("--n", brdfOpts.plotN, "Exponent of the sampled curves (default 64)")
       ->check(Rule(CLI::PositiveNumber, "must be more than 0"));
-  brdf->add_option("--tolerance", brdfOpts.tolerance,
-                   "Tolerance for the parameter choices shown (default 1/255)")
+  brdf->add_option("--tolerance", brdfOpts.tolerance, "Tolerance for the parameter choices shown (default 1/255)")
       ->check(Rule(CLI::Range(1e-6, 1.0), "must be in [1e-6, 1]"));
-  brdf->add_option("--bench-ms", brdfOpts.benchMs,
-                   "Time spent timing each evaluator (ms; 0: no timing)")
+  brdf->add_option("--bench-ms", brdfOpts.benchMs, "Time spent timing each evaluator (ms; 0: no timing)")
       ->check(Rule(CLI::NonNegativeNumber, "must be 0 or more"));
 
   bool methodsMarkdown = false;
   CLI::App* methods = app.add_subcommand("methods", "List the shading methods of every shading model (--method)");
   methods->add_flag("--markdown", methodsMarkdown, "As the markdown table of docs/scene-format.md");
+
+  CLI::App* formats =
+      app.add_subcommand("formats", "List the model file extensions render takes and which reader takes each");
 
   try {
     app.parse(argc, argv);
@@ -359,7 +361,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fastshade: %s (see fastshade --help)\n", e.what());
     return 2;
   }
-  if (!*render && !*bench && !*brdf && !*methods) {
+  if (!*render && !*bench && !*brdf && !*methods && !*formats) {
     std::fprintf(stderr, "%s", app.help().c_str());
     return 2;
   }
@@ -367,6 +369,7 @@ int main(int argc, char** argv) {
   try {
     if (*brdf) return cli::RunBrdf(brdfOpts);
     if (*methods) return cli::RunMethods(methodsMarkdown);
+    if (*formats) return cli::RunFormats();
     if (*bench && !benchTarget.empty()) cli::SelectSimdTarget(benchTarget);
     if (*bench) {
       benchAll.tolerances = {benchOpts.tolerance.value_or(1.0f / 255.0f)};
@@ -374,8 +377,7 @@ int main(int argc, char** argv) {
         benchAll.tolerances.clear();
         for (float levels : benchLevels) benchAll.tolerances.push_back(levels / 255.0f);
       }
-      if (!benchLevels.empty() && benchOpts.method != "all")
-        throw cli::UsageError("--tolerances needs --method all");
+      if (!benchLevels.empty() && benchOpts.method != "all") throw cli::UsageError("--tolerances needs --method all");
       return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
     }
     // The worker threads start on a thread of their own while this one checks the output
@@ -408,7 +410,8 @@ int main(int argc, char** argv) {
     WriteImage(image, output);
     const double msEncode = MsSince(t2);
     if (stats.triangles_in > 0 && stats.triangles_setup == 0) {
-      std::fprintf(stderr, "fastshade: warning: %s: nothing visible: all %llu triangles were culled or outside the view\n",
+      std::fprintf(stderr,
+                   "fastshade: warning: %s: nothing visible: all %llu triangles were culled or outside the view\n",
                    output.c_str(), static_cast<unsigned long long>(stats.triangles_in));
     }
     if (timings) {
