@@ -23,6 +23,7 @@
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
 #include "io/model_reader.h"
+#include "reader_compare.h"
 #include "util/parallel.h"
 
 namespace fastshade {
@@ -35,31 +36,9 @@ const std::string kOut = FASTSHADE_TEST_OUT;
 const std::string kBenchModels = std::string(FASTSHADE_TEST_DATA) + "/../../bench/models";
 const std::string kAssimpModels = "/usr/share/assimp/models/OBJ";
 
-void ExpectSameMesh(const Mesh& a, const Mesh& b, const std::string& what) {
-  SCOPED_TRACE(what);
-  ASSERT_EQ(a.positions.size(), b.positions.size());
-  ASSERT_EQ(a.normals.size(), b.normals.size());
-  ASSERT_EQ(a.indices, b.indices);
-  // Bit for bit: the image must not depend on which reader ran.
-  EXPECT_EQ(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)), 0);
-}
-
-struct Outcome {
-  std::optional<Mesh> mesh;
-  std::string error;
-};
-
-template <class Load>
-Outcome Attempt(Load&& load) {
-  Outcome out;
-  try {
-    out.mesh = load();
-  } catch (const Error& e) {
-    out.error = e.what();
-  }
-  return out;
-}
+using testing::Attempt;
+using testing::ExpectSameMesh;
+using testing::Outcome;
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
