@@ -403,6 +403,35 @@ TEST(FuzzRegressions, PlyElementsAreReadOneLineEach) {
   EXPECT_THAT(LoadError(path, options), HasSubstr("model has 3 triangles, more than the limit of 2"));
 }
 
+TEST(FuzzRegressions, HugeObjPolygonIsRefusedAtOnce) {
+  // One `f` line of 20,000 corners took 31 s in assimp's triangulation (issue 23): the
+  // per-face limit refuses it in the precheck. Within the limit a polygon loads.
+  const std::string path = std::string(FASTSHADE_TEST_OUT) + "/polygon_20k.obj";
+  {
+    std::ofstream f(path);
+    constexpr int kCorners = 20000;
+    for (int i = 0; i < kCorners; ++i) {
+      const double a = 2 * 3.14159265358979 * i / kCorners;
+      f << "v " << std::cos(a) << " " << std::sin(a) << " 0\n";
+    }
+    f << "f";
+    for (int i = 1; i <= kCorners; ++i) f << " " << i;
+    f << "\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::string what = LoadError(path);
+  EXPECT_LT(SecondsSince(start), 0.5);
+  EXPECT_THAT(what, HasSubstr("polygon_20k.obj: line 20001: face has 20000 corners, more than the limit of 256 per "
+                              "face (--max-face-vertices)"));
+  const std::string hexagon = std::string(FASTSHADE_TEST_OUT) + "/hexagon.obj";
+  std::ofstream(hexagon) << "v 1 0 0\nv 0.5 0.87 0\nv -0.5 0.87 0\nv -1 0 0\nv -0.5 -0.87 0\nv 0.5 -0.87 0\n"
+                            "f 1 2 3 4 5 6\n";
+  EXPECT_EQ(LoadModel(hexagon).TriangleCount(), 4u);
+  LoadOptions options;
+  options.max_face_vertices = 5;
+  EXPECT_THAT(LoadError(hexagon, options), HasSubstr("line 7: face has 6 corners, more than the limit of 5 per face"));
+}
+
 TEST(FuzzRegressions, ErrorsAreOneLineWhateverTheyQuote) {
   // Issue 23: a scene key holding a raw newline (JSON "shad\ng") was quoted into a
   // two-line error. Every Error escapes control characters where it is made.

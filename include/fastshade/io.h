@@ -14,7 +14,7 @@ struct LoadOptions {
   float crease_angle_deg = 180.0f;
   // Refuse a model with more triangles than this (a resource budget, not a format limit).
   size_t max_triangles = 50'000'000;
-  // Refuse a PLY face with more corners than this: assimp triangulates a polygon in time
+  // Refuse a PLY or OBJ face with more corners than this: assimp triangulates a polygon in time
   // quadratic in its corners, so a face of 100k corners would stall the load for
   // seconds; this bounds the cost per corner (docs/ROBUSTNESS.md, Limits).
   size_t max_face_vertices = 256;

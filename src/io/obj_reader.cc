@@ -764,6 +764,12 @@ Prechecked PrecheckObjSerial(const std::string& path, std::string text,
       if (args < 3) {
         Fail(path, where + "face with only " + Str(args) + " vertices (truncated file?)");
       }
+      // Before tinyobjloader or assimp triangulate it (assimp's ear clipping is quadratic
+      // in the corners): the same limit as PLY's faces.
+      if (args > options.max_face_vertices) {
+        Fail(path, where + "face has " + Str(args) + " corners, more than the limit of " +
+                       Str(options.max_face_vertices) + " per face (--max-face-vertices)");
+      }
       triangles += args - 2;
       if (args > 4) plain = false;
       for (size_t k = 1; k < words.size() && plain; ++k) {

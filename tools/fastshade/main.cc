@@ -256,7 +256,7 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
                   "Refuse models with more triangles than this, in all (default 50000000)")
       ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
   cmd->add_option("--max-face-vertices", o->maxFaceVertices,
-                  "Refuse PLY faces with more corners than this (default " +
+                  "Refuse PLY and OBJ faces with more corners than this (default " +
                       std::to_string(LoadOptions{}.max_face_vertices) + ")")
       ->check(Rule(CLI::Range(size_t{3}, size_t{1} << 31), "must be at least 3"));
 }
