@@ -6,6 +6,7 @@
 // for what those do not cover (relative indices across the pieces the file is cut into,
 // quads, every index form, CRLF, a byte order mark), on 1 and 2 threads.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -161,8 +162,8 @@ std::string Grid(int rows, int columns, const std::string& form, const std::stri
         text += "f " + corner(i, j - 1) + " " + corner(i, j) + " " + corner(i + 1, j - 1) + eol;
         text += "f " + corner(i + 1, j - 1) + "\t" + corner(i, j) + " " + corner(i + 1, j) + " " + eol;
       } else {
-        text += "f " + corner(i, j - 1) + " " + corner(i, j) + " " + corner(i + 1, j) + "  " +
-                corner(i + 1, j - 1) + eol;
+        text +=
+            "f " + corner(i, j - 1) + " " + corner(i, j) + " " + corner(i + 1, j) + "  " + corner(i + 1, j - 1) + eol;
       }
     }
   }
@@ -189,8 +190,9 @@ TEST(ObjReader, GeneratedCasesOnOneAndTwoThreads) {
   }
   cases.push_back({"grid_crlf.obj", Grid(40, 40, "v//vn", "\r\n")});
   cases.push_back({"no_final_newline.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3"});
-  cases.push_back({"numbers.obj", "v -0 .5 5.\nv 1e2 -1.5E-2 2.e1\nv 0.1234567890123456789 3 -.25e+1\n"
-                                  "f 1 2 3\n"});
+  cases.push_back({"numbers.obj",
+                   "v -0 .5 5.\nv 1e2 -1.5E-2 2.e1\nv 0.1234567890123456789 3 -.25e+1\n"
+                   "f 1 2 3\n"});
   // Numbers of every length and form the reader takes, against assimp's parser (which the
   // serial path calls): long fractions (past its 15 digits), exponents, no integer part.
   {
@@ -207,7 +209,10 @@ TEST(ObjReader, GeneratedCasesOnOneAndTwoThreads) {
           number += char('0' + random() % 10);
         }
         if (random() % 5 == 0) {
-          number += std::string(random() % 2 ? "e" : "E") + (random() % 2 ? "-" : random() % 2 ? "+" : "") +
+          number += std::string(random() % 2 ? "e" : "E") +
+                    (random() % 2   ? "-"
+                     : random() % 2 ? "+"
+                                    : "") +
                     std::to_string(random() % 30);
         }
         text += " " + number;
@@ -243,6 +248,31 @@ TEST(ObjReader, ByteOrderMarkIsSkipped) {
   const std::string plain = WriteText("bomless.obj", text);
   const std::string bom = WriteText("bom.obj", "\xEF\xBB\xBF" + text);
   ExpectSameMesh(LoadModel(bom), detail::LoadObjSerial(plain), bom);
+}
+
+// UTF-16 in either byte order (a Windows editor's "Unicode"; assimp-testmodels has
+// OBJ/box_UTF16BE.obj) reads as the same text in UTF-8; cut short, it is refused.
+TEST(ObjReader, Utf16IsDecoded) {
+  const std::string text = Grid(6, 6, "v//vn") + "# \xC3\xA9t\xC3\xA9\n";  // a non-ASCII comment
+  const std::string plain = WriteText("utf8.obj", text);
+  std::string le = "\xFF\xFE", be = "\xFE\xFF";
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    uint32_t unit = c;
+    if (c >= 0xC0) unit = (c & 0x1F) << 6 | (static_cast<unsigned char>(text[++i]) & 0x3F);  // the two-byte é
+    le += char(unit & 0xFF), le += char(unit >> 8);
+    be += char(unit >> 8), be += char(unit & 0xFF);
+  }
+  const Mesh expected = detail::LoadObjSerial(plain);
+  for (const auto& [name, bytes] : {std::pair{"utf16le.obj", le}, std::pair{"utf16be.obj", be}}) {
+    const std::string path = WriteText(name, bytes);
+    ExpectSameMesh(LoadModel(path), expected, path);
+    ExpectSameMesh(detail::LoadObjSerial(path), expected, path);
+  }
+  const std::string cut = WriteText("utf16_cut.obj", le.substr(0, le.size() - 1));
+  const Outcome outcome = Attempt([&] { return LoadModel(cut); });
+  EXPECT_FALSE(outcome.mesh);
+  EXPECT_THAT(outcome.error, ::testing::HasSubstr("UTF-16 text with an odd number of bytes"));
 }
 
 // What the parallel reader leaves to the serial path: the same errors, the same meshes.
@@ -297,9 +327,15 @@ TEST(ObjReader, MutatedFilesGiveTheSerialPathsOutcome) {
       const size_t at = random() % text.size();
       const char c = alphabet[random() % alphabet.size()];
       switch (random() % 3) {
-        case 0: text[at] = c; break;
-        case 1: text.insert(text.begin() + static_cast<std::ptrdiff_t>(at), c); break;
-        default: text.erase(at, 1 + random() % 4); break;
+        case 0:
+          text[at] = c;
+          break;
+        case 1:
+          text.insert(text.begin() + static_cast<std::ptrdiff_t>(at), c);
+          break;
+        default:
+          text.erase(at, 1 + random() % 4);
+          break;
       }
     }
     const std::string path = WriteText("mutated.obj", text);

@@ -368,7 +368,7 @@ TEST(FuzzRegressions, HostilePolygonIsRefusedAtOnce) {
   what = LoadError(Bad("polygon_98k_lines.ply"));
   EXPECT_LT(SecondsSince(start), 0.5);
   EXPECT_THAT(what, HasSubstr("polygon_98k_lines.ply: PLY line 20: 'face' element 2 has 98120 corners, more than "
-                              "the limit of 256 per face (--max-face-vertices)"));
+                              "the limit of 1024 per face (--max-face-vertices)"));
 
   // With the limit raised, the claim is checked against its line, which holds 3 of the
   // 98,120 values.
@@ -421,7 +421,7 @@ TEST(FuzzRegressions, HugeObjPolygonIsRefusedAtOnce) {
   const auto start = std::chrono::steady_clock::now();
   const std::string what = LoadError(path);
   EXPECT_LT(SecondsSince(start), 0.5);
-  EXPECT_THAT(what, HasSubstr("polygon_20k.obj: line 20001: face has 20000 corners, more than the limit of 256 per "
+  EXPECT_THAT(what, HasSubstr("polygon_20k.obj: line 20001: face has 20000 corners, more than the limit of 1024 per "
                               "face (--max-face-vertices)"));
   const std::string hexagon = std::string(FASTSHADE_TEST_OUT) + "/hexagon.obj";
   std::ofstream(hexagon) << "v 1 0 0\nv 0.5 0.87 0\nv -0.5 0.87 0\nv -1 0 0\nv -0.5 -0.87 0\nv 0.5 -0.87 0\n"

@@ -17,7 +17,7 @@ struct LoadOptions {
   // Refuse a PLY or OBJ face with more corners than this: assimp triangulates a polygon in time
   // quadratic in its corners, so a face of 100k corners would stall the load for
   // seconds; this bounds the cost per corner (docs/ROBUSTNESS.md, Limits).
-  size_t max_face_vertices = 256;
+  size_t max_face_vertices = 1024;
   // Called with "PATH: problem", one line, for what the loader skips instead of refusing
   // the model (a material it cannot read: the mesh is still drawn). When empty, the line
   // goes to stderr as "fastshade: warning: PATH: problem".

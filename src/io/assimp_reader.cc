@@ -49,49 +49,6 @@ std::string ExplainAssimpError(const std::string& why) {
 using detail::Finite;
 using detail::Format3;
 
-// Text behind a byte order mark, as exporters on Windows write it: UTF-16 (either byte
-// order) as UTF-8, and UTF-8 without its mark. Some of assimp's text importers decode
-// UTF-16 themselves, others (Collada's XML parser) refuse it as malformed; all of them read
-// UTF-8. nullopt for a file without a mark, which is read as it is; throws Error for
-// UTF-16 that is cut short or has an unpaired surrogate.
-std::optional<std::string> DecodeMarkedText(const std::string& path) {
-  const std::string head = ReadBytes(path, 3);
-  const bool utf8 = head.size() == 3 && head == "\xEF\xBB\xBF";
-  const bool le = head.size() >= 2 && head[0] == '\xFF' && head[1] == '\xFE';
-  const bool be = head.size() >= 2 && head[0] == '\xFE' && head[1] == '\xFF';
-  if (!utf8 && !le && !be) return std::nullopt;
-  const std::string bytes = ReadBytes(path);
-  if (utf8) return bytes.substr(3);
-  if (bytes.size() % 2 != 0) Fail(path, "UTF-16 text with an odd number of bytes (cut short?)");
-  std::string out;
-  out.reserve(bytes.size() / 2);
-  auto unit = [&](size_t i) {
-    const auto a = static_cast<unsigned char>(bytes[i]), b = static_cast<unsigned char>(bytes[i + 1]);
-    return le ? uint32_t(a) | uint32_t(b) << 8 : uint32_t(a) << 8 | uint32_t(b);
-  };
-  for (size_t i = 2; i < bytes.size(); i += 2) {
-    uint32_t c = unit(i);
-    if (c >= 0xDC00 && c < 0xE000) Fail(path, "malformed UTF-16 text (unpaired surrogate)");
-    if (c >= 0xD800 && c < 0xDC00) {
-      const uint32_t low = i + 2 < bytes.size() ? unit(i + 2) : 0;
-      if (low < 0xDC00 || low >= 0xE000) Fail(path, "malformed UTF-16 text (unpaired surrogate)");
-      c = 0x10000 + ((c - 0xD800) << 10) + (low - 0xDC00);
-      i += 2;
-    }
-    if (c < 0x80) {
-      out += char(c);
-    } else if (c < 0x800) {
-      out += char(0xC0 | c >> 6), out += char(0x80 | (c & 0x3F));
-    } else if (c < 0x10000) {
-      out += char(0xE0 | c >> 12), out += char(0x80 | (c >> 6 & 0x3F)), out += char(0x80 | (c & 0x3F));
-    } else {
-      out += char(0xF0 | c >> 18), out += char(0x80 | (c >> 12 & 0x3F));
-      out += char(0x80 | (c >> 6 & 0x3F)), out += char(0x80 | (c & 0x3F));
-    }
-  }
-  return out;
-}
-
 // The file system as assimp sees it. An importer opens the files a model names (OBJ's
 // mtllib, an IRR scene's meshes, Collada's and FBX's external data, the archive members of
 // .zae and .3mf): a file nobody checked must not make a server read /etc/passwd or block on
@@ -106,9 +63,7 @@ class ModelIOSystem : public Assimp::DefaultIOSystem {
         dir_(model_.parent_path()),
         text_(std::move(text)) {}
 
-  bool Exists(const char* file) const override {
-    return Allowed(file, "rb") && DefaultIOSystem::Exists(file);
-  }
+  bool Exists(const char* file) const override { return Allowed(file, "rb") && DefaultIOSystem::Exists(file); }
 
   Assimp::IOStream* Open(const char* file, const char* mode) override {
     if (!Allowed(file, mode)) return nullptr;
@@ -151,8 +106,7 @@ std::vector<Instance> CollectInstances(const aiScene* scene) {
   std::vector<Instance> instances;
   if (scene->mRootNode == nullptr) return instances;
   // Iterative, so a deep hierarchy cannot overflow the stack.
-  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{
-      {scene->mRootNode, scene->mRootNode->mTransformation}};
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, scene->mRootNode->mTransformation}};
   while (!stack.empty()) {
     const auto [node, transform] = stack.back();
     stack.pop_back();
@@ -190,8 +144,8 @@ void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOpti
       pointsOrLines = pointsOrLines || face.mNumIndices < 3;
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices) {
-          Fail(path, "face " + Str(f) + " has vertex index " + Str(face.mIndices[k]) +
-                         " out of range (" + Str(mesh->mNumVertices) + " vertices)");
+          Fail(path, "face " + Str(f) + " has vertex index " + Str(face.mIndices[k]) + " out of range (" +
+                         Str(mesh->mNumVertices) + " vertices)");
         }
       }
     }
@@ -205,8 +159,8 @@ void CheckRawScene(const std::string& path, const aiScene* scene, const LoadOpti
     triangles += meshTriangles;
   }
   if (triangles == 0) {
-    Fail(path, pointsOrLines ? "contains no triangles, only points or lines (which are not drawn)"
-                             : "contains no triangles");
+    Fail(path,
+         pointsOrLines ? "contains no triangles, only points or lines (which are not drawn)" : "contains no triangles");
   }
   CheckTriangleBudget(path, triangles, options);
 }
@@ -284,16 +238,16 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
   // Transformed positions can overflow (a huge scale); catch that before smoothing.
   for (const Vec3& p : computed.positions) {
     if (!Finite(aiVector3D(p.x, p.y, p.z))) {
-      Fail(path, "vertex with non-finite coordinates " + Format3(aiVector3D(p.x, p.y, p.z)) +
-                     " after its node transform");
+      Fail(path,
+           "vertex with non-finite coordinates " + Format3(aiVector3D(p.x, p.y, p.z)) + " after its node transform");
     }
   }
   if (!computed.indices.empty()) {
     ComputeSmoothNormals(computed, options.crease_angle_deg);
   }
   if (withNormals.indices.empty()) return computed;
-  withNormals = JoinIdenticalVertices(
-      {withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
+  withNormals =
+      JoinIdenticalVertices({withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
   Append(withNormals, computed);
   return withNormals;
 }
@@ -304,8 +258,7 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
   // No DefaultLogger is created: assimp then logs to its NullLogger, so nothing but our
   // error reaches stdout/stderr.
   Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = nullptr;
   try {
     importer.SetIOHandler(new ModelIOSystem(path, DecodeMarkedText(path)));  // it owns it
@@ -316,8 +269,8 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
       const std::string why = ExplainAssimpError(OneLine(importer.GetErrorString()));
       // assimp's wording when every importer's format sniffing refused the file.
       if (why.empty() || why.find("No suitable reader found") != std::string::npos) {
-        Fail(path, "malformed file: assimp cannot read it as " +
-                       std::filesystem::path(path).extension().string().substr(1));
+        Fail(path,
+             "malformed file: assimp cannot read it as " + std::filesystem::path(path).extension().string().substr(1));
       }
       Fail(path, why);
     }

@@ -126,8 +126,7 @@ void ReadCoordinates(const std::string& data, std::vector<float>* v, std::vector
 
 }  // namespace
 
-std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::string& data,
-                                       const LoadOptions& options) {
+std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::string& data, const LoadOptions& options) {
   (void)path;
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
@@ -180,8 +179,7 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
       if (count < 3 || count > 4 || at + count > available) return std::nullopt;
       for (unsigned k = 0; k < count; ++k) {
         const tinyobj::index_t& i = index[at + k];
-        if (i.vertex_index < 0 || static_cast<size_t>(i.vertex_index) >= vertexCount)
-          return std::nullopt;
+        if (i.vertex_index < 0 || static_cast<size_t>(i.vertex_index) >= vertexCount) return std::nullopt;
         if (i.normal_index >= 0) {
           if (static_cast<size_t>(i.normal_index) >= normalCount) return std::nullopt;
           anyNormal = true;
@@ -193,8 +191,7 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
       unsigned triangles = 1;
       if (count == 4) {
         const aiVector3D* quad[4];
-        for (unsigned k = 0; k < 4; ++k)
-          quad[k] = &raw[static_cast<size_t>(index[at + k].vertex_index)];
+        for (unsigned k = 0; k < 4; ++k) quad[k] = &raw[static_cast<size_t>(index[at + k].vertex_index)];
         const unsigned s = QuadStart(quad);
         const unsigned split[6] = {s, (s + 1) % 4, (s + 2) % 4, s, (s + 2) % 4, (s + 3) % 4};
         std::copy(split, split + 6, order);
@@ -284,7 +281,7 @@ struct ObjPiece {
   // From the second.
   bool anyNormal = false, allNormals = true;
   std::vector<std::pair<char, std::string_view>> names;  // 'o' or 'g', in file order
-  bool taken = true;  // false: something only the serial path handles
+  bool taken = true;                                     // false: something only the serial path handles
 };
 
 inline bool Blank(char c) { return c == ' ' || c == '\t'; }
@@ -435,8 +432,7 @@ struct ObjOutput {
   size_t vertexCount, normalCount;
 };
 
-void ParsePiece(ObjPiece& piece, size_t firstV, size_t firstN, size_t firstCorner,
-                const ObjOutput& out) {
+void ParsePiece(ObjPiece& piece, size_t firstV, size_t firstN, size_t firstCorner, const ObjOutput& out) {
   auto give_up = [&] { piece.taken = false; };
   size_t v = firstV, n = firstN, corner = firstCorner;
   for (const char* p = piece.begin; p < piece.end;) {
@@ -497,8 +493,7 @@ void ParsePiece(ObjPiece& piece, size_t firstV, size_t firstN, size_t firstCorne
         if (out.normalOf != nullptr) std::copy(ni, ni + 4, out.normalOf + corner + 1);
         corner += 6;
       }
-    } else if (word == "o" || word == "g" || word == "vt" || word == "s" || word == "usemtl" ||
-               word == "mtllib") {
+    } else if (word == "o" || word == "g" || word == "vt" || word == "s" || word == "usemtl" || word == "mtllib") {
       // No place in the mesh for texture coordinates, smoothing groups or materials; the
       // object and group names only decide whether the file is plain.
       const char* const rest = p;
@@ -516,8 +511,7 @@ void ParsePiece(ObjPiece& piece, size_t firstV, size_t firstN, size_t firstCorne
     p = next;
   }
   // The two passes agree on every line they both take; defensive.
-  if (v != firstV + piece.vertices || n != firstN + piece.normals ||
-      corner != firstCorner + 3 * piece.triangles) {
+  if (v != firstV + piece.vertices || n != firstN + piece.normals || corner != firstCorner + 3 * piece.triangles) {
     give_up();
   }
 }
@@ -566,8 +560,8 @@ std::optional<Mesh> LoadObjParallel(std::string_view text, const LoadOptions& op
   const size_t vertexCount = firstV[n], normalCount = firstN[n], corners = firstCorner[n];
   // No triangles or over the budget: the serial path's messages. The indices must leave
   // kQuad free.
-  if (corners == 0 || corners / 3 > options.max_triangles || vertexCount >= kQuad ||
-      normalCount >= kQuad || corners >= kQuad) {
+  if (corners == 0 || corners / 3 > options.max_triangles || vertexCount >= kQuad || normalCount >= kQuad ||
+      corners >= kQuad) {
     return std::nullopt;
   }
 
@@ -577,8 +571,8 @@ std::optional<Mesh> LoadObjParallel(std::string_view text, const LoadOptions& op
   ResizeFresh(normals, normalCount);
   ResizeFresh(vertexOf, corners);
   if (normalCount > 0) ResizeFresh(normalOf, corners);
-  const ObjOutput out{positions.data(), normals.data(), vertexOf.data(),
-                      normalCount > 0 ? normalOf.data() : nullptr, vertexCount, normalCount};
+  const ObjOutput out{positions.data(), normals.data(), vertexOf.data(), normalCount > 0 ? normalOf.data() : nullptr,
+                      vertexCount,      normalCount};
   eachPiece([&](size_t i) { ParsePiece(pieces[i], firstV[i], firstN[i], firstCorner[i], out); });
   if (!taken) return std::nullopt;
 
@@ -626,7 +620,8 @@ std::optional<Mesh> LoadObjParallel(std::string_view text, const LoadOptions& op
         std::copy(&vertexOf[c + 1], &vertexOf[c + 5], q);
         if (anyNormal) std::copy(&normalOf[c + 1], &normalOf[c + 5], qn);
         aiVector3D corner[4];
-        for (unsigned k = 0; k < 4; ++k) corner[k] = aiVector3D(positions[q[k]].x, positions[q[k]].y, positions[q[k]].z);
+        for (unsigned k = 0; k < 4; ++k)
+          corner[k] = aiVector3D(positions[q[k]].x, positions[q[k]].y, positions[q[k]].z);
         const aiVector3D* quad[4] = {&corner[0], &corner[1], &corner[2], &corner[3]};
         const unsigned s = QuadStart(quad);
         const unsigned split[6] = {s, (s + 1) % 4, (s + 2) % 4, s, (s + 2) % 4, (s + 3) % 4};
@@ -690,8 +685,7 @@ bool PlainIndex(std::string_view part) {
 
 }  // namespace
 
-Prechecked PrecheckObjSerial(const std::string& path, std::string text,
-                             const LoadOptions& options) {
+Prechecked PrecheckObjSerial(const std::string& path, std::string text, const LoadOptions& options) {
   const std::string& data = text;
   bool plain = true;
   std::set<std::string, std::less<>> objectNames, groupNames;
@@ -779,9 +773,8 @@ Prechecked PrecheckObjSerial(const std::string& path, std::string text,
         if (slash2 != std::string_view::npos && w.find('/', slash2 + 1) != std::string_view::npos) {
           plain = false;
         } else if (slash1 != std::string_view::npos) {
-          plain = PlainIndex(w.substr(slash1 + 1, slash2 == std::string_view::npos
-                                                      ? std::string_view::npos
-                                                      : slash2 - slash1 - 1)) &&
+          plain = PlainIndex(w.substr(
+                      slash1 + 1, slash2 == std::string_view::npos ? std::string_view::npos : slash2 - slash1 - 1)) &&
                   (slash2 == std::string_view::npos || PlainIndex(w.substr(slash2 + 1)));
         }
       }
@@ -795,22 +788,20 @@ Prechecked PrecheckObjSerial(const std::string& path, std::string text,
         }
         if (index == 0) Fail(path, where + "vertex index 0 (OBJ counts from 1)");
         if (negative && index > vertices) {
-          Fail(path, where + "relative vertex index -" + Str(index) + " reaches before the " +
-                         "first vertex (" + Str(vertices) + " so far)");
+          Fail(path, where + "relative vertex index -" + Str(index) + " reaches before the " + "first vertex (" +
+                         Str(vertices) + " so far)");
         }
         if (!negative && index > maxIndex) maxIndex = index, maxIndexLine = firstLine;
       }
     }
   }
   if (maxIndex > vertices) {
-    Fail(path, "line " + Str(maxIndexLine) + ": face uses vertex " + Str(maxIndex) +
-                   " but the file has only " + Str(vertices) + " vertices");
+    Fail(path, "line " + Str(maxIndexLine) + ": face uses vertex " + Str(maxIndex) + " but the file has only " +
+                   Str(vertices) + " vertices");
   }
   CheckTriangleBudget(path, triangles, options);
   if (!plain) return {};
-  return {[path, options, text = std::move(text)] {
-    return detail::LoadObjWithTinyobj(path, text, options);
-  }};
+  return {[path, options, text = std::move(text)] { return detail::LoadObjWithTinyobj(path, text, options); }};
 }
 
 namespace {
@@ -858,7 +849,13 @@ Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
   std::string text;
   std::string_view view;
   std::optional<Mesh> mesh;
-  {
+  // UTF-16 (a Windows editor's "Unicode"), decoded to UTF-8 for both readers; the
+  // byte-order-mark check reads two bytes, every other file is mapped as it is.
+  const std::string head = ReadBytes(path, 2);
+  if (head == "\xFF\xFE" || head == "\xFE\xFF") {
+    text = *DecodeMarkedText(path);
+    mesh = detail::LoadObjParallel(text, options);
+  } else {
     const MappedText mapped(path);
     if (mapped.data != nullptr) {
       view = std::string_view(mapped.data, mapped.size);
@@ -876,8 +873,7 @@ Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
   }
   if (mesh) {
     auto shared = std::make_shared<Mesh>(std::move(*mesh));
-    return {[shared]() -> std::optional<Mesh> { return std::move(*shared); },
-            MeshCheck::kValidByConstruction};
+    return {[shared]() -> std::optional<Mesh> { return std::move(*shared); }, MeshCheck::kValidByConstruction};
   }
   return PrecheckObjSerial(path, std::move(text), options);
 }
@@ -893,7 +889,10 @@ constinit const ModelReader kObjReader = {kObjExtensions, PrecheckObj};
 namespace fastshade::detail {
 
 Mesh LoadObjSerial(const std::string& path, const LoadOptions& options) {
-  io::Prechecked prechecked = io::PrecheckObjSerial(path, io::ReadBytes(path), options);
+  const std::string head = io::ReadBytes(path, 2);
+  const bool utf16 = head == "\xFF\xFE" || head == "\xFE\xFF";
+  io::Prechecked prechecked =
+      io::PrecheckObjSerial(path, utf16 ? *io::DecodeMarkedText(path) : io::ReadBytes(path), options);
   std::optional<Mesh> mesh;
   if (prechecked.readDirectly) mesh = prechecked.readDirectly();
   if (!mesh) mesh = io::ReadWithAssimp(path, options);

@@ -11,9 +11,7 @@
 
 namespace fastshade::io {
 
-void Fail(const std::string& path, const std::string& problem) {
-  throw Error(path + ": " + problem);
-}
+void Fail(const std::string& path, const std::string& problem) { throw Error(path + ": " + problem); }
 
 void Warn(const std::string& path, const std::string& problem, const LoadOptions& options) {
   const std::string message = path + ": " + OneLine(problem);
@@ -28,8 +26,7 @@ std::string OneLine(std::string_view text) {
   std::string out;
   bool space = false;
   for (char ch : text) {
-    const bool isSpace =
-        ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\f' || ch == '\v';
+    const bool isSpace = ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\f' || ch == '\v';
     if (isSpace) {
       space = !out.empty();
       continue;
@@ -61,8 +58,7 @@ std::string Str(uint64_t v) { return std::to_string(v); }
 
 void CheckTriangleBudget(const std::string& path, uint64_t triangles, const LoadOptions& options) {
   if (triangles > options.max_triangles) {
-    Fail(path, "model has " + Str(triangles) + " triangles, more than the limit of " +
-                   Str(options.max_triangles));
+    Fail(path, "model has " + Str(triangles) + " triangles, more than the limit of " + Str(options.max_triangles));
   }
 }
 
@@ -112,6 +108,49 @@ Mesh JoinIdenticalVertices(const IndexedCorners& corners) {
     mesh.normals[v] = normals[normalOf[first[v]]];
   }
   return mesh;
+}
+
+// Text behind a byte order mark, as exporters on Windows write it: UTF-16 (either byte
+// order) as UTF-8, and UTF-8 without its mark. Some of assimp's text importers decode
+// UTF-16 themselves, others (Collada's XML parser) refuse it as malformed; all of them read
+// UTF-8. nullopt for a file without a mark, which is read as it is; throws Error for
+// UTF-16 that is cut short or has an unpaired surrogate.
+std::optional<std::string> DecodeMarkedText(const std::string& path) {
+  const std::string head = ReadBytes(path, 3);
+  const bool utf8 = head.size() == 3 && head == "\xEF\xBB\xBF";
+  const bool le = head.size() >= 2 && head[0] == '\xFF' && head[1] == '\xFE';
+  const bool be = head.size() >= 2 && head[0] == '\xFE' && head[1] == '\xFF';
+  if (!utf8 && !le && !be) return std::nullopt;
+  const std::string bytes = ReadBytes(path);
+  if (utf8) return bytes.substr(3);
+  if (bytes.size() % 2 != 0) Fail(path, "UTF-16 text with an odd number of bytes (cut short?)");
+  std::string out;
+  out.reserve(bytes.size() / 2);
+  auto unit = [&](size_t i) {
+    const auto a = static_cast<unsigned char>(bytes[i]), b = static_cast<unsigned char>(bytes[i + 1]);
+    return le ? uint32_t(a) | uint32_t(b) << 8 : uint32_t(a) << 8 | uint32_t(b);
+  };
+  for (size_t i = 2; i < bytes.size(); i += 2) {
+    uint32_t c = unit(i);
+    if (c >= 0xDC00 && c < 0xE000) Fail(path, "malformed UTF-16 text (unpaired surrogate)");
+    if (c >= 0xD800 && c < 0xDC00) {
+      const uint32_t low = i + 2 < bytes.size() ? unit(i + 2) : 0;
+      if (low < 0xDC00 || low >= 0xE000) Fail(path, "malformed UTF-16 text (unpaired surrogate)");
+      c = 0x10000 + ((c - 0xD800) << 10) + (low - 0xDC00);
+      i += 2;
+    }
+    if (c < 0x80) {
+      out += char(c);
+    } else if (c < 0x800) {
+      out += char(0xC0 | c >> 6), out += char(0x80 | (c & 0x3F));
+    } else if (c < 0x10000) {
+      out += char(0xE0 | c >> 12), out += char(0x80 | (c >> 6 & 0x3F)), out += char(0x80 | (c & 0x3F));
+    } else {
+      out += char(0xF0 | c >> 18), out += char(0x80 | (c >> 12 & 0x3F));
+      out += char(0x80 | (c >> 6 & 0x3F)), out += char(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
 }
 
 }  // namespace fastshade::io

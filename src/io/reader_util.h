@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -31,6 +32,11 @@ std::string OneLine(std::string_view text);
 // "PATH: cannot open (<reason>)" or "PATH: read error".
 std::string ReadBytes(const std::string& path, size_t maxBytes = SIZE_MAX);
 
+// Text behind a byte order mark, as exporters on Windows write it: UTF-16 (either byte
+// order) decoded to UTF-8, UTF-8 without its mark; nullopt for a file without a mark.
+// Throws Error for UTF-16 that is cut short or has an unpaired surrogate.
+std::optional<std::string> DecodeMarkedText(const std::string& path);
+
 // A count in decimal, for messages.
 std::string Str(uint64_t v);
 
@@ -52,8 +58,7 @@ inline bool BeginsLikeNumber(std::string_view token) {
     return true;
   };
   return (q < token.size() && isDigit(token[q])) ||
-         (q + 1 < token.size() && token[q] == '.' && isDigit(token[q + 1])) || named("nan") ||
-         named("inf");
+         (q + 1 < token.size() && token[q] == '.' && isDigit(token[q + 1])) || named("nan") || named("inf");
 }
 
 // The words of a line, separated by spaces, tabs and carriage returns.
