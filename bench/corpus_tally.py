@@ -44,31 +44,39 @@ def model_extensions(binary):
     return exts
 
 
+def run(cmd, timeout, env=None):
+    """(exit status, stderr), or (None, "") when it ran past `timeout` seconds. In a process
+    group of its own, so that a timeout kills the renderer and nothing else."""
+    try:
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                                errors="replace", start_new_session=True, env=env)
+    except OSError as e:
+        sys.exit(f"corpus_tally: cannot run {cmd[0]}: {e}")
+    try:
+        _, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        return None, ""
+    return proc.returncode, err
+
+
 def render(binary, path, png, size, timeout):
     """(kind, first line of stderr)."""
     cmd = [binary, "render", path, "-o", png, "--size", size, "--threads", "1"]
-    try:
-        # A process group of its own, so that a timeout kills the renderer and nothing else.
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                text=True, errors="replace", start_new_session=True)
-        try:
-            _, err = proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-            return "timed out", f"no answer in {timeout} s"
-    except OSError as e:
-        sys.exit(f"corpus_tally: cannot run {binary}: {e}")
+    returncode, err = run(cmd, timeout)
+    if returncode is None:
+        return "timed out", f"no answer in {timeout} s"
     lines = [l for l in err.splitlines() if l.strip()]
     line = lines[0] if lines else ""
-    if proc.returncode == 0:
+    if returncode == 0:
         return ("empty" if "nothing visible" in err else "rendered"), line
     # A library inside assimp may print a line of its own first (openddl-parser does).
     errors = [l for l in lines if l.startswith("fastshade: error:")]
-    if proc.returncode == 1 and errors:
+    if returncode == 1 and errors:
         extra = f" (after {len(lines) - 1} other line(s) on stderr)" if len(lines) > 1 else ""
         return "refused", errors[0] + extra
-    return "crashed", f"exit {proc.returncode}: {line}"
+    return "crashed", f"exit {returncode}: {line}"
 
 
 def uniform_picture(png):
@@ -86,21 +94,16 @@ def render_f3d(path, png, size, timeout, env):
     """(kind, first line of stderr) for f3d: rendered only when it wrote the picture."""
     w, h = size.lower().split("x")
     cmd = ["f3d", path, "--output", png, "--resolution", f"{w},{h}"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                            errors="replace", start_new_session=True, env=env)
-    try:
-        _, err = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
+    returncode, err = run(cmd, timeout, env)
+    if returncode is None:
         return "timed out", f"no answer in {timeout} s"
     lines = [l for l in err.splitlines() if l.strip()]
     line = lines[0] if lines else ""
-    if proc.returncode < 0:
-        return "crashed", f"signal {-proc.returncode}: {line}"
-    if proc.returncode == 0 and os.path.exists(png) and os.path.getsize(png) > 0:
+    if returncode < 0:
+        return "crashed", f"signal {-returncode}: {line}"
+    if returncode == 0 and os.path.exists(png) and os.path.getsize(png) > 0:
         return ("empty" if uniform_picture(png) else "rendered"), line
-    return "refused", f"exit {proc.returncode}: {line}"
+    return "refused", f"exit {returncode}: {line}"
 
 
 def main():

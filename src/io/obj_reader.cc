@@ -124,6 +124,16 @@ void ReadCoordinates(const std::string& data, std::vector<float>* v, std::vector
   }
 }
 
+// A file without normals as the assimp path reads it: every corner to ComputeSmoothNormals,
+// which welds by position in corner order (unused vertices drop out).
+Mesh WithComputedNormals(std::vector<Vec3> positions, std::vector<uint32_t> vertexOf, const LoadOptions& options) {
+  Mesh mesh;
+  mesh.positions = std::move(positions);
+  mesh.indices = std::move(vertexOf);
+  ComputeSmoothNormals(mesh, options.crease_angle_deg);
+  return mesh;
+}
+
 }  // namespace
 
 std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::string& data, const LoadOptions& options) {
@@ -218,15 +228,7 @@ std::optional<Mesh> LoadObjWithTinyobj(const std::string& path, const std::strin
     positions[v] = Vec3(p.x, p.y, p.z);
   }
 
-  if (!anyNormal) {
-    // As the assimp path: every corner to ComputeSmoothNormals, which welds by position in
-    // corner order (unused vertices drop out).
-    Mesh mesh;
-    mesh.positions = std::move(positions);
-    mesh.indices = std::move(vertexOf);
-    ComputeSmoothNormals(mesh, options.crease_angle_deg);
-    return mesh;
-  }
+  if (!anyNormal) return WithComputedNormals(std::move(positions), std::move(vertexOf), options);
 
   // File normals: every one used must be finite and non-zero (UsableNormals), else the
   // assimp path computes them for that mesh.
@@ -652,15 +654,7 @@ std::optional<Mesh> LoadObjParallel(std::string_view text, const LoadOptions& op
   });
   pieces = {};
 
-  if (!anyNormal) {
-    // As the assimp path: every corner to ComputeSmoothNormals, which welds by position in
-    // corner order (unused vertices drop out).
-    Mesh mesh;
-    mesh.positions = std::move(positions);
-    mesh.indices = std::move(vertexOf);
-    ComputeSmoothNormals(mesh, options.crease_angle_deg);
-    return mesh;
-  }
+  if (!anyNormal) return WithComputedNormals(std::move(positions), std::move(vertexOf), options);
   return io::JoinIdenticalVertices({positions, vertexOf, normals, normalOf});
 }
 
