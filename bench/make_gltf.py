@@ -14,6 +14,9 @@ import struct
 import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, here)
+from make_obj import torus_grid  # noqa: E402  (the same grid as the OBJ and PLY tori)
+
 out_dir = os.path.join(here, "models")
 
 
@@ -87,12 +90,10 @@ def write_glb(path, vertices, indices, vertex_count, normals):
 
 def main():
     triangles = int(sys.argv[1]) if len(sys.argv) > 1 else 1000000
-    rings = max(3, int(round(math.sqrt(triangles / 4))))
-    segments = max(3, triangles // (2 * rings))
+    rings, segments, name = torus_grid(triangles)
     os.makedirs(out_dir, exist_ok=True)
     vertices, indices, _ = torus(rings, segments)
     count = rings * segments
-    name = "torus%dm" % (2 * rings * segments // 1000000) if triangles >= 1000000 else "torus%dk" % (triangles // 1000)
     write_glb(os.path.join(out_dir, name + ".glb"), vertices, indices, count, normals=True)
     write_glb(os.path.join(out_dir, name + "_nonormals.glb"), vertices, indices, count, normals=False)
     print("wrote %s{,_nonormals}.glb: %d triangles, %d vertices" % (os.path.join(out_dir, name), 2 * count, count))

@@ -47,14 +47,21 @@ def write(path, pos, nrm, faces):
             f.write("".join("f " + " ".join("%d" % k for k in face) + "\n" for face in faces))
 
 
-def main():
-    triangles = int(sys.argv[1]) if len(sys.argv) > 1 else 1000000
+def torus_grid(triangles):
+    """(rings, segments, file name stem) of the torus of about `triangles` triangles that
+    make_obj.py, make_gltf.py and make_ply.py write: twice as many segments as rings."""
     rings = max(3, int(round(math.sqrt(triangles / 4))))
     segments = max(3, triangles // (2 * rings))
+    name = "torus%dm" % (2 * rings * segments // 1000000) if triangles >= 1000000 else "torus%dk" % (triangles // 1000)
+    return rings, segments, name
+
+
+def main():
+    triangles = int(sys.argv[1]) if len(sys.argv) > 1 else 1000000
+    rings, segments, name = torus_grid(triangles)
     os.makedirs(out_dir, exist_ok=True)
     pos, nrm, quads = torus(rings, segments)
     tris = [t for a, d, c, b in quads for t in ((a, d, b), (b, d, c))]
-    name = "torus%dm" % (2 * rings * segments // 1000000) if triangles >= 1000000 else "torus%dk" % (triangles // 1000)
     base = os.path.join(out_dir, name)
     write(base + ".obj", pos, None, tris)
     write(base + "_normals.obj", pos, nrm, tris)

@@ -13,7 +13,7 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from make_obj import torus  # noqa: E402
+from make_obj import torus, torus_grid  # noqa: E402
 
 out_dir = os.path.join(here, "models")
 
@@ -26,8 +26,7 @@ def header(fmt, vertices, faces):
 
 def main():
     triangles = int(sys.argv[1]) if len(sys.argv) > 1 else 1000000
-    rings = max(3, round((triangles / 4) ** 0.5))
-    segments = max(3, triangles // (2 * rings))
+    rings, segments, _ = torus_grid(triangles)
     pos, _, quads = torus(rings, segments)
     tris = []
     for a, d, c, b in quads:  # 1-based, as make_obj.py writes them
