@@ -11,7 +11,7 @@
 #include "fastshade/error.h"
 #include "fastshade/mesh.h"
 
-namespace fastshade::testing {
+namespace fastshade::reader_tests {
 
 inline void ExpectSameMesh(const Mesh& a, const Mesh& b, const std::string& what) {
   SCOPED_TRACE(what);
@@ -40,4 +40,20 @@ Outcome Attempt(Load&& load) {
   return out;
 }
 
-}  // namespace fastshade::testing
+// OBJ files that neither direct OBJ path (the parallel reader, tinyobjloader) models, so
+// that each hands them on (to the serial path, to assimp): normals on some corners only
+// (assimp decides per mesh), a zero normal (assimp's path computes the mesh's normals),
+// a pentagon (assimp's ear clipping), a continued line, a repeated object name.
+struct ObjTextCase {
+  const char* name;
+  const char* text;
+};
+inline constexpr ObjTextCase kObjCasesHandedOn[] = {
+    {"some_normals.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2 4 3\n"},
+    {"zero_normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n"},
+    {"pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\nf 1 2 3 4 5\n"},
+    {"continued.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n 3\n"},
+    {"repeated.obj", "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\no b\nf 2 4 3\no a\nf 1 3 4\n"},
+};
+
+}  // namespace fastshade::reader_tests

@@ -37,9 +37,9 @@ using ::testing::StartsWith;
 const std::string kData = FASTSHADE_TEST_DATA;
 const std::string kAssimpModels = "/usr/share/assimp/models/glTF2";
 
-using testing::Attempt;
-using testing::ExpectSameMesh;
-using testing::Outcome;
+using reader_tests::Attempt;
+using reader_tests::ExpectSameMesh;
+using reader_tests::Outcome;
 
 std::vector<std::string> GltfFilesUnder(const std::string& dir) {
   std::vector<std::string> files;

@@ -30,6 +30,7 @@
 #include "geometry/face_geometry.h"
 #include "geometry/weld.h"
 #include "io/model_reader.h"
+#include "reader_compare.h"
 
 namespace fastshade {
 namespace {
@@ -585,21 +586,9 @@ TEST(ObjReader, DecimalsAreReadAsAssimpReadsThem) {
 }
 
 TEST(ObjReader, LeavesWhatItDoesNotModelToAssimp) {
-  struct Case {
-    const char* name;
-    const char* text;
-  };
-  const Case cases[] = {
-      // Normals on some corners only (assimp decides per mesh).
-      {"some_normals.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2 4 3\n"},
-      // A zero normal (assimp's path computes the mesh's normals instead).
-      {"zero_normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n"},
-      // A pentagon (assimp's ear clipping), a continued line, a repeated object name.
-      {"pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\nf 1 2 3 4 5\n"},
-      {"continued.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n 3\n"},
-      {"repeated.obj", "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\no b\nf 2 4 3\no a\nf 1 3 4\n"},
-  };
-  for (const Case& c : cases) {
+  // The cases are test_obj_reader's too (reader_compare.h).
+  const auto& cases = reader_tests::kObjCasesHandedOn;
+  for (const reader_tests::ObjTextCase& c : cases) {
     const std::string path = WriteText(c.name, c.text);
     // LoadModel then loads through assimp: the same mesh as the assimp path.
     ExpectSameMesh(LoadModel(path), detail::LoadModelWithAssimp(path));

@@ -37,9 +37,9 @@ const std::string kOut = FASTSHADE_TEST_OUT;
 const std::string kBenchModels = std::string(FASTSHADE_TEST_DATA) + "/../../bench/models";
 const std::string kAssimpModels = "/usr/share/assimp/models/OBJ";
 
-using testing::Attempt;
-using testing::ExpectSameMesh;
-using testing::Outcome;
+using reader_tests::Attempt;
+using reader_tests::ExpectSameMesh;
+using reader_tests::Outcome;
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -277,34 +277,27 @@ TEST(ObjReader, Utf16IsDecoded) {
 
 // What the parallel reader leaves to the serial path: the same errors, the same meshes.
 TEST(ObjReader, LeavesTheRestToTheSerialPath) {
-  struct Case {
-    const char* name;
-    const char* text;
-  };
-  const Case cases[] = {
-      {"some_normals.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2 4 3\n"},
-      {"zero_normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n"},
-      {"pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\nf 1 2 3 4 5\n"},
-      {"continued.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n 3\n"},
-      {"repeated.obj", "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\no b\nf 2 4 3\no a\nf 1 3 4\n"},
-      {"comment_after.obj", "v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
-      {"w.obj", "v 0 0 0 1\nv 1 0 0 2\nv 0 1 0 1\nf 1 2 3\n"},
-      {"nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
-      {"lone_cr.obj", "v 0 0 0\rv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
-      {"lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nf 1 2 3\n"},
-      {"relative_too_far.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n"},
-      {"index_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
-      {"out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
-      {"normal_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n"},
-      {"texcoord_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/0 2/1 3/1\n"},
-      {"short_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"},
-      {"short_vertex.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"},
-      {"bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"},
-      {"comma.obj", "v 0,5 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
-      {"empty_texcoord.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/ 2/ 3/\n"},
-      {"control.obj", "v 0 0 0\nv 1 0 0\x01\nv 0 1 0\nf 1 2 3\n"},
-      {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
-  };
+  using Case = reader_tests::ObjTextCase;
+  std::vector<Case> cases(std::begin(reader_tests::kObjCasesHandedOn), std::end(reader_tests::kObjCasesHandedOn));
+  cases.insert(cases.end(), {
+                                {"comment_after.obj", "v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+                                {"w.obj", "v 0 0 0 1\nv 1 0 0 2\nv 0 1 0 1\nf 1 2 3\n"},
+                                {"nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+                                {"lone_cr.obj", "v 0 0 0\rv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+                                {"lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nf 1 2 3\n"},
+                                {"relative_too_far.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n"},
+                                {"index_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
+                                {"out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+                                {"normal_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n"},
+                                {"texcoord_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/0 2/1 3/1\n"},
+                                {"short_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"},
+                                {"short_vertex.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"},
+                                {"bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"},
+                                {"comma.obj", "v 0,5 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+                                {"empty_texcoord.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/ 2/ 3/\n"},
+                                {"control.obj", "v 0 0 0\nv 1 0 0\x01\nv 0 1 0\nf 1 2 3\n"},
+                                {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
+                            });
   for (const Case& c : cases) {
     const std::string path = WriteText(c.name, c.text);
     EXPECT_FALSE(detail::LoadObjParallel(c.text, {}).has_value()) << c.name;
