@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Frame times of two fastshade builds on the bench scenes, for a change that must not move
-them (docs/PERFORMANCE.md, "Frames before and after the architecture change").
+them (docs/PERFORMANCE.md, "Frames before and after the architecture change"), or of one
+build with two settings (what anti-aliasing costs: the same binary twice, --new-args).
 
   python3 bench/compare_builds.py BASE_BINARY NEW_BINARY [--threads 1] [--alternations 10]
+  python3 bench/compare_builds.py BIN BIN --new-args="--samples 4"
 
 For each case it runs `fastshade bench --json` of the two binaries alternately (base, new,
 then new, base, ...), one process a run, 20 frames each, and prints the median of the
@@ -29,6 +31,9 @@ def main():
     ap.add_argument('--threads', default='1')
     ap.add_argument('--alternations', type=int, default=10)
     ap.add_argument('--simd-target', default=None, help='e.g. AVX2 on an AVX-512 host')
+    ap.add_argument('--base-args', default='', help='bench options of the base runs, e.g. "--samples 1"')
+    ap.add_argument('--new-args', default='', help='bench options of the new runs, e.g. "--samples 4"')
+    ap.add_argument('--cases', default=None, help='comma-separated case names (default: all)')
     args = ap.parse_args()
     stl = os.path.join(models, 'sphere1m_normals.stl')
     need(stl, [sys.executable, os.path.join(here, 'make_stl.py'), '501', '1000', stl, 'normals'])
@@ -57,12 +62,17 @@ def main():
     extra = ['--simd-target', args.simd_target] if args.simd_target else []
     print(f"{'case':22s} {'base med':>9s} {'new med':>9s} {'ratio':>6s} {'base min':>9s} {'new min':>9s} {'ratio':>6s}")
     target = None
+    wanted = set(args.cases.split(',')) if args.cases else None
     for name, inp, opts in cases:
+        if wanted is not None and name not in wanted:
+            continue
         med, low = {'b': [], 'n': []}, {'b': [], 'n': []}
         for r in range(args.alternations):
             for k in ('bn' if r % 2 == 0 else 'nb'):
                 exe = args.base if k == 'b' else args.new
-                out = subprocess.run([exe, 'bench', *inp, *opts, '--threads', args.threads, '--frames', '20', '--json', *extra],
+                own = (args.base_args if k == 'b' else args.new_args).split()
+                out = subprocess.run([exe, 'bench', *inp, *opts, *own, '--threads', args.threads, '--frames', '20', '--json',
+                                      *extra],
                                      capture_output=True, text=True, check=True).stdout.strip().splitlines()[-1]
                 j = json.loads(out)
                 target = j['simd_target']

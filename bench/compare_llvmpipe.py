@@ -107,7 +107,8 @@ def main():
         model = os.path.join(HERE, "models", model_file)
         for mode in args.modes.split(","):
             a_img, b_img = os.path.join(tmp, f"{scene}_{mode}_fastshade.ppm"), os.path.join(tmp, f"{scene}_{mode}_llvmpipe.ppm")
-            subprocess.run([fastshade, "render", model, "-o", a_img] + common_args(mode), check=True)
+            # One sample a pixel, as the llvmpipe side draws (render's default is 4).
+            subprocess.run([fastshade, "render", model, "-o", a_img, "--samples", "1"] + common_args(mode), check=True)
             subprocess.run([osmesa, model, "-o", b_img, "--threads", "2"] + common_args(mode), check=True)
             quality, worst = psnr(read_ppm(a_img), read_ppm(b_img))
             for threads in [int(t) for t in args.threads.split(",")]:

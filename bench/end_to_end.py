@@ -37,15 +37,17 @@ def models(out):
     return made
 
 
-def timings(exe, path, image, size):
-    err = subprocess.run([exe, "render", path, "-o", image, "--size", size, "--timings"], check=True,
+def timings(exe, path, image, size, samples):
+    err = subprocess.run([exe, "render", path, "-o", image, "--size", size, "--samples", str(samples), "--timings"],
+                         check=True,
                          capture_output=True, text=True).stderr
     m = re.search(r"load ([\d.]+) ms, render ([\d.]+) ms .*encode ([\d.]+) ms", err)
     return tuple(float(x) for x in m.groups())
 
 
-def peak_mib(exe, path, image, size):
-    err = subprocess.run(["/usr/bin/time", "-f", "%M", exe, "render", path, "-o", image, "--size", size],
+def peak_mib(exe, path, image, size, samples):
+    err = subprocess.run(["/usr/bin/time", "-f", "%M", exe, "render", path, "-o", image, "--size", size,
+                          "--samples", str(samples)],
                          check=True, capture_output=True, text=True).stderr
     return int(err.strip().splitlines()[-1]) / 1024
 
@@ -55,6 +57,9 @@ def main():
     ap.add_argument("--build", default="build/release")
     ap.add_argument("--runs", type=int, default=15)
     ap.add_argument("--out", default="/tmp/fastshade_e2e")
+    # One sample, as f3d draws by default (its anti-aliasing is off unless asked for), and as
+    # the targets were set; render's own default is 4 (docs/PERFORMANCE.md).
+    ap.add_argument("--samples", type=int, default=1)
     args = ap.parse_args()
     exe = os.path.abspath(os.path.join(args.build, "fastshade"))
     os.makedirs(args.out, exist_ok=True)
@@ -64,16 +69,16 @@ def main():
     for name, path, tag in todo:
         js = os.path.join(args.out, "hyperfine.json")
         subprocess.run(["hyperfine", "-N", "-w", "3", "-r", str(args.runs), "--export-json", js,
-                        f"{exe} render {path} -o {image} --size 800x600"], check=True, stdout=subprocess.DEVNULL)
+                        f"{exe} render {path} -o {image} --size 800x600 --samples {args.samples}"], check=True, stdout=subprocess.DEVNULL)
         r = json.load(open(js))["results"][0]
         rows.append((name, tag, r["median"] * 1000, r["min"] * 1000))
     print("| model | 10x-f3d target ms | whole process median ms | min ms | load / render / encode ms | peak MiB |")
     print("|---|---:|---:|---:|---:|---:|")
     for (name, tag, median, low), (_, path, _) in zip(rows, todo):
-        stages = [timings(exe, path, image, "800x600") for _ in range(max(5, args.runs // 3))]
+        stages = [timings(exe, path, image, "800x600", args.samples) for _ in range(max(5, args.runs // 3))]
         load, render, encode = (statistics.median(s[i] for s in stages) for i in range(3))
         print(f"| {name} | {TARGETS[tag]} | {median:.1f} | {low:.1f} | {load:.1f} / {render:.1f} / {encode:.1f} | "
-              f"{peak_mib(exe, path, image, '800x600'):.1f} |")
+              f"{peak_mib(exe, path, image, '800x600', args.samples):.1f} |")
     print()
     print("Load against render, 1M-triangle STLs, 1280x720 (the default size), "
           f"{args.runs} alternating runs, medians:")
@@ -84,7 +89,7 @@ def main():
     runs = {name: [] for name, _ in big}
     for _ in range(args.runs):
         for name, path in big:
-            runs[name].append(timings(exe, path, image, "1280x720"))
+            runs[name].append(timings(exe, path, image, "1280x720", args.samples))
     for name, _ in big:
         load = statistics.median(r[0] for r in runs[name])
         render = statistics.median(r[1] for r in runs[name])

@@ -57,7 +57,8 @@ def main():
     try:
         for name in FILES:
             path = os.path.join(models, name)
-            fs = f'{args.binary} render {path} --size 800x600 --threads 2 -o {out_png}'
+            # One sample a pixel: f3d's default (no anti-aliasing), and load is what is measured.
+            fs = f'{args.binary} render {path} --size 800x600 --threads 2 --samples 1 -o {out_png}'
             loads, renders = [], []
             for _ in range(args.runs):
                 err = subprocess.run(fs.split() + ['--timings'], capture_output=True, text=True, check=True).stderr

@@ -157,6 +157,9 @@ TEST_F(CliTest, ValidatorsRejectBadValues) {
       {render + " --background 0.1,0.2,0.3,0.4", "--background"},
       {render + " --background 0,0,2", "--background"},
       {render + " --background nan,0,0", "--background"},
+      {render + " --background clear", "--background"},
+      {render + " --samples 3", "--samples"},
+      {render + " --samples four", "--samples"},
       {render + " --cull front", "--cull"},
       {render + " --threads many", "--threads"},
       {render + " --crease-angle 181", "--crease-angle"},
@@ -207,6 +210,36 @@ TEST_F(CliTest, ValidatedValuesReachTheScene) {
             0);
   EXPECT_THAT(out, HasSubstr("\"variant\":\"slerp@4\""));
   EXPECT_THAT(out, HasSubstr("cube.obj"));
+}
+
+// render anti-aliases with 4 samples unless the scene or --samples says otherwise, and
+// --background transparent writes an RGBA PNG (refused, as a usage error, for a PPM).
+TEST_F(CliTest, SamplesAndTransparentBackground) {
+  const std::string model = Data("models/tetra_nonormals.obj");
+  const auto render = [&](const std::string& input, const std::string& options, const std::string& name) {
+    const fs::path png = dir_ / name;
+    EXPECT_EQ(Run("render " + input + " --size 64x48 " + options + " -o " + png.string()).status, 0) << options;
+    return ReadImage(png.string());
+  };
+  const Image byDefault = render(model, "", "default.png"), four = render(model, "--samples 4", "four.png"),
+              one = render(model, "--samples 1", "one.png");
+  EXPECT_EQ(byDefault.rgb, four.rgb);
+  EXPECT_NE(byDefault.rgb, one.rgb);
+  EXPECT_TRUE(byDefault.alpha.empty());
+  const fs::path scene = dir_ / "one_sample.json";
+  {
+    std::ofstream f(scene);
+    f << R"({"image": {"samples": 1}, "models": [{"file": ")" << model << R"("}]})";
+  }
+  EXPECT_EQ(render(scene.string(), "", "scene.png").rgb, render(scene.string(), "--samples 1", "scene1.png").rgb);
+  EXPECT_NE(render(scene.string(), "", "scene.png").rgb, render(scene.string(), "--samples 16", "scene16.png").rgb);
+  const Image clear = render(model, "--background transparent", "clear.png");
+  ASSERT_EQ(clear.alpha.size(), size_t(64 * 48));
+  EXPECT_EQ(clear.alpha[0], 0);  // a corner: background
+  EXPECT_NE(std::count(clear.alpha.begin(), clear.alpha.end(), uint8_t(255)), 0);
+  ExpectFailure("render " + model + " --background transparent -o " + (dir_ / "clear.ppm").string(), 2,
+                {"fastshade: -o: ", "PPM has no alpha channel"});
+  EXPECT_FALSE(fs::exists(dir_ / "clear.ppm"));
 }
 
 // The view options move the automatic camera: a scene with its own camera refuses them

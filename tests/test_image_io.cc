@@ -248,7 +248,27 @@ TEST_F(ImageIoTest, ReadsPpmWithHeaderComments) {
   EXPECT_EQ(image.rgb, (std::vector<uint8_t>{1, 2, 3, 253, 254, 255}));
 }
 
-TEST_F(ImageIoTest, ReadsGreyAndAlphaPngsAsRgb) {
+// An image with an alpha plane is an RGBA PNG and reads back exactly; PPM has no alpha,
+// so it is refused before any file is made; a plane of the wrong size is refused.
+TEST_F(ImageIoTest, AlphaPlaneRoundTripsThroughPng) {
+  Image image = TestImage(19, 6);
+  image.alpha.resize(19 * 6);
+  for (size_t i = 0; i < image.alpha.size(); ++i) image.alpha[i] = uint8_t(i * 37);
+  WriteImage(image, Path("alpha.png"));
+  const Image back = ReadImage(Path("alpha.png"));
+  EXPECT_EQ(back.rgb, image.rgb);
+  EXPECT_EQ(back.alpha, image.alpha);
+  EXPECT_EQ(ReadBytes(Path("alpha.png"))[25], 6);  // IHDR colour type: truecolour with alpha
+  EXPECT_THROW(WriteImage(image, Path("alpha.ppm")), Error);
+  EXPECT_FALSE(std::filesystem::exists(Path("alpha.ppm")));
+  EXPECT_THROW(EncodePpm(image), Error);
+  image.alpha.pop_back();
+  EXPECT_THROW(EncodePng(image), Error);
+  WriteImage(TestImage(2, 2), Path("opaque.png"));  // no plane: an RGB PNG, read back without one
+  EXPECT_TRUE(ReadImage(Path("opaque.png")).alpha.empty());
+}
+
+TEST_F(ImageIoTest, ReadsGreyAndAlphaPngsAsRgbAndAlpha) {
   WriteBytes(Path("grey.png"), HandMadePng(2, 2, 0, {0, 100, 200, 255}));
   Image grey = ReadImage(Path("grey.png"));
   EXPECT_EQ(grey.width, 2);
@@ -258,10 +278,12 @@ TEST_F(ImageIoTest, ReadsGreyAndAlphaPngsAsRgb) {
   WriteBytes(Path("rgba.png"), HandMadePng(2, 1, 6, {10, 20, 30, 0, 40, 50, 60, 255}));
   Image rgba = ReadImage(Path("rgba.png"));
   EXPECT_EQ(rgba.rgb, (std::vector<uint8_t>{10, 20, 30, 40, 50, 60}));
+  EXPECT_EQ(rgba.alpha, (std::vector<uint8_t>{0, 255}));
 
   WriteBytes(Path("ga.png"), HandMadePng(1, 2, 4, {7, 128, 9, 0}));
   Image ga = ReadImage(Path("ga.png"));
   EXPECT_EQ(ga.rgb, (std::vector<uint8_t>{7, 7, 7, 9, 9, 9}));
+  EXPECT_EQ(ga.alpha, (std::vector<uint8_t>{128, 0}));
 
   WriteBytes(Path("rgb.png"), HandMadePng(1, 1, 2, {1, 2, 3}));
   EXPECT_EQ(ReadImage(Path("rgb.png")).rgb, (std::vector<uint8_t>{1, 2, 3}));

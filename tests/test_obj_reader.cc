@@ -46,8 +46,10 @@ std::string ReadText(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+// Under a prefix of its own: test_loaders writes files of the same names (the cases of
+// reader_compare.h) into the same directory, and CTest may run both at once.
 std::string WriteText(const std::string& name, const std::string& text) {
-  const std::string path = kOut + "/" + name;
+  const std::string path = kOut + "/obj_reader_" + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }

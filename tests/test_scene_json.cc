@@ -119,10 +119,16 @@ TEST_F(SceneJsonTest, MinimalSceneUsesTheStructDefaults) {
   EXPECT_EQ(model.material.shininess, 64.0f);
 }
 
+TEST_F(SceneJsonTest, TransparentBackgroundAndUnsetSamples) {
+  const Scene scene = Parse(R"({"image": {"background": "transparent"}, "models": [{"file": "tri.obj"}]})");
+  EXPECT_EQ(scene.background_mode, BackgroundMode::kTransparent);
+  EXPECT_FALSE(scene.samples.has_value());  // the caller's default
+}
+
 TEST_F(SceneJsonTest, EveryKeyIsRead) {
   const Scene scene = Parse(R"({
     "version": 1,
-    "image":   {"width": 640, "height": 480, "background": [0.1, 0.2, 0.3]},
+    "image":   {"width": 640, "height": 480, "background": [0.1, 0.2, 0.3], "samples": 8},
     "camera":  {"eye": [1, 2, 3], "target": [0, 1, 0], "up": [0, 0, 1], "fov_y": 55,
                 "near": 0.5, "far": 20},
     "ambient": [0.2, 0.25, 0.3],
@@ -140,6 +146,8 @@ TEST_F(SceneJsonTest, EveryKeyIsRead) {
   EXPECT_EQ(scene.width, 640);
   EXPECT_EQ(scene.height, 480);
   EXPECT_VEC3(scene.background, 0.1f, 0.2f, 0.3f);
+  EXPECT_EQ(scene.background_mode, BackgroundMode::kOpaque);
+  EXPECT_EQ(scene.samples, 8);
   ASSERT_TRUE(scene.camera.has_value());
   EXPECT_VEC3(scene.camera->eye, 1, 2, 3);
   EXPECT_VEC3(scene.camera->target, 0, 1, 0);
@@ -299,7 +307,10 @@ TEST_F(SceneJsonTest, WrongTypesNameTheKey) {
       {WithModel(R"(, "image": {"height": 3000000000})"),
        "image.height must be a positive integer"},
       {WithModel(R"(, "image": {"background": "black"})"),
-       "image.background must be an array of 3 finite numbers"},
+       "image.background must be an array of 3 finite numbers or \"transparent\""},
+      {WithModel(R"(, "image": {"background": [0, 0]})"), "image.background must be an array of 3 finite numbers"},
+      {WithModel(R"(, "image": {"samples": 3})"), "image.samples must be 1, 2, 4, 8 or 16, not 3"},
+      {WithModel(R"(, "image": {"samples": "4"})"), "image.samples must be a positive integer"},
       {WithModel(R"(, "camera": null)"), "camera must be an object"},
       {WithModel(R"(, "camera": {"eye": [0, 0]})"),
        "camera.eye must be an array of 3 finite numbers"},

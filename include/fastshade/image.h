@@ -6,11 +6,14 @@
 
 namespace fastshade {
 
-// 8-bit RGB image, rows top to bottom, 3 bytes a pixel, no padding.
+// 8-bit RGB image, rows top to bottom, 3 bytes a pixel, no padding; with an optional
+// alpha plane (a transparent background, BackgroundMode::kTransparent): one byte a pixel,
+// straight (not premultiplied) alpha as PNG stores it.
 struct Image {
   int width = 0;
   int height = 0;
   std::vector<uint8_t> rgb;
+  std::vector<uint8_t> alpha;  // empty: opaque; else width*height bytes
 
   Image() = default;
   Image(int w, int h) : width(w), height(h), rgb(size_t(w) * size_t(h) * 3, 0) {}

@@ -97,10 +97,28 @@ struct ShadingOptions {
   float specular_tolerance = 1.0f / 255.0f;
 };
 
+// What lies behind the models: the background colour, or nothing (the image gets an alpha
+// plane, each pixel's alpha the share of its samples that a triangle covers).
+enum class BackgroundMode { kOpaque, kTransparent };
+
+// Samples per pixel that Scene::samples accepts (the patterns of raster/samples.h).
+inline constexpr int kSampleCounts[] = {1, 2, 4, 8, 16};
+
+// The sample count a frame of `scene` uses: its own, else 1.
+struct Scene;
+int FrameSamples(const Scene& scene);
+
 struct Scene {
   int width = 1280;
   int height = 720;
   Vec3 background{0.05f, 0.05f, 0.08f};
+  BackgroundMode background_mode = BackgroundMode::kOpaque;
+  // Anti-aliasing by supersampling: each pixel is the average of this many samples (one of
+  // kSampleCounts) on the Direct3D standard patterns, each rasterized and shaded as a pixel
+  // of a one-sample frame is, so a frame costs about `samples` one-sample frames less the
+  // vertex stage, which runs once. Empty: the caller's default (Render: 1; `fastshade
+  // render`: 4).
+  std::optional<int> samples;
   std::optional<Camera> camera;  // empty: the automatic camera, placed by `view`
   AutoView view;
   UpAxis up = UpAxis::kPosY;

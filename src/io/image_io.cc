@@ -53,6 +53,10 @@ void CheckImage(const Image& image, const std::string& what) {
                 std::to_string(image.width) + "x" + std::to_string(image.height) + " RGB needs " +
                 std::to_string(expected));
   }
+  if (!image.alpha.empty() && image.alpha.size() != size_t(image.width) * size_t(image.height))
+    throw Error(what + ": image has " + std::to_string(image.alpha.size()) + " alpha bytes, " +
+                std::to_string(image.width) + "x" + std::to_string(image.height) + " needs 0 or " +
+                std::to_string(size_t(image.width) * size_t(image.height)));
 }
 
 struct SpngCtxDeleter {
@@ -69,13 +73,25 @@ std::vector<uint8_t> EncodePngChecked(const Image& image, const std::string& wha
   ihdr.width = uint32_t(image.width);
   ihdr.height = uint32_t(image.height);
   ihdr.bit_depth = 8;
-  ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR;
+  const bool withAlpha = !image.alpha.empty();
+  ihdr.color_type = withAlpha ? SPNG_COLOR_TYPE_TRUECOLOR_ALPHA : SPNG_COLOR_TYPE_TRUECOLOR;
+  // PNG interleaves alpha with the colour; Image keeps it in a plane of its own.
+  std::vector<uint8_t> rgba;
+  if (withAlpha) {
+    const size_t pixels = image.alpha.size();
+    rgba.resize(pixels * 4);
+    for (size_t i = 0; i < pixels; ++i) {
+      rgba[i * 4] = image.rgb[i * 3], rgba[i * 4 + 1] = image.rgb[i * 3 + 1], rgba[i * 4 + 2] = image.rgb[i * 3 + 2];
+      rgba[i * 4 + 3] = image.alpha[i];
+    }
+  }
+  const std::vector<uint8_t>& pixels = withAlpha ? rgba : image.rgb;
   int err = spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
   if (!err) err = spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_LEVEL, kPngCompressionLevel);
   if (!err) err = spng_set_option(ctx.get(), SPNG_FILTER_CHOICE, kPngFilterChoice);
   if (!err) err = spng_set_ihdr(ctx.get(), &ihdr);
   if (!err) {
-    err = spng_encode_image(ctx.get(), image.rgb.data(), image.rgb.size(), SPNG_FMT_PNG,
+    err = spng_encode_image(ctx.get(), pixels.data(), pixels.size(), SPNG_FMT_PNG,
                             SPNG_ENCODE_FINALIZE);
   }
   if (err) throw Error(what + ": cannot encode PNG: " + SpngText(err));
@@ -88,7 +104,9 @@ std::vector<uint8_t> EncodePngChecked(const Image& image, const std::string& wha
   return std::vector<uint8_t>(bytes, bytes + size);
 }
 
-std::vector<uint8_t> EncodePpmChecked(const Image& image) {
+std::vector<uint8_t> EncodePpmChecked(const Image& image, const std::string& what) {
+  if (!image.alpha.empty())
+    throw Error(what + ": PPM has no alpha channel (an image with a transparent background needs .png)");
   const std::string header =
       "P6\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n255\n";
   std::vector<uint8_t> out;
@@ -163,21 +181,36 @@ Image DecodePng(const std::vector<uint8_t>& data, const std::string& path) {
   spng_ihdr ihdr{};
   if (!err) err = spng_get_ihdr(ctx.get(), &ihdr);
   if (err) throw Error(path + ": not a valid PNG: " + SpngText(err));
-  // RGB8 output converts every PNG color type (grey, palette, RGBA, 16-bit) to 8-bit
-  // RGB; alpha is dropped, which is all a comparison of renders (always opaque) needs.
+  // RGB8 output converts every PNG color type (grey, palette, 16-bit) to 8-bit RGB; a
+  // colour type with alpha (grey or RGB) keeps it, in Image's alpha plane.
+  const bool withAlpha =
+      ihdr.color_type == SPNG_COLOR_TYPE_TRUECOLOR_ALPHA || ihdr.color_type == SPNG_COLOR_TYPE_GRAYSCALE_ALPHA;
+  const spng_format format = withAlpha ? SPNG_FMT_RGBA8 : SPNG_FMT_RGB8;
+  const size_t channels = withAlpha ? 4 : 3;
   size_t size = 0;
-  err = spng_decoded_image_size(ctx.get(), SPNG_FMT_RGB8, &size);
+  err = spng_decoded_image_size(ctx.get(), format, &size);
   if (err) throw Error(path + ": cannot decode PNG: " + SpngText(err));
   if (size > kMaxReadBytes) throw Error(path + ": PNG image too large to read");
   Image image;
   image.width = int(ihdr.width);
   image.height = int(ihdr.height);
-  if (size != size_t(image.width) * size_t(image.height) * 3) {
+  const size_t pixels = size_t(image.width) * size_t(image.height);
+  if (size != pixels * channels) {
     throw Error(path + ": cannot decode PNG: unexpected decoded size");
   }
-  image.rgb.resize(size);
-  err = spng_decode_image(ctx.get(), image.rgb.data(), size, SPNG_FMT_RGB8, 0);
+  std::vector<uint8_t> decoded(size);
+  err = spng_decode_image(ctx.get(), decoded.data(), size, format, 0);
   if (err) throw Error(path + ": cannot decode PNG: " + SpngText(err));
+  if (!withAlpha) {
+    image.rgb = std::move(decoded);
+    return image;
+  }
+  image.rgb.resize(pixels * 3);
+  image.alpha.resize(pixels);
+  for (size_t i = 0; i < pixels; ++i) {
+    for (int c = 0; c < 3; ++c) image.rgb[i * 3 + c] = decoded[i * 4 + c];
+    image.alpha[i] = decoded[i * 4 + 3];
+  }
   return image;
 }
 
@@ -243,7 +276,7 @@ std::vector<uint8_t> EncodePng(const Image& image) {
 
 std::vector<uint8_t> EncodePpm(const Image& image) {
   CheckImage(image, "image");
-  return EncodePpmChecked(image);
+  return EncodePpmChecked(image, "image");
 }
 
 void WriteImage(const Image& image, const std::string& path) {
@@ -251,7 +284,7 @@ void WriteImage(const Image& image, const std::string& path) {
   const ImageFormat format = ImageFormatFromPath(path);
   CheckImage(image, path);
   const std::vector<uint8_t> bytes =
-      format == ImageFormat::kPng ? EncodePngChecked(image, path) : EncodePpmChecked(image);
+      format == ImageFormat::kPng ? EncodePngChecked(image, path) : EncodePpmChecked(image, path);
   if (const int err = WriteFileAtomically(bytes, path)) {
     throw Error(path + ": cannot write: " + ErrnoText(err));
   }

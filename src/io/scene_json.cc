@@ -286,13 +286,25 @@ class SceneReader {
   }
 
   void ReadImage(const Json& value, const std::string& path, Scene& scene) const {
-    CheckKeys(Object(value, path), path, {"width", "height", "background"});
+    CheckKeys(Object(value, path), path, {"width", "height", "background", "samples"});
     if (const Json* v = Find(value, "width")) scene.width = PositiveInt(*v, Child(path, "width"));
     if (const Json* v = Find(value, "height")) {
       scene.height = PositiveInt(*v, Child(path, "height"));
     }
     if (const Json* v = Find(value, "background")) {
-      scene.background = Vector(*v, Child(path, "background"));
+      if (v->is_string()) {
+        if (v->get<std::string>() != "transparent")
+          Fail(Child(path, "background") + " must be an array of 3 finite numbers or \"transparent\"");
+        scene.background_mode = BackgroundMode::kTransparent;
+      } else {
+        scene.background = Vector(*v, Child(path, "background"));
+      }
+    }
+    if (const Json* v = Find(value, "samples")) {
+      const int samples = PositiveInt(*v, Child(path, "samples"));
+      if (std::find(std::begin(kSampleCounts), std::end(kSampleCounts), samples) == std::end(kSampleCounts))
+        Fail(Child(path, "samples") + " must be 1, 2, 4, 8 or 16, not " + std::to_string(samples));
+      scene.samples = samples;
     }
   }
 

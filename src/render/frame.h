@@ -11,11 +11,14 @@
 
 namespace fastshade::render {
 
-// Where finished tiles go: the RGB image, or (coverage counting, for the watertightness
-// tests) a per-pixel count of the writes, with no depth test and no shading.
+// Where finished tiles go: the RGB image; or the sums of the samples drawn so far
+// (anti-aliasing, a transparent background), to which each pass adds its R, G, B and A;
+// or (coverage counting, for the watertightness tests) a per-pixel count of the writes,
+// with no depth test and no shading. Exactly one is set.
 struct FrameOutput {
   uint8_t* rgb = nullptr;      // width*height*3 bytes, rows top to bottom
-  uint32_t* counts = nullptr;  // width*height: coverage counting instead of rgb
+  uint16_t* sums = nullptr;    // width*height*4: R, G, B, A summed over the samples (<= 16*255)
+  uint32_t* counts = nullptr;  // width*height
 };
 
 struct TileContext {

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <span>
 
 #include "fastshade/error.h"
 #include "fastshade/render.h"
+#include "raster/samples.h"
 #include "render/frame.h"
 #include "render/triangle_stage.h"
 #include "render/vertex_stage.h"
@@ -32,6 +34,7 @@ int ThreadCount(int requested) {
 struct FrameScratch {
   std::vector<VertexStream> streams;
   std::vector<raster::BinnedChunk> chunks;
+  std::vector<uint16_t> sums;  // the samples' sums (FrameOutput::sums)
   std::unique_ptr<SetupArenas> arenas = std::make_unique<SetupArenas>();
 
   // A frame of more than 4M triangles gives its memory back rather than keep it.
@@ -58,6 +61,27 @@ uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference) {
   return total;
 }
 
+// The image from the samples' sums. Opaque: each channel the rounded mean of the samples,
+// (sum + n/2) / n. Transparent: alpha the rounded share of covered samples, and the colour
+// the rounded mean of the covered samples alone (straight alpha; the background's samples
+// are 0 in every channel), 0 where none is covered.
+void ResolveSamples(const uint16_t* sums, int samples, BackgroundMode mode, Image* out) {
+  const size_t pixels = size_t(out->width) * out->height;
+  const bool transparent = mode == BackgroundMode::kTransparent;
+  out->alpha.resize(transparent ? pixels : 0);
+  parallel::For(size_t(0), size_t(out->height), [&](size_t y) {
+    for (size_t i = y * out->width, end = i + out->width; i < end; ++i) {
+      const uint16_t* s = sums + i * 4;
+      uint32_t n = uint32_t(samples);
+      if (transparent) {
+        out->alpha[i] = uint8_t((s[3] + n / 2) / n);
+        n = s[3] / 255;  // covered samples: each adds 255 or 0
+      }
+      for (int c = 0; c < 3; ++c) out->rgb[i * 3 + c] = n ? uint8_t((s[c] + n / 2) / n) : 0;
+    }
+  });
+}
+
 }  // namespace
 
 std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& verts, int width, int height, int threads,
@@ -75,12 +99,14 @@ std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& ve
 std::vector<uint32_t> CoverageCounts(const std::vector<raster::BinnedChunk>& chunks, int width, int height) {
   std::vector<uint32_t> counts(size_t(width) * height);
   const TileContext ctx{nullptr, chunks.data(), chunks.size(), raster::TileGrid::ForImage(width, height),
-                        FrameOutput{nullptr, counts.data()}};
+                        FrameOutput{.counts = counts.data()}};
   ShadeTiles(ctx, false);
   return counts;
 }
 
 }  // namespace render
+
+int FrameSamples(const Scene& scene) { return scene.samples.value_or(1); }
 
 void ValidateScene(const Scene& scene) {
   auto fail = [](const std::string& what) { throw Error("scene: " + what); };
@@ -119,6 +145,8 @@ void ValidateScene(const Scene& scene) {
   const AutoView& v = scene.view;
   if (!std::isfinite(v.azimuth_deg)) fail("view azimuth must be finite");
   if (!(v.elevation_deg >= -90.0f && v.elevation_deg <= 90.0f)) fail("view elevation must be in [-90, 90] degrees");
+  if (raster::SamplePattern(FrameSamples(scene)).empty())
+    fail("samples must be 1, 2, 4, 8 or 16, not " + std::to_string(FrameSamples(scene)));
   if (!(v.zoom > 0.0f && v.zoom <= kMaxZoom)) fail("view zoom must be in (0, " + std::to_string(int(kMaxZoom)) + "]");
   for (const Model& model : scene.models) {
     ValidateMesh(model.mesh, model.source.empty() ? "model" : model.source);
@@ -178,23 +206,46 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     }
     const auto t1 = Clock::now();
     const raster::TileGrid grid = raster::TileGrid::ForImage(scene.width, scene.height);
-    SetupStats setupStats;
+    // One sample and an opaque background: the tiles go straight to the image. Otherwise
+    // every sample's pass adds its tiles to the sums, resolved to the image at the end.
+    const std::span<const raster::SampleOffset> pattern = raster::SamplePattern(FrameSamples(scene));
+    const bool direct = pattern.size() == 1 && scene.background_mode == BackgroundMode::kOpaque;
+    std::vector<uint16_t>& sums = scratch.sums;
+    sums.assign(direct ? 0 : size_t(scene.width) * scene.height * 4, 0);
+    out->alpha.clear();
     std::vector<raster::BinnedChunk>& chunks = scratch.chunks;
-    SetupAndBinTriangles(inputs, shading, {scene.cull, scene.two_sided}, grid, scratch.arenas.get(), &chunks,
-                         &setupStats);
-    const auto t2 = Clock::now();
-    const TileContext ctx{&shading, chunks.data(), chunks.size(), grid, FrameOutput{out->rgb.data(), nullptr}};
-    local.pixels_shaded = ShadeTiles(ctx, options.scalar_reference);
+    double msSetup = 0, msRaster = 0;
+    for (const raster::SampleOffset& sample : pattern) {
+      const auto tPass = Clock::now();
+      SetupStats setupStats;
+      SetupAndBinTriangles(inputs, shading, {scene.cull, scene.two_sided, sample}, grid, scratch.arenas.get(), &chunks,
+                           &setupStats);
+      const auto tBinned = Clock::now();
+      const FrameOutput output = direct ? FrameOutput{.rgb = out->rgb.data()} : FrameOutput{.sums = sums.data()};
+      local.pixels_shaded += ShadeTiles(TileContext{&shading, chunks.data(), chunks.size(), grid, output},
+                                        options.scalar_reference);
+      msSetup += Ms(tPass, tBinned);
+      msRaster += Ms(tBinned, Clock::now());
+      // The counts of the triangles are those of one pass (the first; every pass sees the
+      // same triangles but for the few that its offset moves across a pixel centre).
+      if (&sample == &pattern.front()) {
+        local.triangles_in = setupStats.trianglesIn;
+        local.triangles_setup = setupStats.trianglesSetup;
+        local.triangles_full_model = setupStats.trianglesFullModel;
+        local.triangles_split = setupStats.trianglesSplit;
+        local.highlight_pieces = setupStats.highlightPieces;
+      }
+    }
+    if (!direct) {
+      const auto tResolve = Clock::now();
+      ResolveSamples(sums.data(), int(pattern.size()), scene.background_mode, out);
+      msRaster += Ms(tResolve, Clock::now());
+    }
     scratch.ReleaseIfLarge();
     const auto t3 = Clock::now();
-    local.triangles_in = setupStats.trianglesIn;
-    local.triangles_setup = setupStats.trianglesSetup;
-    local.triangles_full_model = setupStats.trianglesFullModel;
-    local.triangles_split = setupStats.trianglesSplit;
-    local.highlight_pieces = setupStats.highlightPieces;
     local.ms_transform = Ms(tStart, t1);
-    local.ms_setup = Ms(t1, t2);
-    local.ms_raster = Ms(t2, t3);
+    local.ms_setup = msSetup;
+    local.ms_raster = msRaster;
     local.ms_total = Ms(t0, t3);
   });
   if (stats) *stats = local;

@@ -22,6 +22,17 @@ inline void ResolveRgbScalar(const TileContext& ctx, const raster::TileRect& r, 
   }
 }
 
+// A sample pass's tile added to the sums of the samples before it (integer sums, so the
+// order of the passes cannot change the image), columns [r.x0, r.x1).
+inline void AccumulateTile(const TileContext& ctx, const raster::TileRect& r, raster::TileBuffer* buffer) {
+  const int width = ctx.grid.width;
+  for (int y = r.y0; y < r.y1; ++y) {
+    const uint8_t* src = reinterpret_cast<const uint8_t*>(buffer->ColorRow(y) + r.x0);
+    uint16_t* dst = ctx.output.sums + (size_t(y) * width + r.x0) * 4;
+    for (int i = 0; i < (r.x1 - r.x0) * 4; ++i) dst[i] = uint16_t(dst[i] + src[i]);
+  }
+}
+
 // Coverage counting: every covered pixel of the tile's triangles counts up by one, and the
 // counts go to the output.
 inline void CountCoverageTile(const TileContext& ctx, const raster::TileTriangles& tris, raster::TileBuffer* buffer) {

@@ -26,12 +26,19 @@ void CopyAttributes(const ClipVertex& v, ScreenVertex* s) {
   std::memcpy(s->attr, v.attr, sizeof(s->attr));
 }
 
-// Viewport transform (OpenGL's, with row 0 at the top): NDC -> pixels, depth -> [0, 1].
-ScreenVertex ToScreen(const ClipVertex& v, float width, float height) {
+// The viewport (OpenGL's, with row 0 at the top, NDC -> pixels, depth -> [0, 1]) and the
+// frame's sample offset: the geometry moves by minus the offset, so that the pixel centres
+// sample the picture at centre + offset.
+struct Viewport {
+  float width, height;
+  float sampleX = 0, sampleY = 0;  // pixels
+};
+
+ScreenVertex ToScreen(const ClipVertex& v, const Viewport& viewport) {
   ScreenVertex s;
   s.invW = 1.0f / v.clip.w;
-  s.x = (v.clip.x * s.invW * 0.5f + 0.5f) * width;
-  s.y = (0.5f - v.clip.y * s.invW * 0.5f) * height;
+  s.x = (v.clip.x * s.invW * 0.5f + 0.5f) * viewport.width - viewport.sampleX;
+  s.y = (0.5f - v.clip.y * s.invW * 0.5f) * viewport.height - viewport.sampleY;
   s.z = v.clip.z * s.invW * 0.5f + 0.5f;
   CopyAttributes(v, &s);
   return s;
@@ -74,7 +81,7 @@ struct TriangleFrame {
   AttributeLayout layout;
   geometry::ClipVolume volume;
   int width, height;
-  float fw, fh;  // width, height as floats (the viewport transform)
+  Viewport viewport;
   bool twoSided;
   bool splitAtHighlights;  // the method's TriangleStage (METHODS.md §4)
   bool adaptive;           // METHODS.md §9
@@ -129,7 +136,7 @@ Assembly AssembleAndCull(const TriangleFrame& frame, const ModelInput& model, co
   if (t->outcode[0] & t->outcode[1] & t->outcode[2]) return Assembly::kDropped;  // wholly outside one plane
   if (t->Outside() != 0) return Assembly::kClipped;
   // Unclipped: the screen positions now (their attributes are copied in by Emit).
-  for (int i = 0; i < 3; ++i) t->screen[i] = ToScreen(t->clip[i], frame.fw, frame.fh);
+  for (int i = 0; i < 3; ++i) t->screen[i] = ToScreen(t->clip[i], frame.viewport);
   return raster::SetupDropsByArea(t->screen, frame.layout.setup.cullBack) ? Assembly::kDropped : Assembly::kInside;
 }
 
@@ -239,7 +246,7 @@ void Emit(const TriangleFrame& frame, const ModelInput& model, Assembly assembly
   // A clipped triangle is shaded unsplit by the highlight method (docs/HIGHLIGHTS.md).
   ClipVertex poly[geometry::kMaxClipVerts];
   const int n = geometry::ClipPolygon(t->clip, frame.layout.numAttrs, t->Outside(), frame.volume, poly);
-  for (int i = 0; i < n; ++i) t->screen[i] = ToScreen(poly[i], frame.fw, frame.fh);
+  for (int i = 0; i < n; ++i) t->screen[i] = ToScreen(poly[i], frame.viewport);
   for (int i = 1; i + 1 < n; ++i) {
     const ScreenVertex fan[3] = {t->screen[0], t->screen[i], t->screen[i + 1]};
     out->setUp += SetUpAndAppend(fan, frame, model.material, frontColor, backColor, chunk);
@@ -327,8 +334,7 @@ void SetupAndBinTriangles(const std::vector<ModelInput>& models, const shade::Fr
       geometry::MakeClipVolume(grid.width, grid.height),
       grid.width,
       grid.height,
-      float(grid.width),
-      float(grid.height),
+      {float(grid.width), float(grid.height), float(options.sample.x) / 16.0f, float(options.sample.y) / 16.0f},
       options.twoSided,
       shade::Info(shading.method).triangleStage == shade::TriangleStage::kSplitAtHighlights,
       shading.adaptive};
@@ -385,8 +391,7 @@ std::vector<raster::BinnedChunk> SetupAndBinScreenTriangles(const std::vector<Sc
                             {},
                             grid.width,
                             grid.height,
-                            float(grid.width),
-                            float(grid.height),
+                            {float(grid.width), float(grid.height)},
                             false,
                             false,
                             false};

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "raster/bin.h"
+#include "raster/samples.h"
 #include "raster/tile.h"
 #include "render/vertex_stage.h"
 #include "shade/frame_shading.h"
@@ -54,6 +55,7 @@ class SetupArenas {
 struct TriangleStageOptions {
   CullMode cull = CullMode::kBack;
   bool twoSided = false;
+  raster::SampleOffset sample{0, 0};  // the sample this pass draws (raster/samples.h)
 };
 
 // Fills `chunks` (resized to the chunk count), their records in `arenas`. The chunks'

@@ -23,7 +23,9 @@ FrameShading ResolveFrameShading(const Scene& scene, Vec3 toViewer) {
   const Method requested =
       scene.shading.method.empty() ? DefaultMethod(model) : FindMethod(model, scene.shading.method).value();
   shading.perspectiveCorrect = scene.shading.perspective_correct;
-  shading.background = PackColor(scene.background);
+  // A transparent background is no colour and alpha 0, so that the samples' sums hold the
+  // covered samples' colours alone and their alpha counts them.
+  shading.background = scene.background_mode == BackgroundMode::kTransparent ? 0u : PackColor(scene.background);
   for (const DirectionalLight& l : scene.lights) {
     const Vec3 L = LightDirection(l.direction);
     shading.lights.push_back({L, Normalize(L + toViewer), l.color});

@@ -252,6 +252,7 @@ int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmu
                    {"height", scene.height},
                    {"shading", ToString(scene.shading.model)},
                    {"method", method},
+                   {"samples", FrameSamples(scene)},
                    {"threads", threadCount},
                    {"simd_target", target},
                    {"frames", frames},
@@ -270,8 +271,10 @@ int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmu
                    {"triangles_split", stats.triangles_split},
                    {"highlight_pieces", stats.highlight_pieces}});
   } else {
-    std::printf("%s: %dx%d, %s/%s, %d threads, SIMD %s\n", overrides.input.empty() ? "builtin" : overrides.input.c_str(),
-                scene.width, scene.height, ToString(scene.shading.model), method, threadCount, target.c_str());
+    std::printf("%s: %dx%d, %s/%s, %d sample%s, %d threads, SIMD %s\n",
+                overrides.input.empty() ? "builtin" : overrides.input.c_str(), scene.width, scene.height,
+                ToString(scene.shading.model), method, FrameSamples(scene), FrameSamples(scene) == 1 ? "" : "s",
+                threadCount, target.c_str());
     std::printf("  %d frames: median %.3f ms (min %.3f, p10 %.3f, p90 %.3f, max %.3f)\n", frames, median,
                 sorted.front(), quantile(0.1), quantile(0.9), sorted.back());
     std::printf("  %llu triangles (%llu set up), %llu pixels shaded: %.1f Mpixels/s, %.2f Mtriangles/s\n",

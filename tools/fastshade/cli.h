@@ -20,6 +20,8 @@ struct SceneOverrides {
   std::optional<float> tolerance;          // --tolerance (Phong methods)
   std::optional<float> shininess;
   std::vector<float> background;  // --background R,G,B; empty: the scene's
+  std::optional<BackgroundMode> backgroundMode;  // --background transparent (or R,G,B: opaque)
+  std::optional<int> samples;                    // --samples N
   std::optional<CullMode> cull;
   bool twoSided = false;
   bool perspectiveCorrect = false;
@@ -32,6 +34,10 @@ struct SceneOverrides {
   size_t maxTriangles = LoadOptions{}.max_triangles;  // budget for the whole scene
   size_t maxFaceVertices = LoadOptions{}.max_face_vertices;
 };
+
+// `fastshade render`'s samples per pixel where neither the scene nor --samples sets them:
+// smooth edges by default, at about 4 one-sample frames (docs/PERFORMANCE.md).
+inline constexpr int kRenderSamples = 4;
 
 // A command-line usage error (exit status 2), as opposed to a failure (status 1).
 struct UsageError : Error {

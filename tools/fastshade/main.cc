@@ -91,6 +91,8 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   if (o.shininess)
     for (Model& m : scene.models) m.material.shininess = *o.shininess;
   if (o.background.size() == 3) scene.background = {o.background[0], o.background[1], o.background[2]};
+  if (o.backgroundMode) scene.background_mode = *o.backgroundMode;
+  if (o.samples) scene.samples = *o.samples;
   if (o.perspectiveCorrect) scene.shading.perspective_correct = true;
   if (o.adaptive) scene.shading.adaptive = true;
   if (o.up) scene.up = *o.up;
@@ -172,6 +174,32 @@ std::string ShadingModelNames() {
   return names;
 }
 
+// "transparent" or R,G,B with each value in [0, 1]: sets o's background and returns an
+// empty string, or returns what is wrong.
+std::string ParseBackground(const std::string& text, cli::SceneOverrides* o) {
+  if (text == "transparent") {
+    o->backgroundMode = BackgroundMode::kTransparent;
+    return "";
+  }
+  std::vector<float> values;
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = text.find(',', start);
+    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    const float v = std::strtof(part.c_str(), &end);
+    if (part.empty() || end != part.c_str() + part.size() || !(v >= 0.0f && v <= 1.0f))
+      return "expected R,G,B with values in [0, 1] or transparent, got '" + text + "'";
+    values.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (values.size() != 3) return "expected R,G,B with values in [0, 1] or transparent, got '" + text + "'";
+  o->background = values;
+  o->backgroundMode = BackgroundMode::kOpaque;
+  return "";
+}
+
 const std::map<std::string, CullMode> kCullModes{{"back", CullMode::kBack}, {"none", CullMode::kNone}};
 
 void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
@@ -212,12 +240,21 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
                   "Max intensity error an accelerated Phong method (adaptive-normalize, slerp, "
                   "hybrid) may add against exact, in (0, 1] (default 1/255; docs/PHONG.md)")
       ->check(Rule(kUnitInterval, "must be in (0, 1]"));
-  // One argument split at the commas: a model after it stays the input.
-  cmd->add_option("--background", o->background, "Background colour R,G,B in [0, 1]")
-      ->delimiter(',')
-      ->expected(3)
-      ->allow_extra_args(false)
-      ->check(Rule(CLI::Range(0.0, 1.0), "values must be in [0, 1]"));
+  // One argument, split at the commas here: a model after it stays the input.
+  cmd->add_option_function<std::string>(
+         "--background", [o](const std::string& text) { ParseBackground(text, o); },
+         "Background colour R,G,B in [0, 1], or transparent (an RGBA PNG, coverage as alpha)")
+      ->type_name("R,G,B|transparent")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            cli::SceneOverrides scratch;
+            return ParseBackground(text, &scratch);
+          },
+          ""));
+  cmd->add_option("--samples", o->samples,
+                  "Samples per pixel for anti-aliasing: 1, 2, 4, 8 or 16 (render's default 4; bench's: the "
+                  "scene's, else 1)")
+      ->check(CLI::IsMember({1, 2, 4, 8, 16}));
   cmd->add_option_function<std::string>(
          "--cull", [o](const std::string& name) { o->cull = kCullModes.at(name); }, "Face culling")
       ->check(CLI::IsMember(kCullModes));
@@ -397,7 +434,10 @@ int main(int argc, char** argv) {
     } startThreads;
     const auto t0 = std::chrono::steady_clock::now();
     cli::CheckOutputPath(output);  // before any work: a big model is not rendered in vain
-    const Scene scene = cli::LoadSceneWithOverrides(renderOpts);
+    Scene scene = cli::LoadSceneWithOverrides(renderOpts);
+    if (!scene.samples) scene.samples = cli::kRenderSamples;
+    if (scene.background_mode == BackgroundMode::kTransparent && ImageFormatFromPath(output) == ImageFormat::kPpm)
+      throw cli::UsageError("-o: " + output + ": PPM has no alpha channel; a transparent background needs .png");
     const double msLoad = MsSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
     RenderOptions options;
