@@ -51,9 +51,11 @@ double CoveredArea(const Point tri[3], int px, int py) {
 
 // A white triangle (ambient 1 on a material of ambient 1, no lights, flat shading) on
 // black, in the plane z = 0 seen head-on; vertex k at angle turn + corner[k] on a circle.
+// 150 pixels a side: 3 x 3 tiles, of which the corner ones hold triangles in some sample
+// passes only, as the triangle turns (the passes' blank tiles, render/frame.h).
 Scene WhiteTriangle(double turnDeg, int samples) {
   Scene scene;
-  scene.width = scene.height = 96;
+  scene.width = scene.height = 150;
   scene.background = {0, 0, 0};
   scene.ambient = {1, 1, 1};
   scene.lights.clear();
@@ -132,7 +134,7 @@ TEST(AntiAliasing, EdgePixelsApproachTheirCoveredArea) {
     const CoverageError e = MeasureCoverage(samples);
     RecordProperty("rms_" + std::to_string(samples), std::to_string(e.rms));
     std::printf("samples %2d: RMS error %.4f over %zu edge pixels\n", samples, e.rms, e.edgePixels);
-    EXPECT_GT(e.edgePixels, 3000u);
+    EXPECT_GT(e.edgePixels, 6000u);
     EXPECT_EQ(e.wrongInside, 0u);  // a sample lies inside the pixel, so only edge pixels blend
     EXPECT_LT(e.rms, previous);
     previous = e.rms;

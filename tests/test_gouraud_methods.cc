@@ -70,7 +70,7 @@ class TileHarness {
     shading_.method = method;
     chunk_.tris.Assign(tris);
     raster::BinTriangles(grid_, &chunk_);
-    const render::TileContext ctx{&shading_, &chunk_, 1, grid_, {rgb_.data(), nullptr}};
+    const render::TileContext ctx{&shading_, &chunk_, 1, grid_, {.rgb = rgb_.data(), .pass = {}}};
     uint64_t shaded = 0;
     for (int t = 0; t < grid_.Count(); ++t) {
       if (chunk_.offsets[t] == chunk_.offsets[t + 1]) continue;

@@ -86,6 +86,13 @@ struct TileTriangles {
   int tile = 0;
   TileRect rect{};
 
+  // Whether no triangle was binned to the tile (in any chunk).
+  bool Empty() const {
+    for (size_t c = 0; c < numChunks; ++c)
+      if (chunks[c].offsets[tile] != chunks[c].offsets[tile + 1]) return false;
+    return true;
+  }
+
   // Calls shadeTriangle(tri, walk) for each triangle; shadeTriangle calls walk(spanFn) to
   // have spanFn(y, x0, x1) called for the triangle's spans inside the tile.
   template <class TriangleFn>

@@ -11,14 +11,31 @@
 
 namespace fastshade::render {
 
-// Where finished tiles go: the RGB image; or the sums of the samples drawn so far
-// (anti-aliasing, a transparent background), to which each pass adds its R, G, B and A;
-// or (coverage counting, for the watertightness tests) a per-pixel count of the writes,
-// with no depth test and no shading. Exactly one is set.
+// One pass of a frame of several samples (anti-aliasing) or with a transparent background:
+// the pass's tiles add their R, G, B and A bytes to the sums of the passes before it; the
+// last pass resolves each tile to the image instead (ResolveSampledTile).
+// A tile in which a pass shades no pixel is all background: it adds nothing to the sums
+// but a count in blankPasses, so that the background around a small model costs no memory
+// traffic per sample.
+struct SamplePass {
+  uint16_t* sums = nullptr;  // width*height*4, R, G, B, A summed over the passes so far (<= 16*255)
+  uint8_t* blankPasses = nullptr;  // per tile: the passes before this one that shaded none of it
+  int index = 0, count = 1;  // this pass, of count
+  bool transparent = false;  // BackgroundMode::kTransparent: alpha to output.alpha
+  bool First() const { return index == 0; }
+  bool Last() const { return index == count - 1; }
+  // Whether tiles go through ResolveSampledTile (sums may be null for one transparent pass).
+  bool Sampled() const { return count > 1 || transparent; }
+};
+
+// Where finished tiles go: the RGB image (directly, or through the passes' sums), or
+// (coverage counting, for the watertightness tests) a per-pixel count of the writes, with
+// no depth test and no shading.
 struct FrameOutput {
   uint8_t* rgb = nullptr;      // width*height*3 bytes, rows top to bottom
-  uint16_t* sums = nullptr;    // width*height*4: R, G, B, A summed over the samples (<= 16*255)
-  uint32_t* counts = nullptr;  // width*height
+  uint8_t* alpha = nullptr;    // width*height, with a transparent background
+  uint32_t* counts = nullptr;  // width*height: coverage counting instead of rgb
+  SamplePass pass;             // one sample, opaque: the tiles straight to rgb
 };
 
 struct TileContext {

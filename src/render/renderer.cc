@@ -34,7 +34,8 @@ int ThreadCount(int requested) {
 struct FrameScratch {
   std::vector<VertexStream> streams;
   std::vector<raster::BinnedChunk> chunks;
-  std::vector<uint16_t> sums;  // the samples' sums (FrameOutput::sums)
+  std::vector<uint16_t> sums;  // the samples' sums (SamplePass::sums)
+  std::vector<uint8_t> blankPasses;
   std::unique_ptr<SetupArenas> arenas = std::make_unique<SetupArenas>();
 
   // A frame of more than 4M triangles gives its memory back rather than keep it.
@@ -61,27 +62,6 @@ uint64_t ShadeTiles(const TileContext& ctx, bool scalarReference) {
   return total;
 }
 
-// The image from the samples' sums. Opaque: each channel the rounded mean of the samples,
-// (sum + n/2) / n. Transparent: alpha the rounded share of covered samples, and the colour
-// the rounded mean of the covered samples alone (straight alpha; the background's samples
-// are 0 in every channel), 0 where none is covered.
-void ResolveSamples(const uint16_t* sums, int samples, BackgroundMode mode, Image* out) {
-  const size_t pixels = size_t(out->width) * out->height;
-  const bool transparent = mode == BackgroundMode::kTransparent;
-  out->alpha.resize(transparent ? pixels : 0);
-  parallel::For(size_t(0), size_t(out->height), [&](size_t y) {
-    for (size_t i = y * out->width, end = i + out->width; i < end; ++i) {
-      const uint16_t* s = sums + i * 4;
-      uint32_t n = uint32_t(samples);
-      if (transparent) {
-        out->alpha[i] = uint8_t((s[3] + n / 2) / n);
-        n = s[3] / 255;  // covered samples: each adds 255 or 0
-      }
-      for (int c = 0; c < 3; ++c) out->rgb[i * 3 + c] = n ? uint8_t((s[c] + n / 2) / n) : 0;
-    }
-  });
-}
-
 }  // namespace
 
 std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& verts, int width, int height, int threads,
@@ -99,7 +79,7 @@ std::vector<uint32_t> CoverageCounts(const std::vector<raster::ScreenVertex>& ve
 std::vector<uint32_t> CoverageCounts(const std::vector<raster::BinnedChunk>& chunks, int width, int height) {
   std::vector<uint32_t> counts(size_t(width) * height);
   const TileContext ctx{nullptr, chunks.data(), chunks.size(), raster::TileGrid::ForImage(width, height),
-                        FrameOutput{.counts = counts.data()}};
+                        FrameOutput{.counts = counts.data(), .pass = {}}};
   ShadeTiles(ctx, false);
   return counts;
 }
@@ -207,12 +187,15 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
     const auto t1 = Clock::now();
     const raster::TileGrid grid = raster::TileGrid::ForImage(scene.width, scene.height);
     // One sample and an opaque background: the tiles go straight to the image. Otherwise
-    // every sample's pass adds its tiles to the sums, resolved to the image at the end.
+    // every sample's pass adds its tiles to the sums, and the last resolves them to the
+    // image, tile by tile (SamplePass).
     const std::span<const raster::SampleOffset> pattern = raster::SamplePattern(FrameSamples(scene));
-    const bool direct = pattern.size() == 1 && scene.background_mode == BackgroundMode::kOpaque;
+    const bool transparent = scene.background_mode == BackgroundMode::kTransparent;
     std::vector<uint16_t>& sums = scratch.sums;
-    sums.assign(direct ? 0 : size_t(scene.width) * scene.height * 4, 0);
-    out->alpha.clear();
+    sums.resize(pattern.size() > 1 ? size_t(scene.width) * scene.height * 4 : 0);  // written before read
+    std::vector<uint8_t>& blankPasses = scratch.blankPasses;
+    blankPasses.assign(size_t(grid.Count()), 0);
+    out->alpha.resize(transparent ? size_t(scene.width) * scene.height : 0);
     std::vector<raster::BinnedChunk>& chunks = scratch.chunks;
     double msSetup = 0, msRaster = 0;
     for (const raster::SampleOffset& sample : pattern) {
@@ -221,7 +204,9 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
       SetupAndBinTriangles(inputs, shading, {scene.cull, scene.two_sided, sample}, grid, scratch.arenas.get(), &chunks,
                            &setupStats);
       const auto tBinned = Clock::now();
-      const FrameOutput output = direct ? FrameOutput{.rgb = out->rgb.data()} : FrameOutput{.sums = sums.data()};
+      const SamplePass pass{sums.data(), blankPasses.data(), int(&sample - pattern.data()), int(pattern.size()),
+                            transparent};
+      const FrameOutput output{.rgb = out->rgb.data(), .alpha = transparent ? out->alpha.data() : nullptr, .pass = pass};
       local.pixels_shaded += ShadeTiles(TileContext{&shading, chunks.data(), chunks.size(), grid, output},
                                         options.scalar_reference);
       msSetup += Ms(tPass, tBinned);
@@ -235,11 +220,6 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
         local.triangles_split = setupStats.trianglesSplit;
         local.highlight_pieces = setupStats.highlightPieces;
       }
-    }
-    if (!direct) {
-      const auto tResolve = Clock::now();
-      ResolveSamples(sums.data(), int(pattern.size()), scene.background_mode, out);
-      msRaster += Ms(tResolve, Clock::now());
     }
     scratch.ReleaseIfLarge();
     const auto t3 = Clock::now();

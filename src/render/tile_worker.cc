@@ -56,7 +56,9 @@ uint64_t ShadeTileKernel(const TileContext& ctx, int tile, raster::TileBuffer* f
   return RunTile(
       ctx, tile, fb,
       [&](const raster::TileTriangles& tris) { return kKernels[size_t(ctx.shading->method)](*ctx.shading, tris, fb); },
-      [&](const raster::TileRect& r) { ctx.output.sums ? AccumulateTile(ctx, r, fb) : ResolveRgb(ctx, r, fb); });
+      [&](const raster::TileTriangles& tris) {
+        ctx.output.pass.Sampled() ? ResolveSampledTile(ctx, tris, fb) : ResolveRgb(ctx, tris.rect, fb);
+      });
 }
 
 const char* TargetNameKernel() { return hwy::TargetName(HWY_TARGET); }
@@ -80,8 +82,9 @@ uint64_t ShadeTileReference(const TileContext& ctx, int tile, raster::TileBuffer
   return RunTile(
       ctx, tile, buffer,
       [&](const raster::TileTriangles& tris) { return shade::ShadeTileReference(*ctx.shading, tris, buffer); },
-      [&](const raster::TileRect& r) {
-        ctx.output.sums ? AccumulateTile(ctx, r, buffer) : ResolveRgbScalar(ctx, r, buffer, r.x0);
+      [&](const raster::TileTriangles& tris) {
+        ctx.output.pass.Sampled() ? ResolveSampledTile(ctx, tris, buffer)
+                                  : ResolveRgbScalar(ctx, tris.rect, buffer, tris.rect.x0);
       });
 }
 
