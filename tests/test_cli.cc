@@ -242,6 +242,18 @@ TEST_F(CliTest, SamplesAndTransparentBackground) {
   EXPECT_FALSE(fs::exists(dir_ / "clear.ppm"));
 }
 
+// --color paints every model, over the file's and the scene's materials.
+TEST_F(CliTest, ColorPaintsEveryModel) {
+  const fs::path png = dir_ / "blue.png";
+  ASSERT_EQ(Run("render " + Data("models/cube.obj") + " --size 40x30 --samples 1 --color 0.1,0.2,0.9 -o " + png.string())
+                .status,
+            0);
+  const Image image = ReadImage(png.string());
+  const uint8_t* centre = image.Pixel(20, 15);
+  EXPECT_GT(centre[2], centre[0] + 40) << int(centre[0]) << " " << int(centre[1]) << " " << int(centre[2]);
+  ExpectFailure("render " + Data("models/cube.obj") + " --color 2,0,0 -o " + png.string(), 2, {"fastshade: --color"});
+}
+
 // The view options move the automatic camera: a scene with its own camera refuses them
 // (a usage error naming the option), and a model seen from another side differs.
 TEST_F(CliTest, ViewOptionsPlaceTheAutomaticCamera) {
@@ -319,7 +331,7 @@ TEST_F(CliTest, MethodsTableInTheDocsIsTheRegistry) {
 
 // `fastshade formats`: a comment line, then one line per extension with its reader, the
 // own readers' first; `render --help` says where the list is; a format that only assimp
-// reads renders; a material that cannot be read is one warning line, and the picture.
+// reads renders; a material member of the wrong type is one warning line, and the picture.
 TEST_F(CliTest, FormatsListsEveryExtensionAndItsReader) {
   std::string out;
   const Result r = Run("formats", &out);
@@ -347,7 +359,7 @@ TEST_F(CliTest, FormatsListsEveryExtensionAndItsReader) {
   EXPECT_EQ(material.status, 0) << material.err;
   EXPECT_EQ(std::count(material.err.begin(), material.err.end(), '\n'), 1) << material.err;
   EXPECT_THAT(material.err, HasSubstr("fastshade: warning: " + Data("models/other/cube_bad_material.gltf") +
-                                      ": glTF material 0 cannot be read"));
+                                      ": glTF material 0: 'normalTexture.scale' is not a number (ignored)"));
 }
 
 // One triangle facing away from the automatic view is drawn, not culled to an empty

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,13 @@ Scene LoadScene(const std::string& path, const LoadOptions& options = {});
 Scene ParseScene(const std::string& jsonText, const std::string& baseDir,
                  const std::string& source, const LoadOptions& options = {});
 
-// A scene with one model from a file, the automatic camera and the default light. A mesh
+// A loaded mesh into the scene's models, with `transform`: with `material` (the scene
+// names one), one model of that material; else one model per material of the file
+// (SplitByMaterial), or one of the default material where the file names none.
+void AddModel(Scene& scene, Mesh mesh, const Transform& transform, const std::optional<Material>& material,
+              const std::string& source);
+
+// A scene with one model from a file (one per material of the file), the automatic camera and the default light. A mesh
 // that turns its faces away from the automatic view (less than a quarter of its projected
 // area front-facing: an open mesh seen from behind) gets both sides drawn and lit (cull
 // none, two_sided), so that it is not culled to an empty picture.

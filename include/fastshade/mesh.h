@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "fastshade/material.h"
 #include "fastshade/math.h"
 
 namespace fastshade {
@@ -12,13 +13,22 @@ namespace fastshade {
 // An indexed triangle mesh in object space. Triangles are counter-clockwise when seen
 // from their front. normals has one unit normal per position (always filled by the
 // loaders: from the file when it has them, else smooth angle-weighted normals).
+//
+// Materials from the file (OBJ's MTL, glTF's materials, those assimp reads): `materials`
+// lists them and triangle_materials gives each triangle's index into it; both empty when
+// the file names none (the model's material then applies to every triangle).
 struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<uint32_t> indices;  // 3 per triangle
+  std::vector<Material> materials;
+  std::vector<uint16_t> triangle_materials;  // empty, or one per triangle
 
   size_t TriangleCount() const { return indices.size() / 3; }
 };
+
+// The most materials a mesh may list (triangle_materials' range).
+inline constexpr size_t kMaxMeshMaterials = 65535;
 
 struct Bounds {
   Vec3 lo{1e30f, 1e30f, 1e30f};
@@ -39,7 +49,18 @@ Bounds ComputeBounds(const Mesh& mesh);
 // Degenerate (zero-area) triangles contribute nothing.
 void ComputeSmoothNormals(Mesh& mesh, float creaseAngleDegrees = 180.0f);
 
-// Checks indices in range, finite positions and normals; throws Error naming `source`.
+// Checks indices in range, finite positions and normals, and triangle_materials (empty or
+// one per triangle, each in range); throws Error naming `source`.
 void ValidateMesh(const Mesh& mesh, const std::string& source);
+
+// A mesh with file materials as one mesh per material it uses, in the order of
+// `materials`, each with only the vertices its triangles use (renumbered in order of first
+// use) and its triangles in their order; a mesh without them as itself. The renderer
+// draws one material per model, so a model file's materials become models of their own.
+struct MaterialPart {
+  Mesh mesh;  // without materials
+  Material material;
+};
+std::vector<MaterialPart> SplitByMaterial(const Mesh& mesh, const Material& fallback);
 
 }  // namespace fastshade

@@ -24,13 +24,6 @@ struct DirectionalLight {
   Vec3 color{1, 1, 1};
 };
 
-struct Material {
-  Vec3 ambient{0.8f, 0.6f, 0.5f};
-  Vec3 diffuse{0.8f, 0.6f, 0.5f};
-  Vec3 specular{0.5f, 0.5f, 0.5f};
-  float shininess = 64;
-};
-
 // worldFromObject = translate * Rz * Ry * Rx * scale.
 struct Transform {
   float scale = 1;

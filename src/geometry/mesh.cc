@@ -347,6 +347,69 @@ void ValidateMesh(const Mesh& mesh, const std::string& source) {
                 std::to_string(vertexCount) + " vertices");
   }
   requireFinite(mesh.normals, "normal");
+  if (!mesh.triangle_materials.empty() && mesh.triangle_materials.size() != mesh.TriangleCount())
+    throw Error(prefix + std::to_string(mesh.triangle_materials.size()) + " triangle materials for " +
+                std::to_string(mesh.TriangleCount()) + " triangles");
+  if (mesh.materials.size() > kMaxMeshMaterials)
+    throw Error(prefix + std::to_string(mesh.materials.size()) + " materials, more than " +
+                std::to_string(kMaxMeshMaterials));
+  for (size_t t = 0; t < mesh.triangle_materials.size(); ++t)
+    if (mesh.triangle_materials[t] >= mesh.materials.size())
+      throw Error(prefix + "triangle " + std::to_string(t) + " has material " +
+                  std::to_string(mesh.triangle_materials[t]) + " out of range (" +
+                  std::to_string(mesh.materials.size()) + " materials)");
+  for (size_t m = 0; m < mesh.materials.size(); ++m) {
+    const Material& mat = mesh.materials[m];
+    if (NonFiniteBits(mat.ambient) || NonFiniteBits(mat.diffuse) || NonFiniteBits(mat.specular) ||
+        !(mat.shininess >= 0.0f && std::isfinite(mat.shininess)))
+      throw Error(prefix + "material " + std::to_string(m) + " needs finite colours and shininess >= 0");
+  }
+}
+
+std::vector<MaterialPart> SplitByMaterial(const Mesh& mesh, const Material& fallback) {
+  std::vector<MaterialPart> parts;
+  if (mesh.triangle_materials.empty()) {
+    parts.push_back({Mesh{mesh.positions, mesh.normals, mesh.indices, {}, {}}, fallback});
+    return parts;
+  }
+  std::vector<size_t> triangles(mesh.materials.size(), 0);
+  for (uint16_t m : mesh.triangle_materials) ++triangles[m];
+  std::vector<int> partOf(mesh.materials.size(), -1);
+  for (size_t m = 0; m < mesh.materials.size(); ++m) {
+    if (triangles[m] == 0) continue;
+    partOf[m] = int(parts.size());
+    parts.push_back({Mesh{}, mesh.materials[m]});
+    parts.back().mesh.indices.reserve(3 * triangles[m]);
+  }
+  // The triangles grouped by material in their order (a counting sort), then each part's
+  // vertices numbered in order of first use; numberIn is reset only where the part used it,
+  // so the whole split is linear in the mesh.
+  std::vector<size_t> start(mesh.materials.size() + 1, 0);
+  for (size_t m = 0; m < mesh.materials.size(); ++m) start[m + 1] = start[m] + triangles[m];
+  std::vector<uint32_t> order(mesh.triangle_materials.size());
+  std::vector<size_t> next(start.begin(), start.end() - 1);
+  for (size_t t = 0; t < mesh.triangle_materials.size(); ++t) order[next[mesh.triangle_materials[t]]++] = uint32_t(t);
+  std::vector<uint32_t> numberIn(mesh.positions.size(), UINT32_MAX);
+  for (size_t m = 0; m < mesh.materials.size(); ++m) {
+    if (partOf[m] < 0) continue;
+    Mesh& part = parts[size_t(partOf[m])].mesh;
+    std::vector<uint32_t> used;
+    for (size_t i = start[m]; i < start[m + 1]; ++i) {
+      const size_t t = order[i];
+      for (size_t k = 0; k < 3; ++k) {
+        const uint32_t v = mesh.indices[t * 3 + k];
+        if (numberIn[v] == UINT32_MAX) {
+          numberIn[v] = uint32_t(part.positions.size());
+          used.push_back(v);
+          part.positions.push_back(mesh.positions[v]);
+          part.normals.push_back(mesh.normals[v]);
+        }
+        part.indices.push_back(numberIn[v]);
+      }
+    }
+    for (uint32_t v : used) numberIn[v] = UINT32_MAX;
+  }
+  return parts;
 }
 
 }  // namespace fastshade

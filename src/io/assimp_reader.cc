@@ -176,13 +176,51 @@ bool UsableNormals(const aiMesh* mesh) {
   return true;
 }
 
-// `from`'s vertices and triangles after `to`'s.
+// `from`'s vertices and triangles (and their materials) after `to`'s.
 void Append(Mesh& to, const Mesh& from) {
   const auto base = static_cast<uint32_t>(to.positions.size());
   to.positions.insert(to.positions.end(), from.positions.begin(), from.positions.end());
   to.normals.insert(to.normals.end(), from.normals.begin(), from.normals.end());
   to.indices.reserve(to.indices.size() + from.indices.size());
   for (uint32_t i : from.indices) to.indices.push_back(base + i);
+  to.triangle_materials.insert(to.triangle_materials.end(), from.triangle_materials.begin(),
+                               from.triangle_materials.end());
+}
+
+bool FiniteColor(const aiColor4D& c) { return std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b); }
+
+// A material of the file as fastshade's Blinn-Phong (docs/scene-format.md, "Materials from
+// model files"): the base colour (glTF's PBR, where the importer gives one) or else the
+// diffuse colour as both ambient and diffuse, the specular colour (times the specular
+// strength) and exponent where the file has them, the default material's otherwise.
+// nullopt for the stand-ins assimp makes for a file without materials (named
+// AI_DEFAULT_MATERIAL_NAME, or with no name: the PLY and STL importers' white), and for a
+// material without a diffuse or base colour: the model's material applies there.
+std::optional<Material> FileMaterial(const aiMaterial* material) {
+  if (material == nullptr) return std::nullopt;
+  aiString name;
+  if (material->Get(AI_MATKEY_NAME, name) != AI_SUCCESS || name.length == 0 ||
+      std::string_view(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME)
+    return std::nullopt;
+  aiColor4D color;
+  Material m;
+  if (material->Get(AI_MATKEY_BASE_COLOR, color) == AI_SUCCESS && FiniteColor(color)) {
+  } else if (material->Get(AI_MATKEY_COLOR_DIFFUSE, color) == AI_SUCCESS && FiniteColor(color)) {
+  } else {
+    return std::nullopt;
+  }
+  const auto unit = [](float v) { return std::clamp(v, 0.0f, 1.0f); };
+  m.diffuse = m.ambient = {unit(color.r), unit(color.g), unit(color.b)};
+  float strength = 1.0f;
+  if (material->Get(AI_MATKEY_SHININESS_STRENGTH, strength) != AI_SUCCESS || !std::isfinite(strength) || strength < 0)
+    strength = 1.0f;
+  if (material->Get(AI_MATKEY_COLOR_SPECULAR, color) == AI_SUCCESS && FiniteColor(color))
+    m.specular = {unit(color.r * strength), unit(color.g * strength), unit(color.b * strength)};
+  float shininess = 0;
+  // An exponent under 1 is a file's "unset" (OBJ's Ns 0, 3DS's 0), not a flat highlight.
+  if (material->Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess) && shininess >= 1.0f)
+    m.shininess = std::min(shininess, 4096.0f);
+  return m;
 }
 
 Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOptions& options) {
@@ -190,6 +228,8 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
   // smoothed as one surface so a model split into several meshes (per material in OBJ)
   // has no shading seams where the parts meet.
   Mesh withNormals, computed;
+  MaterialSlots slots(scene->mNumMaterials,
+                      [scene](uint64_t m) { return FileMaterial(scene->mMaterials[m]); });
   for (const Instance& inst : CollectInstances(scene)) {
     const aiMesh* mesh = inst.mesh;
     // SortByPType left each mesh one primitive type; points and lines are skipped.
@@ -222,9 +262,11 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
       }
     }
     target.indices.reserve(target.indices.size() + 3 * size_t{mesh->mNumFaces});
+    const uint16_t material = slots.Slot(mesh->mMaterialIndex);  // the default's where out of range
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;
+      target.triangle_materials.push_back(material);
       for (unsigned k = 0; k < 3; ++k) {
         const unsigned index = face.mIndices[flip && k > 0 ? 3 - k : k];
         if (index >= mesh->mNumVertices) {
@@ -245,11 +287,17 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
   if (!computed.indices.empty()) {
     ComputeSmoothNormals(computed, options.crease_angle_deg);
   }
-  if (withNormals.indices.empty()) return computed;
-  withNormals =
-      JoinIdenticalVertices({withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
-  Append(withNormals, computed);
-  return withNormals;
+  Mesh merged;
+  if (withNormals.indices.empty()) {
+    merged = std::move(computed);
+  } else {
+    merged =
+        JoinIdenticalVertices({withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
+    merged.triangle_materials = std::move(withNormals.triangle_materials);  // the weld keeps the triangles' order
+    Append(merged, computed);
+  }
+  slots.Finish(merged);
+  return merged;
 }
 
 }  // namespace

@@ -326,6 +326,7 @@ struct Primitive {
   std::optional<AccessorView> normals;  // only with one per position (assimp ignores others)
   std::optional<AccessorView> indices;
   std::string where;  // "glTF mesh 0 primitive 1", for messages
+  std::optional<uint64_t> material;  // its "material", where that is an index
   // Filled on first use: whether every normal is usable (MergeInstances' UsableNormals).
   std::optional<bool> usableNormals;
 
@@ -352,6 +353,12 @@ class GltfFile {
   std::vector<Instance> CollectInstances();
   std::vector<Primitive>& MeshPrimitives(uint64_t mesh);
   const std::string& path() const { return path_; }
+  uint64_t MaterialCount() const { return materials_.size(); }
+  // Material `index` as Blinn-Phong (docs/scene-format.md, "Materials from model files"):
+  // pbrMetallicRoughness.baseColorFactor (white where absent) as ambient and diffuse, the
+  // default material's specular; nullopt where the material or its factor has the wrong
+  // type (the precheck warned: io/gltf_reader.cc).
+  std::optional<Material> ReadMaterial(uint64_t index) const;
   // Whether a mesh read so far had points or lines (modes 0 to 3), which are skipped.
   bool SkippedPointsOrLines() const { return skippedPointsOrLines_; }
 
@@ -381,7 +388,7 @@ class GltfFile {
   uint64_t binOffset_ = 0, binLength_ = 0;  // the GLB's BIN chunk, when binOffset_ > 0
   simdjson::dom::parser parser_;
   element root_;
-  std::vector<element> accessors_, bufferViews_, buffers_, meshes_, nodes_, scenes_;
+  std::vector<element> accessors_, bufferViews_, buffers_, meshes_, nodes_, scenes_, materials_;
   std::vector<std::optional<BufferSource>> bufferSources_;
   std::vector<std::optional<std::span<const uint8_t>>> viewBytes_;
   std::vector<std::optional<AccessorView>> accessorViews_;
@@ -460,6 +467,10 @@ bool GltfFile::Open() {
   meshes_ = TopLevelArray(path_, root_, "meshes");
   nodes_ = TopLevelArray(path_, root_, "nodes");
   scenes_ = TopLevelArray(path_, root_, "scenes");
+  // Materials never stop a load: a "materials" that is not an array is none.
+  if (const std::optional<element> materials = Member(root_, "materials");
+      materials && materials->type() == simdjson::dom::element_type::ARRAY)
+    for (element m : materials->get_array()) materials_.push_back(m);
   bufferSources_.resize(buffers_.size());
   viewBytes_.resize(bufferViews_.size());
   accessorViews_.resize(accessors_.size());
@@ -781,9 +792,33 @@ std::vector<Primitive>& GltfFile::MeshPrimitives(uint64_t mesh) {
   return *meshPrimitives_[mesh];
 }
 
+std::optional<Material> GltfFile::ReadMaterial(uint64_t index) const {
+  const element material = materials_[index];
+  if (material.type() != simdjson::dom::element_type::OBJECT) return std::nullopt;
+  double rgba[4] = {1, 1, 1, 1};
+  if (const std::optional<element> pbr = Member(material, "pbrMetallicRoughness")) {
+    if (pbr->type() != simdjson::dom::element_type::OBJECT) return std::nullopt;
+    if (const std::optional<element> factor = Member(*pbr, "baseColorFactor")) {
+      simdjson::dom::array values;
+      if (factor->get_array().get(values) != simdjson::SUCCESS || values.size() != 4) return std::nullopt;
+      size_t k = 0;
+      for (element v : values)
+        if (v.get_double().get(rgba[k++]) != simdjson::SUCCESS || !std::isfinite(rgba[k - 1])) return std::nullopt;
+    }
+  }
+  Material m;
+  m.diffuse = m.ambient = {float(std::clamp(rgba[0], 0.0, 1.0)), float(std::clamp(rgba[1], 0.0, 1.0)),
+                           float(std::clamp(rgba[2], 0.0, 1.0))};
+  return m;
+}
+
 Primitive GltfFile::ReadPrimitive(uint64_t mesh, uint64_t p, element json) {
   Primitive prim;
   prim.where = "glTF mesh " + Str(mesh) + " primitive " + Str(p);
+  if (const std::optional<element> material = Member(json, "material")) {
+    uint64_t index;
+    if (material->get_uint64().get(index) == simdjson::SUCCESS) prim.material = index;
+  }
   const Where where{path_, prim.where};
   prim.mode = OptionalUint(where, json, "mode").value_or(kTriangles);
   const std::optional<element> attributes = Member(json, "attributes");
@@ -1021,7 +1056,8 @@ struct Part {
   Primitive* prim;
   const aiMatrix4x4* transform;
   bool keepNormals = false;
-  uint32_t base = 0;  // its first vertex in its group
+  uint32_t base = 0;      // its first vertex in its group
+  uint16_t material = 0;  // its slot in the mesh's materials (io::MaterialSlots)
 };
 
 // The parts of one of MergeInstances' two meshes, their vertices transformed and
@@ -1130,6 +1166,7 @@ Mesh WeldGroup(const std::string& path, Group& group, const KeyOf& keyOf) {
       number(flip ? b : c);
     });
     if (mesh.indices.size() == before) FailForNoTriangles(path, *part->prim);
+    mesh.triangle_materials.insert(mesh.triangle_materials.end(), (mesh.indices.size() - before) / 3, part->material);
   }
   // Most files list their vertices once each and in the order the triangles first use
   // them; then the group's arrays are the mesh's as they are.
@@ -1205,7 +1242,10 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
   }
   std::vector<Part> parts;
   parts.reserve(partCount);
-  forEachPart([&](Primitive& prim, const aiMatrix4x4& transform) { parts.push_back({&prim, &transform}); });
+  io::MaterialSlots slots(file.MaterialCount(), [&file](uint64_t m) { return file.ReadMaterial(m); });
+  forEachPart([&](Primitive& prim, const aiMatrix4x4& transform) {
+    parts.push_back({&prim, &transform, false, 0, slots.Slot(prim.material)});
+  });
 
   // MergeInstances' choice for each part, so that each group is allocated once.
   Group withNormals, computed;
@@ -1281,7 +1321,10 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
     computed = {};
     SmoothNormalsOfWelded(smooth, options.crease_angle_deg);
   }
-  if (withNormals.parts.empty()) return smooth;
+  if (withNormals.parts.empty()) {
+    slots.Finish(smooth);
+    return smooth;
+  }
   const Vec3* positions = withNormals.positions.data();
   const Vec3* normals = withNormals.normals.data();
   Mesh mesh = WeldGroup<6>(path, withNormals, [&](size_t v) {
@@ -1290,13 +1333,19 @@ Mesh BuildMesh(GltfFile& file, const LoadOptions& options) {
                       FoldedBits(n.x), FoldedBits(n.y), FoldedBits(n.z)};
   });
   withNormals = {};
-  if (smooth.indices.empty()) return mesh;
+  if (smooth.indices.empty()) {
+    slots.Finish(mesh);
+    return mesh;
+  }
   // MergeInstances' Append: the computed part after the one with file normals.
   const auto offset = static_cast<uint32_t>(mesh.positions.size());
   mesh.positions.insert(mesh.positions.end(), smooth.positions.begin(), smooth.positions.end());
   mesh.normals.insert(mesh.normals.end(), smooth.normals.begin(), smooth.normals.end());
   mesh.indices.reserve(mesh.indices.size() + smooth.indices.size());
   for (const uint32_t i : smooth.indices) mesh.indices.push_back(offset + i);
+  mesh.triangle_materials.insert(mesh.triangle_materials.end(), smooth.triangle_materials.begin(),
+                                 smooth.triangle_materials.end());
+  slots.Finish(mesh);
   return mesh;
 }
 

@@ -124,9 +124,9 @@ bool IsNumbers(const nlohmann::json& v, size_t n) {
 }
 
 // assimp's glTF 2 importer refuses a whole file for a material member of the wrong type
-// (a string where a number is due). Materials are not read here, so such a file's mesh
-// loads; each such material costs a warning that names its first wrong member, so that
-// what the next reader of materials will have to skip is said, not hidden.
+// (a string where a number is due). Here such a file's mesh loads; each such material costs
+// a warning that names its first wrong member, so that what the reader skips is said, not
+// hidden.
 void WarnAboutMaterials(const std::string& path, const nlohmann::json& doc,
                         const LoadOptions& options) {
   if (!doc.is_object() || !doc.contains("materials")) return;
@@ -212,9 +212,9 @@ void WarnAboutMaterials(const std::string& path, const nlohmann::json& doc,
       }
     }
     if (!wrong.empty()) {
-      Warn(path, "glTF material " + Str(m) + " cannot be read: " + wrong +
-                     " (ignored: the default material is used)",
-           options);
+      // The reader takes what it reads of the material (its base colour where that is
+      // well typed, else the default material): io/gltf_mesh.cc, ReadMaterial.
+      Warn(path, "glTF material " + Str(m) + ": " + wrong + " (ignored)", options);
     }
   }
 }

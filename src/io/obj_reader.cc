@@ -32,6 +32,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <atomic>
 #include <charconv>
 #include <cmath>
@@ -496,8 +497,9 @@ void ParsePiece(ObjPiece& piece, size_t firstV, size_t firstN, size_t firstCorne
         corner += 6;
       }
     } else if (word == "o" || word == "g" || word == "vt" || word == "s" || word == "usemtl" || word == "mtllib") {
-      // No place in the mesh for texture coordinates, smoothing groups or materials; the
-      // object and group names only decide whether the file is plain.
+      // No place in the mesh for texture coordinates or smoothing groups; a file whose
+      // material library is there never gets here (HasMaterialLibrary); the object and
+      // group names only decide whether the file is plain.
       const char* const rest = p;
       if (std::memchr(rest, '#', static_cast<size_t>(le - rest)) != nullptr) return give_up();
       const char* last = le;
@@ -679,7 +681,40 @@ bool PlainIndex(std::string_view part) {
 
 }  // namespace
 
+namespace {
+
+// Whether a "mtllib" line of the OBJ text names a file that is there, beside the OBJ or
+// under its directory (the names are relative; a name may hold spaces, and one line may
+// list several files): such a file goes to assimp, which reads the library, so that its
+// materials' colours are drawn (docs/scene-format.md, "Materials from model files"). A
+// scan for the word, at memchr speed: most files have one such line near the top.
+bool HasMaterialLibrary(const std::string& path, std::string_view text) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(path).parent_path();
+  for (size_t at = text.find("mtllib"); at != std::string_view::npos; at = text.find("mtllib", at + 6)) {
+    if (at > 0 && text[at - 1] != '\n') continue;
+    size_t end = text.find('\n', at);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view rest = text.substr(at + 6, end - at - 6);
+    if (rest.empty() || (rest[0] != ' ' && rest[0] != '\t')) continue;
+    while (!rest.empty() && (rest.back() == '\r' || rest.back() == ' ' || rest.back() == '\t')) rest.remove_suffix(1);
+    while (!rest.empty() && (rest.front() == ' ' || rest.front() == '\t')) rest.remove_prefix(1);
+    std::error_code ec;
+    if (!rest.empty() && fs::is_regular_file(dir / std::string(rest), ec)) return true;
+    for (size_t w = 0; w < rest.size();) {
+      const size_t e = std::min(rest.find_first_of(" \t", w), rest.size());
+      if (e > w && fs::is_regular_file(dir / std::string(rest.substr(w, e - w)), ec)) return true;
+      w = e + 1;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 Prechecked PrecheckObjSerial(const std::string& path, std::string text, const LoadOptions& options) {
+  // assimp reads the material library (its colours become the mesh's materials).
+  const bool materials = HasMaterialLibrary(path, text);
   const std::string& data = text;
   bool plain = true;
   std::set<std::string, std::less<>> objectNames, groupNames;
@@ -794,7 +829,7 @@ Prechecked PrecheckObjSerial(const std::string& path, std::string text, const Lo
                    Str(vertices) + " vertices");
   }
   CheckTriangleBudget(path, triangles, options);
-  if (!plain) return {};
+  if (!plain || materials) return {};
   return {[path, options, text = std::move(text)] { return detail::LoadObjWithTinyobj(path, text, options); }};
 }
 
@@ -848,7 +883,7 @@ Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
   const std::string head = ReadBytes(path, 2);
   if (head == "\xFF\xFE" || head == "\xFE\xFF") {
     text = *DecodeMarkedText(path);
-    mesh = detail::LoadObjParallel(text, options);
+    if (!HasMaterialLibrary(path, text)) mesh = detail::LoadObjParallel(text, options);
   } else {
     const MappedText mapped(path);
     if (mapped.data != nullptr) {
@@ -862,7 +897,7 @@ Prechecked PrecheckObj(const std::string& path, const LoadOptions& options) {
     // The parallel reader checks as it parses; whatever it does not take, a broken file
     // included, goes through the serial precheck, which words the errors and picks
     // tinyobjloader or assimp as before.
-    mesh = detail::LoadObjParallel(view, options);
+    if (!HasMaterialLibrary(path, view)) mesh = detail::LoadObjParallel(view, options);
     if (!mesh) text = std::string(view);  // the map goes; the serial path keeps its text
   }
   if (mesh) {

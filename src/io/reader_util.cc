@@ -13,6 +13,39 @@ namespace fastshade::io {
 
 void Fail(const std::string& path, const std::string& problem) { throw Error(path + ": " + problem); }
 
+uint16_t MaterialSlots::Fallback() {
+  if (fallback_ < 0) {
+    fallback_ = int(materials_.size());
+    materials_.push_back(Material{});
+  }
+  return uint16_t(fallback_);
+}
+
+uint16_t MaterialSlots::Slot(std::optional<uint64_t> fileIndex) {
+  if (!fileIndex || *fileIndex >= slotOf_.size()) return Fallback();
+  int& slot = slotOf_[*fileIndex];
+  if (slot == kUnresolved) {
+    const std::optional<Material> m = read_(*fileIndex);
+    if (!m || materials_.size() >= kMaxMeshMaterials - 1) {
+      slot = Fallback();
+    } else {
+      slot = int(materials_.size());
+      materials_.push_back(*m);
+      fromFile_ = true;
+    }
+  }
+  return uint16_t(slot);
+}
+
+void MaterialSlots::Finish(Mesh& mesh) {
+  if (fromFile_) {
+    mesh.materials = std::move(materials_);
+  } else {
+    mesh.materials.clear();
+    mesh.triangle_materials.clear();
+  }
+}
+
 void Warn(const std::string& path, const std::string& problem, const LoadOptions& options) {
   const std::string message = path + ": " + OneLine(problem);
   if (options.warning) {

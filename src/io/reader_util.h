@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -36,6 +37,31 @@ std::string ReadBytes(const std::string& path, size_t maxBytes = SIZE_MAX);
 // order) decoded to UTF-8, UTF-8 without its mark; nullopt for a file without a mark.
 // Throws Error for UTF-16 that is cut short or has an unpaired surrogate.
 std::optional<std::string> DecodeMarkedText(const std::string& path);
+
+// A file's materials as a mesh's materials list (Mesh::materials): each material index of
+// the file that triangles use gets a slot the first time it is asked for, its Material from
+// `read` (nullopt: none usable, the model's material applies); the model's default
+// material takes the slot of every triangle without a material of its own. The mesh gets
+// no materials where no triangle had a usable one.
+class MaterialSlots {
+ public:
+  using Reader = std::function<std::optional<Material>(uint64_t fileIndex)>;
+  MaterialSlots(uint64_t fileMaterials, Reader read) : read_(std::move(read)), slotOf_(fileMaterials, kUnresolved) {}
+
+  // The slot of file material `fileIndex` (nullopt or out of range: the default's).
+  uint16_t Slot(std::optional<uint64_t> fileIndex);
+  // Sets mesh.materials, and clears mesh.triangle_materials where no slot is the file's.
+  void Finish(Mesh& mesh);
+
+ private:
+  static constexpr int kUnresolved = -1;
+  uint16_t Fallback();
+  Reader read_;
+  std::vector<int> slotOf_;
+  std::vector<Material> materials_;
+  int fallback_ = -1;
+  bool fromFile_ = false;
+};
 
 // A count in decimal, for messages.
 std::string Str(uint64_t v);

@@ -140,7 +140,7 @@ struct ModelSpec {
   std::string path;
   LoadOptions options;
   Transform transform;
-  Material material;
+  std::optional<Material> material;  // empty: the file's materials
 };
 
 class SceneReader {
@@ -184,25 +184,22 @@ class SceneReader {
     // LoadModel's errors already name the model file, so they pass through unchanged.
     uint64_t used = 0;
     for (const ModelSpec& spec : specs) {
-      Model model;
+      Mesh mesh;
       LoadOptions options = spec.options;
       options.max_triangles = size_t(budget - used);
       try {
-        model.mesh = LoadModel(spec.path, options);
+        mesh = LoadModel(spec.path, options);
       } catch (const Error& e) {
         const std::string what = e.what();
         if (used == 0 || what.find("more than the limit of") == std::string::npos) throw;
         throw Error(what + " left of the scene's budget of " + std::to_string(budget) +
                     " triangles (" + std::to_string(used) + " used by the models before it)");
       }
-      used += model.mesh.TriangleCount();
+      used += mesh.TriangleCount();
       if (used > budget) {  // cannot happen (the loader checks), but never wrap around
         Fail("the models have more than the budget of " + std::to_string(budget) + " triangles");
       }
-      model.transform = spec.transform;
-      model.material = spec.material;
-      model.source = spec.path;
-      scene.models.push_back(std::move(model));
+      AddModel(scene, std::move(mesh), spec.transform, spec.material, spec.path);
     }
     return scene;
   }
@@ -496,12 +493,28 @@ Scene LoadScene(const std::string& path, const LoadOptions& options) {
   return ParseScene(text, std::filesystem::path(path).parent_path().string(), path, options);
 }
 
+void AddModel(Scene& scene, Mesh mesh, const Transform& transform, const std::optional<Material>& material,
+              const std::string& source) {
+  auto add = [&](Mesh part, const Material& m) {
+    Model model;
+    model.mesh = std::move(part);
+    model.transform = transform;
+    model.material = m;
+    model.source = source;
+    scene.models.push_back(std::move(model));
+  };
+  if (material || mesh.materials.empty()) {
+    mesh.materials.clear();
+    mesh.triangle_materials.clear();
+    add(std::move(mesh), material.value_or(Material{}));
+    return;
+  }
+  for (MaterialPart& part : SplitByMaterial(mesh, Material{})) add(std::move(part.mesh), part.material);
+}
+
 Scene SceneFromModel(const std::string& path, const LoadOptions& options) {
-  Scene scene;  // automatic camera, one default light, default material
-  Model model;
-  model.mesh = LoadModel(path, options);
-  model.source = path;
-  scene.models.push_back(std::move(model));
+  Scene scene;  // automatic camera, one default light, the file's materials or the default
+  AddModel(scene, LoadModel(path, options), Transform{}, std::nullopt, path);
   DrawSidesForAutoView(scene);  // an open mesh seen from behind is not culled away
   return scene;
 }

@@ -22,6 +22,7 @@ struct SceneOverrides {
   std::vector<float> background;  // --background R,G,B; empty: the scene's
   std::optional<BackgroundMode> backgroundMode;  // --background transparent (or R,G,B: opaque)
   std::optional<int> samples;                    // --samples N
+  std::vector<float> color;                      // --color R,G,B; empty: the file's or the scene's
   std::optional<CullMode> cull;
   bool twoSided = false;
   bool perspectiveCorrect = false;

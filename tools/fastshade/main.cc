@@ -90,6 +90,8 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   if (o.tolerance) scene.shading.tolerance = *o.tolerance;
   if (o.shininess)
     for (Model& m : scene.models) m.material.shininess = *o.shininess;
+  if (o.color.size() == 3)
+    for (Model& m : scene.models) m.material.ambient = m.material.diffuse = {o.color[0], o.color[1], o.color[2]};
   if (o.background.size() == 3) scene.background = {o.background[0], o.background[1], o.background[2]};
   if (o.backgroundMode) scene.background_mode = *o.backgroundMode;
   if (o.samples) scene.samples = *o.samples;
@@ -251,6 +253,12 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
             return ParseBackground(text, &scratch);
           },
           ""));
+  cmd->add_option("--color", o->color,
+                  "Colour R,G,B in [0, 1] of every model (ambient and diffuse), over the file's and the scene's")
+      ->delimiter(',')
+      ->expected(3)
+      ->allow_extra_args(false)
+      ->check(Rule(CLI::Range(0.0, 1.0), "values must be in [0, 1]"));
   cmd->add_option("--samples", o->samples,
                   "Samples per pixel for anti-aliasing: 1, 2, 4, 8 or 16 (render's default 4; bench's: the "
                   "scene's, else 1)")
