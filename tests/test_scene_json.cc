@@ -119,6 +119,14 @@ TEST_F(SceneJsonTest, MinimalSceneUsesTheStructDefaults) {
   EXPECT_EQ(model.material.shininess, 64.0f);
 }
 
+TEST_F(SceneJsonTest, Projection) {
+  EXPECT_EQ(Parse(R"({"models": [{"file": "tri.obj"}]})").projection, Projection::kPerspective);
+  EXPECT_EQ(Parse(R"({"projection": "orthographic", "models": [{"file": "tri.obj"}]})").projection,
+            Projection::kOrthographic);
+  EXPECT_EQ(ParseError(R"({"projection": "fisheye", "models": [{"file": "tri.obj"}]})"),
+            "scene.json: projection must be \"perspective\" or \"orthographic\"");
+}
+
 TEST_F(SceneJsonTest, TransparentBackgroundAndUnsetSamples) {
   const Scene scene = Parse(R"({"image": {"background": "transparent"}, "models": [{"file": "tri.obj"}]})");
   EXPECT_EQ(scene.background_mode, BackgroundMode::kTransparent);

@@ -203,6 +203,40 @@ TEST(View, LightTurnedWithTheViewLightsTheSideInView) {
   EXPECT_EQ(same.z, l.z);
 }
 
+// Orthographic: two equal spheres, one twice as far from the camera as the other, cover
+// the same number of pixels (perspective: the near one about four times as many), and
+// the view's height at the target is the perspective one's, so the frame of the automatic
+// camera and the zoom work alike.
+TEST(View, OrthographicDrawsEqualSpheresAtEqualSizes) {
+  Scene scene;
+  scene.width = 200;
+  scene.height = 100;
+  scene.background = {0, 0, 0};
+  scene.camera = Camera{{0, 0, 6}, {0, 0, 0}, {0, 1, 0}, 40, 0.1f, 50};
+  Model nearSphere = MakeModel(UvSphere(24, 48, 0.5f), "near"), farSphere = MakeModel(UvSphere(24, 48, 0.5f), "far");
+  nearSphere.transform.translate = {-1.2f, 0, 2};   // 4 from the eye
+  farSphere.transform.translate = {1.2f, 0, -2};    // 8 from the eye
+  scene.models = {nearSphere, farSphere};
+  const auto covered = [&](const Scene& s, int x0, int x1) {
+    const Image image = Render(s);
+    size_t n = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = x0; x < x1; ++x) n += image.Pixel(x, y)[0] != 0 || image.Pixel(x, y)[1] != 0;
+    return double(n);
+  };
+  const double nearPersp = covered(scene, 0, 100), farPersp = covered(scene, 100, 200);
+  EXPECT_NEAR(nearPersp / farPersp, 4.0, 0.5);
+  scene.projection = Projection::kOrthographic;
+  const double nearOrtho = covered(scene, 0, 100), farOrtho = covered(scene, 100, 200);
+  EXPECT_NEAR(nearOrtho / farOrtho, 1.0, 0.03);
+  // The box is 2 * 6 * tan(20 deg) = 4.37 high: a sphere of diameter 1 spans 100 / 4.37
+  // pixels, pi/4 * 22.9^2 = 411 of them.
+  EXPECT_NEAR(nearOrtho, 411, 20);
+  // The automatic camera frames the models in both.
+  scene.camera.reset();
+  EXPECT_GT(covered(scene, 0, 200), 0.5 * nearOrtho);
+}
+
 TEST(View, OutOfRangeViewsAreRefused) {
   Scene scene = SceneOf(Slab());
   scene.view.elevation_deg = 91;

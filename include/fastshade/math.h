@@ -51,6 +51,9 @@ struct Mat4 {
   static Mat4 LookAt(Vec3 eye, Vec3 target, Vec3 up);
   // OpenGL perspective projection (gluPerspective): depth maps to [-1, 1] in NDC.
   static Mat4 Perspective(float fovYDegrees, float aspect, float near, float far);
+  // OpenGL orthographic projection (glOrtho) of the box [-halfWidth, halfWidth] x
+  // [-halfHeight, halfHeight] x [-far, -near] in view space: depth maps to [-1, 1], w = 1.
+  static Mat4 Orthographic(float halfWidth, float halfHeight, float near, float far);
 
   float operator()(int row, int col) const { return m[col][row]; }
   float& operator()(int row, int col) { return m[col][row]; }

@@ -63,6 +63,12 @@ const char* const* ViewPresetNames();  // null-terminated
 std::optional<UpAxis> ParseUpAxis(const std::string& name);  // "+X", "-X", ..., "+Z", "-Z" (also "X", "y", ...)
 const char* ToString(UpAxis up);
 
+// How the camera projects: perspective (the camera's fov_y), or orthographic, parallel
+// rays showing the box whose height is what the perspective view shows at the target,
+// 2 * |eye - target| * tan(fov_y / 2), so that the automatic camera frames the models and
+// zoom works alike in both.
+enum class Projection { kPerspective, kOrthographic };
+
 enum class ShadingModel { kFlat, kGouraud, kPhong };
 enum class CullMode { kBack, kNone };
 
@@ -114,6 +120,7 @@ struct Scene {
   std::optional<int> samples;
   std::optional<Camera> camera;  // empty: the automatic camera, placed by `view`
   AutoView view;
+  Projection projection = Projection::kPerspective;
   UpAxis up = UpAxis::kPosY;
   Vec3 ambient{0.1f, 0.1f, 0.1f};
   std::vector<DirectionalLight> lights{DirectionalLight{}};

@@ -249,7 +249,14 @@ FrameCamera ComputeFrameCamera(const Scene& scene) {
   frame.camera = scene.camera ? *scene.camera : AutoCamera(scene);
   const Camera& c = frame.camera;
   frame.viewFromWorld = Mat4::LookAt(c.eye, c.target, c.up);
-  frame.clipFromView = Mat4::Perspective(c.fov_y, float(scene.width) / float(std::max(scene.height, 1)), c.near, c.far);
+  const float aspect = float(scene.width) / float(std::max(scene.height, 1));
+  if (scene.projection == Projection::kOrthographic) {
+    const Vec3 d = c.eye - c.target;
+    const float halfHeight = std::sqrt(Dot(d, d)) * std::tan(c.fov_y * 0.5f * std::numbers::pi_v<float> / 180.0f);
+    frame.clipFromView = Mat4::Orthographic(halfHeight * aspect, halfHeight, c.near, c.far);
+  } else {
+    frame.clipFromView = Mat4::Perspective(c.fov_y, aspect, c.near, c.far);
+  }
   frame.toViewer = Normalize(c.eye - c.target);
   return frame;
 }

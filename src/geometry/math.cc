@@ -80,6 +80,15 @@ Mat4 Mat4::Perspective(float fovYDegrees, float aspect, float near, float far) {
   return r;
 }
 
+Mat4 Mat4::Orthographic(float halfWidth, float halfHeight, float near, float far) {
+  Mat4 r = Identity();
+  r(0, 0) = 1.0f / halfWidth;
+  r(1, 1) = 1.0f / halfHeight;
+  r(2, 2) = 2.0f / (near - far);
+  r(2, 3) = (far + near) / (near - far);
+  return r;
+}
+
 Mat4 Mat4::Transpose() const {
   Mat4 r;
   for (int i = 0; i < 4; ++i)

@@ -152,7 +152,7 @@ class SceneReader {
     if (!root.is_object()) Fail("a scene must be a JSON object");
     CheckKeys(root, "",
               {"version", "image", "camera", "ambient", "lights", "models", "shading", "cull",
-               "two_sided", "max_triangles", "up", "view"});
+               "two_sided", "max_triangles", "up", "view", "projection"});
     Scene scene;
     if (const Json* v = Find(root, "version")) ReadVersion(*v);
     // The triangle budget is for the whole scene; the file may lower the caller's budget
@@ -171,6 +171,12 @@ class SceneReader {
       const std::optional<UpAxis> up = ParseUpAxis(String(*v, "up"));
       if (!up) Fail("up must be one of \"+X\", \"-X\", \"+Y\", \"-Y\", \"+Z\", \"-Z\"");
       scene.up = *up;
+    }
+    if (const Json* v = Find(root, "projection")) {
+      const std::string name = String(*v, "projection");
+      if (name != "perspective" && name != "orthographic")
+        Fail("projection must be \"perspective\" or \"orthographic\"");
+      scene.projection = name == "orthographic" ? Projection::kOrthographic : Projection::kPerspective;
     }
     if (const Json* v = Find(root, "ambient")) scene.ambient = Vector(*v, "ambient");
     if (const Json* v = Find(root, "lights")) scene.lights = ReadLights(*v, "lights");

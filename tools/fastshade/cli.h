@@ -26,6 +26,7 @@ struct SceneOverrides {
   std::optional<CullMode> cull;
   bool twoSided = false;
   bool perspectiveCorrect = false;
+  bool orthographic = false;  // --orthographic
   bool adaptive = false;  // --adaptive (METHODS.md §9)
   // The automatic camera: --view PRESET, then --azimuth/--elevation over it; --zoom; --up.
   std::string view;

@@ -96,6 +96,7 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   if (o.backgroundMode) scene.background_mode = *o.backgroundMode;
   if (o.samples) scene.samples = *o.samples;
   if (o.perspectiveCorrect) scene.shading.perspective_correct = true;
+  if (o.orthographic) scene.projection = Projection::kOrthographic;
   if (o.adaptive) scene.shading.adaptive = true;
   if (o.up) scene.up = *o.up;
   const bool moved = !o.view.empty() || o.azimuth || o.elevation || o.zoom;
@@ -268,6 +269,8 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
       ->check(CLI::IsMember(kCullModes));
   cmd->add_flag("--two-sided", o->twoSided, "Light back faces with flipped normals");
   cmd->add_flag("--perspective-correct", o->perspectiveCorrect, "Interpolate perspective-correctly");
+  cmd->add_flag("--orthographic", o->orthographic,
+                "Orthographic projection (parallel view of what the camera frames at its target)");
   cmd->add_flag("--adaptive", o->adaptive,
                 "Adaptive shading: the diffuse-only model where no highlight can show (at most 1 level off; "
                 "docs/HIGHLIGHTS.md)");
