@@ -209,7 +209,7 @@ TEST(Robustness, TransformsThatOverflowSkipTheTriangles) {
   // Finite positions, but a scale that takes them to infinity in clip space.
   for (ShadingModel model : kModels) {
     Scene s = BaseScene(model, Triangle({-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));
-    s.models[0].transform.scale = 1e38f;
+    s.models[0].transform.scale = {1e38f, 1e38f, 1e38f};
     s.models[0].transform.translate = {3e38f, 0, 0};
     RenderChecked(s);
   }

@@ -110,13 +110,30 @@ TEST_F(SceneJsonTest, MinimalSceneUsesTheStructDefaults) {
   const Model& model = scene.models[0];
   EXPECT_EQ(model.source, (dir_ / "tri.obj").string());
   EXPECT_EQ(model.mesh.TriangleCount(), 1u);
-  EXPECT_EQ(model.transform.scale, 1.0f);
+  EXPECT_VEC3(model.transform.scale, 1, 1, 1);
+  EXPECT_FALSE(model.transform.matrix.has_value());
   EXPECT_VEC3(model.transform.rotate_deg, 0, 0, 0);
   EXPECT_VEC3(model.transform.translate, 0, 0, 0);
   EXPECT_VEC3(model.material.ambient, 0.8f, 0.6f, 0.5f);
   EXPECT_VEC3(model.material.diffuse, 0.8f, 0.6f, 0.5f);
   EXPECT_VEC3(model.material.specular, 0.5f, 0.5f, 0.5f);
   EXPECT_EQ(model.material.shininess, 64.0f);
+}
+
+TEST_F(SceneJsonTest, ScalePerAxisAndMatrix) {
+  const Scene scene = Parse(R"({"models": [
+      {"file": "tri.obj", "transform": {"scale": [2, 3, 4]}},
+      {"file": "tri.obj", "transform": {"matrix": [1, 0, 0, 5,  0, 1, 0, 6,  0, 0, 1, 7,  0, 0, 0, 1]}}]})");
+  ASSERT_EQ(scene.models.size(), 2u);
+  EXPECT_VEC3(scene.models[0].transform.scale, 2, 3, 4);
+  ASSERT_TRUE(scene.models[1].transform.matrix.has_value());
+  const Vec3 p = scene.models[1].transform.WorldFromObject().TransformPoint({1, 1, 1});
+  EXPECT_VEC3(p, 6, 7, 8);  // row by row: the last column is the translation
+  EXPECT_EQ(ParseError(R"({"models": [{"file": "tri.obj", "transform": {"matrix": [1, 0, 0]}}]})"),
+            "scene.json: models[0].transform.matrix must be an array of 16 finite numbers (row by row)");
+  EXPECT_EQ(ParseError(R"({"models": [{"file": "tri.obj", "transform": {"matrix": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],
+                                                                         "scale": 2}}]})"),
+            "scene.json: models[0].transform: \"matrix\" is the whole transform; \"scale\" cannot go with it");
 }
 
 TEST_F(SceneJsonTest, Projection) {
@@ -171,7 +188,7 @@ TEST_F(SceneJsonTest, EveryKeyIsRead) {
   EXPECT_VEC3(scene.lights[1].color, 0, 0, 1);
   ASSERT_EQ(scene.models.size(), 2u);
   const Model& m = scene.models[0];
-  EXPECT_EQ(m.transform.scale, 2.5f);
+  EXPECT_VEC3(m.transform.scale, 2.5f, 2.5f, 2.5f);
   EXPECT_VEC3(m.transform.rotate_deg, 10, 20, 30);
   EXPECT_VEC3(m.transform.translate, 4, 5, 6);
   EXPECT_VEC3(m.material.ambient, 0.1f, 0.2f, 0.3f);
@@ -294,8 +311,9 @@ TEST_F(SceneJsonTest, WrongTypesNameTheKey) {
       {ModelWith(R"("material": {"specular": [1, 1, 1, 1]})"),
        "models[0].material.specular must be an array of 3 finite numbers"},
       {ModelWith(R"("material": [])"), "models[0].material must be an object"},
-      {ModelWith(R"("transform": {"scale": [1, 1, 1]})"),
-       "models[0].transform.scale must be a number"},
+      {ModelWith(R"("transform": {"scale": "twice"})"), "models[0].transform.scale must be a number"},
+      {ModelWith(R"("transform": {"scale": [1, 1]})"),
+       "models[0].transform.scale must be an array of 3 finite numbers"},
       {ModelWith(R"("transform": {"scale": 1e300})"),
        "models[0].transform.scale must be a finite number"},
       {ModelWith(R"("transform": {"translate": null})"),

@@ -237,6 +237,54 @@ TEST(View, OrthographicDrawsEqualSpheresAtEqualSizes) {
   EXPECT_GT(covered(scene, 0, 200), 0.5 * nearOrtho);
 }
 
+// A mirroring transform keeps the faces' fronts: the model scaled by (-1, 1, 1) is, bit
+// for bit, the model mirrored by hand (x and the normals' x negated, each triangle's
+// corners reversed), with back faces culled; and a non-uniform scale is the same as the
+// positions scaled by hand with the normals by the inverse transpose.
+TEST(View, MirroringAndNonUniformScaleMatchTheMeshChangedByHand) {
+  for (ShadingModel model : {ShadingModel::kFlat, ShadingModel::kGouraud, ShadingModel::kPhong}) {
+    SCOPED_TRACE(ToString(model));
+    Scene scene = SceneOf(Slab());
+    scene.camera = Camera{{0.5f, 0.8f, 3}, {0, 0, 0}, {0, 1, 0}, 40, 0.1f, 20};
+    scene.shading.model = model;
+    Scene byHand = scene;
+    scene.models[0].transform.scale = {-1, 1, 1};
+    Mesh& mesh = byHand.models[0].mesh;
+    for (Vec3& p : mesh.positions) p.x = -p.x;
+    for (Vec3& n : mesh.normals) n.x = -n.x;
+    for (size_t t = 0; t < mesh.indices.size(); t += 3) std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
+    const Image mirrored = Render(scene), expected = Render(byHand);
+    EXPECT_EQ(DifferingBytes(mirrored, expected), 0u);
+    EXPECT_GT(CoveredPixels(mirrored, scene.background), 2000u);
+
+    scene.models[0].transform.scale = {2, 1, 0.5f};
+    byHand = SceneOf(Slab());
+    byHand.camera = scene.camera;
+    byHand.shading.model = model;
+    for (Vec3& p : byHand.models[0].mesh.positions) p = Vec3{p.x * 2, p.y, p.z * 0.5f};
+    for (Vec3& n : byHand.models[0].mesh.normals) n = Normalize(Vec3{n.x * 0.5f, n.y, n.z * 2});
+    EXPECT_LE(MaxLevelDifference(Render(scene), Render(byHand)), 1);
+  }
+}
+
+// The transform's matrix is the whole transform, as it is: a matrix equal to a
+// translate-rotate-scale gives that transform's bytes; a projective last row is refused.
+TEST(View, TransformMatrixIsUsedAsItIs) {
+  Scene scene = SceneOf(Slab());
+  scene.models[0].transform.translate = {0.3f, -0.2f, 0.1f};
+  scene.models[0].transform.rotate_deg = {10, 20, 30};
+  scene.models[0].transform.scale = {1.5f, 1, 0.8f};
+  const Image trs = Render(scene);
+  const Mat4 m = scene.models[0].transform.WorldFromObject();
+  scene.models[0].transform = Transform{};
+  scene.models[0].transform.matrix = m;
+  EXPECT_EQ(DifferingBytes(Render(scene), trs), 0u);
+  Mat4 projective = m;
+  projective(3, 2) = 0.5f;
+  scene.models[0].transform.matrix = projective;
+  EXPECT_THROW(Render(scene), Error);
+}
+
 TEST(View, OutOfRangeViewsAreRefused) {
   Scene scene = SceneOf(Slab());
   scene.view.elevation_deg = 91;

@@ -24,11 +24,15 @@ struct DirectionalLight {
   Vec3 color{1, 1, 1};
 };
 
-// worldFromObject = translate * Rz * Ry * Rx * scale.
+// worldFromObject = translate * Rz * Ry * Rx * scale (scale per axis: a non-uniform scale
+// squashes the model and its normals follow by the inverse transpose), or `matrix` as it is
+// (row by row, applied to column vectors) where it is set. A mirroring transform (negative
+// determinant) keeps the faces' fronts: the renderer reverses the corners' order.
 struct Transform {
-  float scale = 1;
+  Vec3 scale{1, 1, 1};
   Vec3 rotate_deg{0, 0, 0};
   Vec3 translate{0, 0, 0};
+  std::optional<Mat4> matrix;
   Mat4 WorldFromObject() const;
 };
 

@@ -13,8 +13,9 @@
 namespace fastshade {
 
 Mat4 Transform::WorldFromObject() const {
+  if (matrix) return *matrix;
   return Mat4::Translate(translate) * Mat4::RotateZ(rotate_deg.z) * Mat4::RotateY(rotate_deg.y) *
-         Mat4::RotateX(rotate_deg.x) * Mat4::Scale({scale, scale, scale});
+         Mat4::RotateX(rotate_deg.x) * Mat4::Scale(scale);
 }
 
 namespace {

@@ -406,9 +406,31 @@ class SceneReader {
   }
 
   Transform ReadTransform(const Json& value, const std::string& path) const {
-    CheckKeys(Object(value, path), path, {"scale", "rotate_deg", "translate"});
+    CheckKeys(Object(value, path), path, {"scale", "rotate_deg", "translate", "matrix"});
     Transform t;
-    if (const Json* v = Find(value, "scale")) t.scale = Number(*v, Child(path, "scale"));
+    if (const Json* v = Find(value, "matrix")) {
+      for (const char* key : {"scale", "rotate_deg", "translate"})
+        if (Find(value, key)) Fail(path + ": \"matrix\" is the whole transform; \"" + key + "\" cannot go with it");
+      const std::string where = Child(path, "matrix");
+      if (!v->is_array() || v->size() != 16) Fail(where + " must be an array of 16 finite numbers (row by row)");
+      Mat4 m;
+      for (int i = 0; i < 16; ++i) {
+        const Json& e = (*v)[size_t(i)];
+        if (!e.is_number() || !std::isfinite(e.get<double>()))
+          Fail(where + " must be an array of 16 finite numbers (row by row)");
+        m(i / 4, i % 4) = e.get<float>();
+      }
+      t.matrix = m;
+      return t;
+    }
+    if (const Json* v = Find(value, "scale")) {
+      if (v->is_array()) {
+        t.scale = Vector(*v, Child(path, "scale"));
+      } else {
+        const float s = Number(*v, Child(path, "scale"));
+        t.scale = {s, s, s};
+      }
+    }
     if (const Json* v = Find(value, "rotate_deg")) {
       t.rotate_deg = Vector(*v, Child(path, "rotate_deg"));
     }

@@ -130,6 +130,13 @@ void ValidateScene(const Scene& scene) {
   if (!(v.zoom > 0.0f && v.zoom <= kMaxZoom)) fail("view zoom must be in (0, " + std::to_string(int(kMaxZoom)) + "]");
   for (const Model& model : scene.models) {
     ValidateMesh(model.mesh, model.source.empty() ? "model" : model.source);
+    if (const std::optional<Mat4>& m = model.transform.matrix) {
+      bool finite = true;
+      for (int i = 0; i < 16; ++i) finite = finite && std::isfinite((*m)(i / 4, i % 4));
+      if (!finite || (*m)(3, 0) != 0 || (*m)(3, 1) != 0 || (*m)(3, 2) != 0 || (*m)(3, 3) != 1)
+        fail((model.source.empty() ? "model" : model.source) +
+             ": transform matrix must be finite with a last row of 0, 0, 0, 1 (an affine transform)");
+    }
     const Material& m = model.material;
     if (!finite3(m.ambient) || !finite3(m.diffuse) || !finite3(m.specular) ||
         !(m.shininess >= 0.0f && std::isfinite(m.shininess)))
@@ -182,7 +189,13 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
       } else {
         TransformVerts(model.mesh, transforms.back(), &streams[m]);
       }
-      inputs.push_back({&model.mesh, &transforms.back(), perCorner ? nullptr : &streams[m], uint16_t(m)});
+      // The determinant of the linear part, its sign only: below zero the transform mirrors.
+      const Mat4& w = worldFromObject;
+      const double det = double(w(0, 0)) * (double(w(1, 1)) * w(2, 2) - double(w(1, 2)) * w(2, 1)) -
+                         double(w(0, 1)) * (double(w(1, 0)) * w(2, 2) - double(w(1, 2)) * w(2, 0)) +
+                         double(w(0, 2)) * (double(w(1, 0)) * w(2, 1) - double(w(1, 1)) * w(2, 0));
+      inputs.push_back({&model.mesh, &transforms.back(), perCorner ? nullptr : &streams[m], uint16_t(m),
+                        det < 0 ? Winding::kReversed : Winding::kAsStored});
     }
     const auto t1 = Clock::now();
     const raster::TileGrid grid = raster::TileGrid::ForImage(scene.width, scene.height);

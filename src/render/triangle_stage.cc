@@ -260,7 +260,9 @@ void Emit(const TriangleFrame& frame, const ModelInput& model, Assembly assembly
 template <ShadingModel kModel, VertexSource kSource>
 void SetUpRun(const TriangleFrame& frame, const ModelInput& model, size_t begin, size_t end, ChunkOutput* out) {
   for (size_t tri = begin; tri < end; ++tri) {
-    const uint32_t* idx = &model.mesh->indices[tri * 3];
+    const uint32_t* stored = &model.mesh->indices[tri * 3];
+    const uint32_t reversed[3] = {stored[0], stored[2], stored[1]};
+    const uint32_t* idx = model.winding == Winding::kReversed ? reversed : stored;
     Corners t;
     const Assembly assembly = AssembleAndCull<kSource>(frame, model, idx, &t);
     if (assembly == Assembly::kDropped) continue;

@@ -15,6 +15,11 @@
 
 namespace fastshade::render {
 
+// The order in which a model's triangles' corners are taken: as stored, or reversed (a
+// mirroring transform, negative determinant, turns counter-clockwise fronts clockwise;
+// reversed they are counter-clockwise again, and the face normals point out).
+enum class Winding : uint8_t { kAsStored, kReversed };
+
 struct ModelInput {
   const Mesh* mesh;
   // The model's vertex stage; its stream, or null when the triangle stage transforms
@@ -22,6 +27,7 @@ struct ModelInput {
   const VertexTransform* transform;
   const VertexStream* verts;
   uint16_t material;
+  Winding winding = Winding::kAsStored;
 };
 
 struct SetupStats {

@@ -90,7 +90,7 @@ void Dump(const Scene& s) {
     std::fprintf(stderr, "\n");
   }
   const Model& m = s.models[0];
-  std::fprintf(stderr, "shininess %a scale %a rotate ", double(m.material.shininess), double(m.transform.scale));
+  std::fprintf(stderr, "shininess %a scale %a rotate ", double(m.material.shininess), double(m.transform.scale.x));
   v(m.transform.rotate_deg);
   std::fprintf(stderr, " translate ");
   v(m.transform.translate);
@@ -151,7 +151,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     model.material.specular = Colour(in);
   }
   if (flags & 32) {
-    model.transform.scale = HardFloat(in);
+    const float scale = HardFloat(in);
+    model.transform.scale = {scale, scale, scale};
     model.transform.rotate_deg = HardVec(in);
     model.transform.translate = HardVec(in);
   }
