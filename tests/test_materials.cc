@@ -4,6 +4,7 @@
 // the default one, never a refused file.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -161,6 +162,103 @@ TEST_F(MaterialsTest, GltfBaseColorFactorPerPrimitive) {
   EXPECT_EQ(mesh.materials[mesh.triangle_materials[3]].diffuse.x, Material{}.diffuse.x);  // the default
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("baseColorFactor"), std::string::npos) << warnings[0];
+}
+
+// A triangle with red, green and blue corners, lit by ambient light 1 alone (no lights):
+// a pixel is its interpolated colour under Gouraud (the barycentric mix of the corners),
+// and the mean colour (1/3 each, 85 of 255) under flat and Phong (one colour a triangle).
+TEST_F(MaterialsTest, VertexColoursAreTheDiffuseAndAmbientCoefficient) {
+  const std::string obj = Write("rgb.obj",
+                                "v -1 -0.8 0 1 0 0\nv 1 -0.8 0 0 1 0\nv 0 0.9 0 0 0 1\nf 1 2 3\n");
+  const Mesh mesh = LoadModel(obj);
+  ASSERT_EQ(mesh.colors.size(), mesh.positions.size());
+  Scene scene = SceneFromModel(obj);
+  scene.width = 64;
+  scene.height = 48;
+  scene.camera = Camera{{0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 60, 0.1f, 10};
+  scene.lights.clear();
+  scene.ambient = {1, 1, 1};
+  for (ShadingModel model : {ShadingModel::kFlat, ShadingModel::kGouraud, ShadingModel::kPhong}) {
+    SCOPED_TRACE(ToString(model));
+    scene.shading.model = model;
+    const Image image = Render(scene);
+    const FrameCamera frame = ComputeFrameCamera(scene);
+    const Mat4 clipFromWorld = frame.clipFromView * frame.viewFromWorld;
+    double screen[3][2];
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = scene.models[0].mesh.positions[size_t(k)];
+      const Vec4 c = clipFromWorld * Vec4{p.x, p.y, p.z, 1};
+      screen[k][0] = (c.x / c.w * 0.5 + 0.5) * scene.width;
+      screen[k][1] = (0.5 - c.y / c.w * 0.5) * scene.height;
+    }
+    int inside = 0;
+    for (int y = 0; y < scene.height; ++y)
+      for (int x = 0; x < scene.width; ++x) {
+        // Barycentric weights of the pixel centre (the affine interpolation of a triangle
+        // facing the camera head-on, where perspective does not bend it).
+        const double px = x + 0.5, py = y + 0.5;
+        const auto edge = [&](int a, int b) {
+          return (screen[b][0] - screen[a][0]) * (py - screen[a][1]) - (screen[b][1] - screen[a][1]) * (px - screen[a][0]);
+        };
+        const double area = edge(0, 1) + edge(1, 2) + edge(2, 0);
+        const double w[3] = {edge(1, 2) / area, edge(2, 0) / area, edge(0, 1) / area};
+        if (w[0] < 0.02 || w[1] < 0.02 || w[2] < 0.02) continue;  // not clearly inside
+        ++inside;
+        const uint8_t* got = image.Pixel(x, y);
+        // The corners, in mesh order, may be renumbered by the weld; each corner's colour
+        // is its own position's.
+        for (int c = 0; c < 3; ++c) {
+          const double expected = model == ShadingModel::kGouraud ? 255 * w[c] : 255.0 / 3;
+          EXPECT_NEAR(got[c], expected, model == ShadingModel::kGouraud ? 1.5 : 0.5) << x << "," << y << " channel " << c;
+        }
+      }
+    EXPECT_GT(inside, 250);  // pixels checked
+  }
+}
+
+// A PLY's uchar colours (through assimp) are the bytes over 255; a colour seam is no
+// shading seam: two faces meeting at an edge whose corners have different colours get
+// one smooth normal there.
+TEST_F(MaterialsTest, PlyColoursAndColourSeamsKeepSmoothNormals) {
+  const std::string ply = Write("fold.ply",
+                                "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
+                                "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+                                "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                                "0 0 0 255 0 0\n1 0 0 255 0 0\n0 1 0 255 0 0\n"
+                                "1 0 0 0 0 51\n0 1 0 0 0 51\n1 1 1 0 0 51\n"
+                                "3 0 1 2\n3 3 5 4\n");
+  const Mesh mesh = LoadModel(ply);
+  ASSERT_EQ(mesh.colors.size(), mesh.positions.size());
+  ASSERT_EQ(mesh.positions.size(), 6u);  // the shared edge's two positions, once per colour
+  bool red = false, blue = false;
+  for (const Vec3& c : mesh.colors) {
+    red = red || (c.x == 1.0f && c.z == 0.0f);
+    blue = blue || (c.x == 0.0f && std::abs(c.z - 0.2f) < 1e-6f);
+  }
+  EXPECT_TRUE(red && blue);
+  // The vertices at (1, 0, 0): both colours, one normal (the two faces' smooth mean).
+  std::vector<Vec3> normalsThere;
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    if (mesh.positions[v].x == 1 && mesh.positions[v].y == 0 && mesh.positions[v].z == 0)
+      normalsThere.push_back(mesh.normals[v]);
+  ASSERT_EQ(normalsThere.size(), 2u);
+  EXPECT_EQ(normalsThere[0].x, normalsThere[1].x);
+  EXPECT_EQ(normalsThere[0].y, normalsThere[1].y);
+  EXPECT_EQ(normalsThere[0].z, normalsThere[1].z);
+  EXPECT_LT(normalsThere[0].x, 0.0f);  // toward the second face's (-1, -1, 1), not the first face's +z
+}
+
+TEST(VertexColours, ValidateMeshRefusesBadColours) {
+  Mesh mesh = scenes::UvSphere(4, 6);
+  mesh.colors.assign(mesh.positions.size(), Vec3{0.5f, 0.5f, 0.5f});
+  EXPECT_NO_THROW(ValidateMesh(mesh, "m"));
+  mesh.colors[3].y = 1.5f;
+  EXPECT_THROW(ValidateMesh(mesh, "m"), Error);
+  mesh.colors[3].y = std::nanf("");
+  EXPECT_THROW(ValidateMesh(mesh, "m"), Error);
+  mesh.colors[3].y = 0;
+  mesh.colors.pop_back();
+  EXPECT_THROW(ValidateMesh(mesh, "m"), Error);
 }
 
 // SplitByMaterial keeps every triangle (its corners' positions and normals) in its

@@ -109,6 +109,9 @@ TEST(Registry, FramesRunTheFallbacks) {
 std::vector<std::pair<std::string, Scene>> BoundScenes() {
   std::vector<std::pair<std::string, Scene>> s = scenes::StandardScenes();
   for (auto& named : scenes::LargeTriangleScenes()) s.push_back(named);
+  Scene colored = scenes::SphereOnPlane(320, 240, ShadingModel::kPhong);
+  scenes::PaintByPosition(colored);
+  s.push_back({"colored sphere", colored});
   for (auto& [name, scene] : s) scene.shading.specular = "exact";  // the bound's own condition
   return s;
 }
@@ -135,16 +138,17 @@ TEST(MethodBounds, EveryMethodWithinItsBoundOfItsReference) {
 }
 
 // The option sets every method runs under: plain, perspective-correct, two-sided with no
-// culling, adaptive shading, and all three.
+// culling, adaptive shading, all three, and vertex colours (Mesh::colors) with all three.
 struct Mode {
   const char* name;
-  bool perspective, twoSided, adaptive;
+  bool perspective, twoSided, adaptive, colors = false;
 };
 constexpr Mode kModes[] = {{"plain", false, false, false},
                            {"perspective", true, false, false},
                            {"two-sided", false, true, false},
                            {"adaptive", false, false, true},
-                           {"all", true, true, true}};
+                           {"all", true, true, true},
+                           {"colors", true, true, true, true}};
 
 Scene ModeScene(const MethodInfo& m, const Mode& mode) {
   Scene s = WithMethod(scenes::SphereOnPlane(203, 151, m.model), m);  // not a multiple of the tile size
@@ -152,6 +156,7 @@ Scene ModeScene(const MethodInfo& m, const Mode& mode) {
   s.two_sided = mode.twoSided;
   if (s.two_sided) s.cull = CullMode::kNone;
   s.shading.adaptive = mode.adaptive;
+  if (mode.colors) scenes::PaintByPosition(s);
   return s;
 }
 

@@ -54,6 +54,17 @@ inline Mesh GroundPlane(float s, int n) {
   return m;
 }
 
+// Vertex colours (Mesh::colors) on every model of the scene, varying smoothly with the
+// position: each channel 0.5 + 0.45 sin(3 p + phase), inside [0, 1].
+inline void PaintByPosition(Scene& scene) {
+  for (Model& model : scene.models) {
+    model.mesh.colors.clear();
+    for (const Vec3& p : model.mesh.positions)
+      model.mesh.colors.push_back({0.5f + 0.45f * std::sin(3 * p.x), 0.5f + 0.45f * std::sin(3 * p.y + 1),
+                                   0.5f + 0.45f * std::sin(3 * p.z + 2)});
+  }
+}
+
 inline Model MakeModel(Mesh mesh, const std::string& name) {
   Model model;
   model.mesh = std::move(mesh);

@@ -54,7 +54,7 @@ Scene ParseScene(const std::string& jsonText, const std::string& baseDir,
                  const std::string& source, const LoadOptions& options = {});
 
 // A loaded mesh into the scene's models, with `transform`: with `material` (the scene
-// names one), one model of that material; else one model per material of the file
+// names one), one model of that material and no vertex colours; else one model per material of the file
 // (SplitByMaterial), or one of the default material where the file names none.
 void AddModel(Scene& scene, Mesh mesh, const Transform& transform, const std::optional<Material>& material,
               const std::string& source);

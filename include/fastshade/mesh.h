@@ -14,6 +14,12 @@ namespace fastshade {
 // from their front. normals has one unit normal per position (always filled by the
 // loaders: from the file when it has them, else smooth angle-weighted normals).
 //
+// Vertex colours (`colors`, empty or one per position, linear RGB in [0, 1]) are the
+// diffuse and ambient coefficient of their vertex in place of the material's (a file's
+// material colour already multiplied in by the loader); the material keeps its specular
+// terms. Flat shading takes a face's mean colour, Gouraud each vertex's, and Phong the
+// triangle's mean colour (docs/scene-format.md, "Vertex colours").
+//
 // Materials from the file (OBJ's MTL, glTF's materials, those assimp reads): `materials`
 // lists them and triangle_materials gives each triangle's index into it; both empty when
 // the file names none (the model's material then applies to every triangle).
@@ -21,6 +27,7 @@ struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<uint32_t> indices;  // 3 per triangle
+  std::vector<Vec3> colors;       // empty, or one per position
   std::vector<Material> materials;
   std::vector<uint16_t> triangle_materials;  // empty, or one per triangle
 
@@ -46,10 +53,13 @@ Bounds ComputeBounds(const Mesh& mesh);
 // Replaces mesh.normals by smooth normals: each face adds its unit normal weighted by its
 // corner angle to its three vertices. Faces meeting at more than creaseAngleDegrees get
 // separate vertices (the mesh is split there); 180 or more means fully smooth.
-// Degenerate (zero-area) triangles contribute nothing.
+// Degenerate (zero-area) triangles contribute nothing. With colours, vertices are welded
+// by position for the normals and split again where their corners' colours differ, so
+// that a colour seam is no shading seam.
 void ComputeSmoothNormals(Mesh& mesh, float creaseAngleDegrees = 180.0f);
 
-// Checks indices in range, finite positions and normals, and triangle_materials (empty or
+// Checks indices in range, finite positions and normals, colours (none or one per
+// position, each in [0, 1]), and triangle_materials (empty or
 // one per triangle, each in range); throws Error naming `source`.
 void ValidateMesh(const Mesh& mesh, const std::string& source);
 

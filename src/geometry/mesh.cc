@@ -264,6 +264,12 @@ void ComputeSmoothNormals(Mesh& mesh, float creaseAngleDegrees) {
   // viewer.
   const Vec3* positions = mesh.positions.data();
   const uint32_t* indices = mesh.indices.data();
+  std::vector<Vec3> cornerColors;
+  if (!mesh.colors.empty()) {
+    cornerColors.resize(mesh.indices.size());
+    for (size_t c = 0; c < mesh.indices.size(); ++c) cornerColors[c] = mesh.colors[indices[c]];
+    mesh.colors.clear();
+  }
   std::vector<uint32_t> welded(mesh.indices.size());
   const std::vector<uint32_t> first = detail::WeldCorners<3>(
       mesh.indices.size(), [&](size_t c) { return KeyOf(positions[indices[c]]).Array(); },
@@ -273,9 +279,32 @@ void ComputeSmoothNormals(Mesh& mesh, float creaseAngleDegrees) {
   mesh.positions = std::move(weldedPositions);
   mesh.indices = std::move(welded);
   detail::SmoothNormalsOfWelded(mesh, creaseAngleDegrees);
+  if (!cornerColors.empty()) detail::SplitVerticesByCornerColor(mesh, cornerColors);
 }
 
 namespace detail {
+
+void SplitVerticesByCornerColor(Mesh& mesh, const std::vector<Vec3>& cornerColors) {
+  const uint32_t* indices = mesh.indices.data();
+  const Vec3* colors = cornerColors.data();
+  std::vector<uint32_t> split(mesh.indices.size());
+  const std::vector<uint32_t> first = WeldCorners<4>(
+      mesh.indices.size(),
+      [&](size_t c) {
+        return WeldKey<4>{indices[c], FoldedBits(colors[c].x), FoldedBits(colors[c].y), FoldedBits(colors[c].z)};
+      },
+      split.data());
+  std::vector<Vec3> positions(first.size()), normals(first.size()), outColors(first.size());
+  for (size_t v = 0; v < first.size(); ++v) {
+    positions[v] = mesh.positions[indices[first[v]]];
+    normals[v] = mesh.normals[indices[first[v]]];
+    outColors[v] = colors[first[v]];
+  }
+  mesh.positions = std::move(positions);
+  mesh.normals = std::move(normals);
+  mesh.colors = std::move(outColors);
+  mesh.indices = std::move(split);
+}
 
 void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees) {
   if (!(creaseAngleDegrees < 180.0f)) {
@@ -347,6 +376,17 @@ void ValidateMesh(const Mesh& mesh, const std::string& source) {
                 std::to_string(vertexCount) + " vertices");
   }
   requireFinite(mesh.normals, "normal");
+  if (!mesh.colors.empty()) {
+    if (mesh.colors.size() != vertexCount)
+      throw Error(prefix + std::to_string(mesh.colors.size()) + " colours for " + std::to_string(vertexCount) +
+                  " vertices");
+    const Vec3* c = mesh.colors.data();
+    const size_t bad = FirstBad(mesh.colors.size(), [&](size_t k) {
+      return !(c[k].x >= 0.0f && c[k].x <= 1.0f && c[k].y >= 0.0f && c[k].y <= 1.0f && c[k].z >= 0.0f && c[k].z <= 1.0f);
+    });
+    if (bad < mesh.colors.size())
+      throw Error(prefix + "vertex " + std::to_string(bad) + " has colour " + Format3(c[bad]) + " outside [0, 1]");
+  }
   if (!mesh.triangle_materials.empty() && mesh.triangle_materials.size() != mesh.TriangleCount())
     throw Error(prefix + std::to_string(mesh.triangle_materials.size()) + " triangle materials for " +
                 std::to_string(mesh.TriangleCount()) + " triangles");
@@ -369,7 +409,7 @@ void ValidateMesh(const Mesh& mesh, const std::string& source) {
 std::vector<MaterialPart> SplitByMaterial(const Mesh& mesh, const Material& fallback) {
   std::vector<MaterialPart> parts;
   if (mesh.triangle_materials.empty()) {
-    parts.push_back({Mesh{mesh.positions, mesh.normals, mesh.indices, {}, {}}, fallback});
+    parts.push_back({Mesh{mesh.positions, mesh.normals, mesh.indices, mesh.colors, {}, {}}, fallback});
     return parts;
   }
   std::vector<size_t> triangles(mesh.materials.size(), 0);
@@ -403,6 +443,7 @@ std::vector<MaterialPart> SplitByMaterial(const Mesh& mesh, const Material& fall
           used.push_back(v);
           part.positions.push_back(mesh.positions[v]);
           part.normals.push_back(mesh.normals[v]);
+          if (!mesh.colors.empty()) part.colors.push_back(mesh.colors[v]);
         }
         part.indices.push_back(numberIn[v]);
       }

@@ -26,6 +26,12 @@ namespace fastshade::detail {
 // the index stream. Defined in src/geometry/mesh.cc. Indices must be in range.
 void SmoothNormalsOfWelded(Mesh& mesh, float creaseAngleDegrees);
 
+// Gives the mesh colours: cornerColors has one per corner (mesh.indices), and a vertex
+// whose corners have different colours becomes one vertex per colour (same position and
+// normal), numbered in order of first use; the triangles and their order are kept.
+// Defined in src/geometry/mesh.cc.
+void SplitVerticesByCornerColor(Mesh& mesh, const std::vector<Vec3>& cornerColors);
+
 // Bit pattern of a float with -0 folded into +0. On the bits, so that it compiles to a
 // conditional move: a float compare with zero is a compare and two branches per word,
 // in the weld's first step, which runs it for every word of every corner.

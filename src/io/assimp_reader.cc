@@ -25,6 +25,7 @@
 #include "fastshade/error.h"
 #include "fastshade/io.h"
 #include "fastshade/mesh.h"
+#include "geometry/weld.h"
 #include "io/ai_vector.h"
 #include "io/model_reader.h"
 #include "io/reader_util.h"
@@ -185,6 +186,7 @@ void Append(Mesh& to, const Mesh& from) {
   for (uint32_t i : from.indices) to.indices.push_back(base + i);
   to.triangle_materials.insert(to.triangle_materials.end(), from.triangle_materials.begin(),
                                from.triangle_materials.end());
+  to.colors.insert(to.colors.end(), from.colors.begin(), from.colors.end());
 }
 
 bool FiniteColor(const aiColor4D& c) { return std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b); }
@@ -230,7 +232,14 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
   Mesh withNormals, computed;
   MaterialSlots slots(scene->mNumMaterials,
                       [scene](uint64_t m) { return FileMaterial(scene->mMaterials[m]); });
-  for (const Instance& inst : CollectInstances(scene)) {
+  const std::vector<Instance> instances = CollectInstances(scene);
+  // Vertex colours (the first set): where one triangle mesh has them, every vertex gets a
+  // colour, its own times its material's diffuse colour (the file's, else white), or the
+  // material's diffuse colour (the file's, else the default's) for a mesh without them.
+  bool anyColors = false;
+  for (const Instance& inst : instances)
+    anyColors = anyColors || ((inst.mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) && inst.mesh->HasVertexColors(0));
+  for (const Instance& inst : instances) {
     const aiMesh* mesh = inst.mesh;
     // SortByPType left each mesh one primitive type; points and lines are skipped.
     if ((mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
@@ -251,6 +260,17 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
     }
     const auto base = static_cast<uint32_t>(target.positions.size());
     target.positions.reserve(target.positions.size() + mesh->mNumVertices);
+    if (anyColors) {
+      const std::optional<Material> material =
+          mesh->mMaterialIndex < scene->mNumMaterials ? FileMaterial(scene->mMaterials[mesh->mMaterialIndex]) : std::nullopt;
+      const bool own = mesh->HasVertexColors(0);
+      const Vec3 tint = material ? material->diffuse : own ? Vec3{1, 1, 1} : Material{}.diffuse;
+      const auto unit = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 1.0f; };
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+        const aiColor4D c = own ? mesh->mColors[0][v] : aiColor4D(1, 1, 1, 1);
+        target.colors.emplace_back(unit(c.r) * tint.x, unit(c.g) * tint.y, unit(c.b) * tint.z);
+      }
+    }
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D p = inst.transform * mesh->mVertices[v];
       target.positions.emplace_back(p.x, p.y, p.z);
@@ -294,6 +314,12 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
     merged =
         JoinIdenticalVertices({withNormals.positions, withNormals.indices, withNormals.normals, withNormals.indices});
     merged.triangle_materials = std::move(withNormals.triangle_materials);  // the weld keeps the triangles' order
+    if (!withNormals.colors.empty()) {
+      // Welded by position and normal; split again where the corners' colours differ.
+      std::vector<Vec3> cornerColors(withNormals.indices.size());
+      for (size_t c = 0; c < cornerColors.size(); ++c) cornerColors[c] = withNormals.colors[withNormals.indices[c]];
+      detail::SplitVerticesByCornerColor(merged, cornerColors);
+    }
     Append(merged, computed);
   }
   slots.Finish(merged);

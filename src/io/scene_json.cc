@@ -534,6 +534,7 @@ void AddModel(Scene& scene, Mesh mesh, const Transform& transform, const std::op
   if (material || mesh.materials.empty()) {
     mesh.materials.clear();
     mesh.triangle_materials.clear();
+    if (material) mesh.colors.clear();  // the scene's material is the colour
     add(std::move(mesh), material.value_or(Material{}));
     return;
   }

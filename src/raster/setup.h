@@ -21,7 +21,7 @@ struct TriangleSetup {
   int32_t ox, oy;                  // origin pixel of the planes
   Plane depth;                     // window depth in [0, 1]
   Plane planes[kMaxPlanes];
-  uint32_t flatColor;  // packed RGBA8 for flat shading
+  uint32_t flatColor;  // packed RGBA8: flat shading's colour; with kTriangleColor, Phong's diffuse colour
   uint16_t material;   // index into the frame's materials
   uint16_t flags;      // kBackFacing, kNoHighlight
 };
@@ -31,6 +31,10 @@ inline constexpr uint16_t kBackFacing = 1;
 // half an 8-bit level anywhere on this triangle, so the span shaders take the diffuse-only
 // model (one branch per triangle). Set by the triangle stage with ShadingOptions::adaptive.
 inline constexpr uint16_t kNoHighlight = 2;
+// Phong on a mesh with vertex colours (Mesh::colors): flatColor holds the triangle's mean
+// vertex colour, the diffuse and ambient coefficient in place of its material's
+// (shade::TriangleMaterial).
+inline constexpr uint16_t kTriangleColor = 4;
 
 // One projected vertex ready for setup: screen position in pixels (x right, y down),
 // window depth, 1/w, and the attribute values to interpolate.

@@ -181,7 +181,8 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
       const Mat4 worldFromObject = WorldFromModel(scene, model);
       const VertexLighting lighting{scene.shading.model,        scene.two_sided,
                                     &shading.materials[m],      shading.lights.data(),
-                                    int(shading.lights.size()), shading.CutoffsOf(m)};
+                                    int(shading.lights.size()), shading.CutoffsOf(m),
+                                    scene.ambient};
       transforms.emplace_back(clipFromWorld * worldFromObject, worldFromObject, lighting);
       const bool perCorner = TransformPerCorner(model.mesh);
       if (perCorner) {

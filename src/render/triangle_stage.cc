@@ -97,6 +97,7 @@ struct Corners {
   uint32_t outcode[3];
   ScreenVertex screen[geometry::kMaxClipVerts];
   Vec3 world[3], normal[3];  // flat: world positions; adaptive and the highlight split: unit normals
+  Vec3 color[3];             // flat and phong on a mesh with colours: the corners' (Mesh::colors)
   uint8_t fullModel[3] = {0, 0, 0};
   uint32_t Outside() const { return outcode[0] | outcode[1] | outcode[2]; }
 };
@@ -148,12 +149,16 @@ Assembly AssembleAndCull(const TriangleFrame& frame, const ModelInput& model, co
 template <ShadingModel kModel, VertexSource kSource>
 void ResolveAttributes(const TriangleFrame& frame, const ModelInput& model, const uint32_t idx[3], Corners* t) {
   const bool needNormals = frame.adaptive || frame.splitAtHighlights;
+  const std::vector<Vec3>& colors = model.mesh->colors;
   for (int i = 0; i < 3; ++i) {
     const uint32_t k = idx[i];
     float* attr = t->clip[i].attr;
+    if (kModel != ShadingModel::kGouraud && !colors.empty()) t->color[i] = colors[k];
     if constexpr (kSource == VertexSource::kPerCorner) {
-      const TransformedVertex v = ShadeVertex(*model.transform, model.mesh->positions[k],
-                                              kModel == ShadingModel::kFlat ? Vec3() : model.mesh->normals[k]);
+      const TransformedVertex v =
+          ShadeVertex(*model.transform, model.mesh->positions[k],
+                      kModel == ShadingModel::kFlat ? Vec3() : model.mesh->normals[k],
+                      kModel == ShadingModel::kGouraud && !colors.empty() ? &colors[k] : nullptr);
       t->world[i] = v.world, t->normal[i] = v.normal, t->fullModel[i] = v.fullModel;
       if constexpr (kModel == ShadingModel::kGouraud) {
         attr[0] = v.colorFront.x, attr[1] = v.colorFront.y, attr[2] = v.colorFront.z;
@@ -184,13 +189,15 @@ void ResolveAttributes(const TriangleFrame& frame, const ModelInput& model, cons
   }
 }
 
-// Sets up one (clipped) triangle and appends it. Returns whether it was kept.
+// Sets up one (clipped) triangle and appends it, with `flags` (raster::kTriangleColor) added
+// to setup's. Returns whether it was kept.
 bool SetUpAndAppend(const ScreenVertex v[3], const TriangleFrame& frame, uint16_t material, uint32_t frontColor,
-                    uint32_t backColor, raster::BinnedChunk* chunk) {
+                    uint32_t backColor, raster::BinnedChunk* chunk, uint16_t flags = 0) {
   raster::TriangleSetup tri;
   if (raster::SetupTriangle(v, frame.width, frame.height, frame.layout.setup, &tri) != raster::SetupResult::kOk)
     return false;
   tri.material = material;
+  tri.flags |= flags;
   tri.flatColor = (tri.flags & raster::kBackFacing) ? backColor : frontColor;
   chunk->tris.push_back(tri);
   return true;
@@ -205,9 +212,23 @@ void Emit(const TriangleFrame& frame, const ModelInput& model, Assembly assembly
   // before clipping, so every clipped piece gets the same colour.
   uint32_t frontColor = 0, backColor = 0;
   shade::AdaptiveTriangle adaptive;  // what adaptive shading decides by (MarkAdaptive)
+  const bool colored = !model.mesh->colors.empty();
+  // The face's mean colour (flat shading's diffuse coefficient, and Phong's: one colour a
+  // triangle, raster::kTriangleColor).
+  const Vec3 meanColor = colored ? (t->color[0] + t->color[1] + t->color[2]) * (1.0f / 3.0f) : Vec3();
+  uint16_t flags = 0;
+  if constexpr (kModel == ShadingModel::kPhong) {
+    if (colored) {
+      frontColor = backColor = shade::PackColor(meanColor);
+      flags = raster::kTriangleColor;
+    }
+  }
   if constexpr (kModel == ShadingModel::kFlat) {
     const Vec3 n = Normalize(Cross(t->world[1] - t->world[0], t->world[2] - t->world[0]));
-    const shade::FrameMaterial& mat = shading.materials[model.material];
+    const shade::FrameMaterial own =
+        colored ? shade::WithColor(shading.materials[model.material], meanColor, shading.sceneAmbient)
+                : shade::FrameMaterial{};
+    const shade::FrameMaterial& mat = colored ? own : shading.materials[model.material];
     const int nl = int(shading.lights.size());
     const float* cut = shading.CutoffsOf(model.material);
     frontColor = shade::PackColor(shade::ShadeBlinnPhong(n, mat, shading.lights.data(), nl, cut));
@@ -230,12 +251,14 @@ void Emit(const TriangleFrame& frame, const ModelInput& model, Assembly assembly
   const size_t firstPiece = chunk->tris.size();
   if (assembly == Assembly::kInside) {
     for (int i = 0; i < 3; ++i) CopyAttributes(t->clip[i], &t->screen[i]);
-    if (kModel == ShadingModel::kGouraud && frame.splitAtHighlights) {
+    // The highlight split relights its pieces' new corners with the material: a mesh with
+    // vertex colours is drawn unsplit (plain Gouraud) instead of in the material's colour.
+    if (kModel == ShadingModel::kGouraud && frame.splitAtHighlights && !colored) {
       out->setUp +=
           shade::EmitHighlightTriangle(t->screen, adaptive.normal, frame.width, frame.height, frame.layout.setup,
                                        model.material, shading, &chunk->tris, &out->highlight);
     } else {
-      out->setUp += SetUpAndAppend(t->screen, frame, model.material, frontColor, backColor, chunk);
+      out->setUp += SetUpAndAppend(t->screen, frame, model.material, frontColor, backColor, chunk, flags);
     }
     if (frame.adaptive)
       out->fullModel += shade::MarkAdaptive(
@@ -249,7 +272,7 @@ void Emit(const TriangleFrame& frame, const ModelInput& model, Assembly assembly
   for (int i = 0; i < n; ++i) t->screen[i] = ToScreen(poly[i], frame.viewport);
   for (int i = 1; i + 1 < n; ++i) {
     const ScreenVertex fan[3] = {t->screen[0], t->screen[i], t->screen[i + 1]};
-    out->setUp += SetUpAndAppend(fan, frame, model.material, frontColor, backColor, chunk);
+    out->setUp += SetUpAndAppend(fan, frame, model.material, frontColor, backColor, chunk, flags);
   }
   if (frame.adaptive)
     out->fullModel += shade::MarkAdaptive(shading, adaptive, model.material, frame.twoSided, &chunk->tris, firstPiece,

@@ -22,7 +22,8 @@ void TransformVerts(const Mesh& mesh, const VertexTransform& transform, VertexSt
   fit(out->fullModel, gouraud && lighting.specularCutoff ? n : 0);
   parallel::ForRanges(0, n, 4096, [&](size_t lo, size_t hi) {
     for (size_t i = lo; i != hi; ++i) {
-      const TransformedVertex v = TransformVertex(transform, mesh.positions[i], flat ? Vec3() : mesh.normals[i]);
+      const TransformedVertex v = TransformVertex(transform, mesh.positions[i], flat ? Vec3() : mesh.normals[i],
+                                                  mesh.colors.empty() ? nullptr : &mesh.colors[i]);
       out->clip[i] = v.clip;
       if (flat) {
         out->world[i] = v.world;

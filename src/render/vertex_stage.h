@@ -28,6 +28,7 @@ struct VertexLighting {
   int numLights;
   // Adaptive shading (gouraud): the material's row of shade::AdaptiveCutoffs, or null.
   const float* specularCutoff = nullptr;
+  Vec3 sceneAmbient{};  // the scene's ambient light, for a vertex colour's ambient term
 };
 
 // What the vertex stage computes for one vertex (the fields its model uses).
@@ -57,8 +58,10 @@ struct VertexTransform {
 inline Vec4 ClipPosition(const VertexTransform& t, Vec3 p) { return t.clipFromObject * Vec4{p.x, p.y, p.z, 1.0f}; }
 
 // Everything of TransformVertex but the clip position: the triangle stage computes that
-// first, to cull before it pays for normals and lighting.
-inline TransformedVertex ShadeVertex(const VertexTransform& t, Vec3 p, Vec3 objectNormal) {
+// first, to cull before it pays for normals and lighting. `color`: the vertex's colour
+// (Mesh::colors), which replaces the material's diffuse and ambient coefficients; null:
+// the material's.
+inline TransformedVertex ShadeVertex(const VertexTransform& t, Vec3 p, Vec3 objectNormal, const Vec3* color = nullptr) {
   TransformedVertex v;
   const VertexLighting& lighting = t.lighting;
   if (lighting.model == ShadingModel::kFlat) {
@@ -71,9 +74,10 @@ inline TransformedVertex ShadeVertex(const VertexTransform& t, Vec3 p, Vec3 obje
   // Adaptive shading: a vertex leaves out each light's specular term below its cutoff
   // (half a level in all), which moves every interpolated pixel by less than that.
   const float* cut = lighting.specularCutoff;
-  v.colorFront = shade::ShadeBlinnPhong(v.normal, *lighting.material, lighting.lights, lighting.numLights, cut);
-  if (lighting.twoSided)
-    v.colorBack = shade::ShadeBlinnPhong(-v.normal, *lighting.material, lighting.lights, lighting.numLights, cut);
+  const shade::FrameMaterial own = color ? shade::WithColor(*lighting.material, *color, lighting.sceneAmbient) : shade::FrameMaterial{};
+  const shade::FrameMaterial& m = color ? own : *lighting.material;
+  v.colorFront = shade::ShadeBlinnPhong(v.normal, m, lighting.lights, lighting.numLights, cut);
+  if (lighting.twoSided) v.colorBack = shade::ShadeBlinnPhong(-v.normal, m, lighting.lights, lighting.numLights, cut);
   if (cut)
     v.fullModel = uint8_t(shade::SpecularKept(v.normal, lighting.lights, lighting.numLights, cut) |
                           (lighting.twoSided && shade::SpecularKept(-v.normal, lighting.lights, lighting.numLights, cut))
@@ -81,9 +85,11 @@ inline TransformedVertex ShadeVertex(const VertexTransform& t, Vec3 p, Vec3 obje
   return v;
 }
 
-// One vertex: object position (and normal, unless flat) to what TransformVerts stores.
-inline TransformedVertex TransformVertex(const VertexTransform& t, Vec3 p, Vec3 objectNormal) {
-  TransformedVertex v = ShadeVertex(t, p, objectNormal);
+// One vertex: object position (and normal, unless flat; colour or null) to what
+// TransformVerts stores.
+inline TransformedVertex TransformVertex(const VertexTransform& t, Vec3 p, Vec3 objectNormal,
+                                         const Vec3* color = nullptr) {
+  TransformedVertex v = ShadeVertex(t, p, objectNormal, color);
   v.clip = ClipPosition(t, p);
   return v;
 }

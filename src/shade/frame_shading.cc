@@ -31,9 +31,15 @@ FrameShading ResolveFrameShading(const Scene& scene, Vec3 toViewer) {
     shading.lights.push_back({L, Normalize(L + toViewer), l.color});
   }
   shading.method = ResolveMethod(requested, shading.perspectiveCorrect, int(shading.lights.size()));
+  shading.sceneAmbient = scene.ambient;
   for (const Model& m : scene.models) {
     const Material& mat = m.material;
-    shading.materials.push_back({Mul(mat.ambient, scene.ambient), mat.diffuse, mat.specular, mat.shininess});
+    // A model with vertex colours: each vertex's or triangle's colour replaces ambient and
+    // diffuse (WithColor), so the frame material holds the largest, white, from which the
+    // Phong methods' bounds are computed and stay bounds for every colour.
+    const bool colored = !m.mesh.colors.empty();
+    const Vec3 diffuse = colored ? Vec3{1, 1, 1} : mat.diffuse, ambient = colored ? Vec3{1, 1, 1} : mat.ambient;
+    shading.materials.push_back({Mul(ambient, scene.ambient), diffuse, mat.specular, mat.shininess});
   }
   // The default evaluator is the requested method's (a fallback keeps it).
   shading.specular = ResolveSpecular(scene.shading.specular, scene.shading.specular_tolerance, Info(requested).specular,

@@ -30,6 +30,15 @@ struct FrameMaterial {
   SpecularEval spec{};
 };
 
+// A material with a colour (a vertex's, or a triangle's mean: Mesh::colors) as its diffuse
+// and ambient coefficients: kd = color, ambientTerm = color * the scene's ambient light.
+inline FrameMaterial WithColor(const FrameMaterial& m, Vec3 color, Vec3 sceneAmbient) {
+  FrameMaterial c = m;
+  c.kd = color;
+  c.ambientTerm = {color.x * sceneAmbient.x, color.y * sceneAmbient.y, color.z * sceneAmbient.z};
+  return c;
+}
+
 // max(0, N.H)^n by the material's evaluator; exact is std::pow(t, shininess).
 inline float SpecularTerm(const FrameMaterial& m, float t) {
   return m.spec.kind == SpecularKind::kExact ? std::pow(t, m.shininess) : EvalSpecular(m.spec, t);

@@ -94,12 +94,13 @@ template <bool kPerspective, SpecularKind kSpecular = SpecularKind::kExact, bool
 class PhongShader {
  public:
   using Row = AttributeRow;  // the world normal's x, y, z
-  PhongShader(const FrameMaterial* materials, const FrameLight* lights, int numLights)
-      : materials_(materials), lights_(lights), numLights_(numLights) {}
+  PhongShader(const FrameMaterial* materials, const FrameLight* lights, int numLights, Vec3 sceneAmbient)
+      : materials_(materials), lights_(lights), numLights_(numLights), sceneAmbient_(sceneAmbient) {}
 
   void BeginTriangle(const raster::TriangleSetup& tri) {
     tri_ = &tri;
-    material_ = &materials_[tri.material];
+    triangleMaterial_ = TriangleMaterial(materials_, sceneAmbient_, tri);  // a copy: once a triangle
+    material_ = &triangleMaterial_;
     specular_ = !(tri.flags & raster::kNoHighlight);  // adaptive shading: per triangle
   }
   Row BeginRow(const raster::TriangleSetup& tri, int dy) const { return BeginAttributeRow<kPerspective>(tri, dy); }
@@ -114,7 +115,9 @@ class PhongShader {
   const FrameMaterial* materials_;
   const FrameLight* lights_;
   int numLights_;
+  Vec3 sceneAmbient_;
   const raster::TriangleSetup* tri_ = nullptr;
+  FrameMaterial triangleMaterial_;
   const FrameMaterial* material_ = nullptr;
   bool specular_ = true;
 };
@@ -132,8 +135,10 @@ struct TileKernel<M> {
       const FrameLight* lights = s.lights.data();
       const int numLights = int(s.lights.size());
       if (s.perspectiveCorrect)
-        return ShadeTileSpans(tris, fb, PerPixel<PhongShader<true, kSpec, kFastRsqrt>>(materials, lights, numLights));
-      return ShadeTileSpans(tris, fb, PerPixel<PhongShader<false, kSpec, kFastRsqrt>>(materials, lights, numLights));
+        return ShadeTileSpans(
+            tris, fb, PerPixel<PhongShader<true, kSpec, kFastRsqrt>>(materials, lights, numLights, s.sceneAmbient));
+      return ShadeTileSpans(
+          tris, fb, PerPixel<PhongShader<false, kSpec, kFastRsqrt>>(materials, lights, numLights, s.sceneAmbient));
     });
   }
 };

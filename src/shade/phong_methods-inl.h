@@ -104,7 +104,7 @@ class PhongMethodShader {
 
  public:
   explicit PhongMethodShader(const FrameShading& s)
-      : shading_(s), exact_(s.materials.data(), s.lights.data(), int(s.lights.size())) {}
+      : shading_(s), exact_(s.materials.data(), s.lights.data(), int(s.lights.size()), s.sceneAmbient) {}
 
   // The triangle in tile r: its bound decided once for all its spans there.
   void BeginTriangle(const raster::TriangleSetup& tri, const raster::TileRect& r) {

@@ -91,7 +91,10 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   if (o.shininess)
     for (Model& m : scene.models) m.material.shininess = *o.shininess;
   if (o.color.size() == 3)
-    for (Model& m : scene.models) m.material.ambient = m.material.diffuse = {o.color[0], o.color[1], o.color[2]};
+    for (Model& m : scene.models) {
+      m.material.ambient = m.material.diffuse = {o.color[0], o.color[1], o.color[2]};
+      m.mesh.colors.clear();  // over the file's vertex colours too
+    }
   if (o.background.size() == 3) scene.background = {o.background[0], o.background[1], o.background[2]};
   if (o.backgroundMode) scene.background_mode = *o.backgroundMode;
   if (o.samples) scene.samples = *o.samples;

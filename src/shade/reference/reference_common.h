@@ -87,7 +87,8 @@ uint64_t ForEachReferenceSpan(const raster::TileTriangles& tris, raster::TileBuf
 inline uint32_t PhongPixel(const FrameShading& s, const ReferenceSpan& span, int x) {
   const bool persp = s.perspectiveCorrect;
   const Vec3 n = Normalize(Vec3{span.Attr(0, x, persp), span.Attr(1, x, persp), span.Attr(2, x, persp)});
-  return PackColor(ShadeBlinnPhong(n, s.materials[span.tri->material], s.lights.data(), int(s.lights.size()), nullptr,
+  return PackColor(ShadeBlinnPhong(n, TriangleMaterial(s.materials.data(), s.sceneAmbient, *span.tri), s.lights.data(),
+                                   int(s.lights.size()), nullptr,
                                    !(span.tri->flags & raster::kNoHighlight)));
 }
 
