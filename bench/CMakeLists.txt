@@ -14,3 +14,7 @@ target_include_directories(fastshade_highlight_report PRIVATE ${PROJECT_SOURCE_D
 target_compile_definitions(fastshade_highlight_report PRIVATE FASTSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FASTSHADE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 target_link_libraries(fastshade_highlight_report PRIVATE fastshade fastshade_flags)
+
+# Which model files of a corpus carry colours or textures (bench/contact_sheet.py).
+add_executable(fastshade_scan_colours scan_colours.cc)
+target_link_libraries(fastshade_scan_colours PRIVATE fastshade_flags assimp::assimp)

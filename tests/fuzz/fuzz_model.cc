@@ -3,6 +3,10 @@
 // Built once per family with FASTSHADE_FUZZ_EXT = ".obj", ".ply", ".stl" or ".gltf"
 // (the glTF target writes .glb when the input starts with the GLB magic "glTF").
 //
+// The OBJ target also fuzzes the material library: what follows a line "#mtl" of the
+// input is written beside the model as model.mtl (and the line and the rest cut from the
+// OBJ), so that an input with "mtllib model.mtl" has assimp read both files.
+//
 // The oracle: LoadModel either returns a mesh that passes ValidateMesh (finite positions
 // and normals, indices in range, within the triangle budget) or throws fastshade::Error
 // with a one-line message. Anything else (a crash, a sanitizer report, another exception
@@ -27,6 +31,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string ext = FASTSHADE_FUZZ_EXT;
   if (ext == ".gltf" && size >= 4 && std::memcmp(data, "glTF", 4) == 0) ext = ".glb";
   const std::string path = fuzz::ScratchDir() + "/model" + ext;
+  if (ext == ".obj") {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    const size_t mark = text.find("\n#mtl\n");
+    const std::string mtl = mark == std::string::npos ? std::string() : text.substr(mark + 6);
+    fuzz::WriteFile(fuzz::ScratchDir() + "/model.mtl", reinterpret_cast<const uint8_t*>(mtl.data()), mtl.size());
+    if (mark != std::string::npos) size = mark + 1;
+  }
   fuzz::WriteFile(path, data, size);
   LoadOptions options;
   options.max_triangles = fuzz::kFuzzMaxTriangles;
