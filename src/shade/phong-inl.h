@@ -99,8 +99,13 @@ class PhongShader {
 
   void BeginTriangle(const raster::TriangleSetup& tri) {
     tri_ = &tri;
-    triangleMaterial_ = TriangleMaterial(materials_, sceneAmbient_, tri);  // a copy: once a triangle
-    material_ = &triangleMaterial_;
+    // Only a triangle with a colour of its own pays for a copy of its material.
+    if (tri.flags & raster::kTriangleColor) {
+      triangleMaterial_ = TriangleMaterial(materials_, sceneAmbient_, tri);
+      material_ = &triangleMaterial_;
+    } else {
+      material_ = &materials_[tri.material];
+    }
     specular_ = !(tri.flags & raster::kNoHighlight);  // adaptive shading: per triangle
   }
   Row BeginRow(const raster::TriangleSetup& tri, int dy) const { return BeginAttributeRow<kPerspective>(tri, dy); }

@@ -32,8 +32,12 @@ class PhongTileCells {
     tri_ = &tri;
     context_.method = s.method;
     context_.tolerance = s.methodTolerance;
-    material_ = TriangleMaterial(s.materials.data(), s.sceneAmbient, tri);
-    context_.material = &material_;
+    if (tri.flags & raster::kTriangleColor) {  // only then a copy of the material
+      material_ = TriangleMaterial(s.materials.data(), s.sceneAmbient, tri);
+      context_.material = &material_;
+    } else {
+      context_.material = &s.materials[tri.material];
+    }
     context_.bounds = &s.phongBounds[tri.material];
     context_.lights = s.lights.data();
     context_.numLights = int(s.lights.size());
@@ -113,7 +117,7 @@ class PhongTileCells {
  private:
   const raster::TriangleSetup* tri_ = nullptr;
   PhongSpanContext context_;
-  FrameMaterial material_;  // the triangle's (TriangleMaterial); context_.material points here
+  FrameMaterial material_;  // a coloured triangle's (TriangleMaterial); context_.material then points here
   int x0_ = 0, x1_ = -1, y0_ = 0, y1_ = -1, tileX0_ = 0, tileY0_ = 0;
   Cell cells_[kCells * kCells];
 };
