@@ -267,6 +267,13 @@ TEST(View, MirroringAndNonUniformScaleMatchTheMeshChangedByHand) {
   }
 }
 
+TEST(View, Determinant3TellsAMirror) {
+  EXPECT_EQ(Mat4::Scale({-1, 1, 1}).Determinant3(), -1.0);
+  EXPECT_EQ(Mat4::Scale({2, 3, 0.5f}).Determinant3(), 3.0);
+  EXPECT_NEAR(Mat4::RotateY(37).Determinant3(), 1.0, 1e-6);
+  EXPECT_EQ(Mat4::Translate({5, 6, 7}).Determinant3(), 1.0);  // the translation is not linear
+}
+
 // The transform's matrix is the whole transform, as it is: a matrix equal to a
 // translate-rotate-scale gives that transform's bytes; a projective last row is refused.
 TEST(View, TransformMatrixIsUsedAsItIs) {

@@ -57,6 +57,9 @@ struct Mat4 {
 
   float operator()(int row, int col) const { return m[col][row]; }
   float& operator()(int row, int col) { return m[col][row]; }
+  // Determinant of the upper-left 3x3 (the linear part), in double: below zero the matrix
+  // mirrors, turning counter-clockwise triangles clockwise.
+  double Determinant3() const;
 
   Vec4 operator*(Vec4 v) const {
     return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z + m[3][0] * v.w,

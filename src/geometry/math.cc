@@ -89,6 +89,13 @@ Mat4 Mat4::Orthographic(float halfWidth, float halfHeight, float near, float far
   return r;
 }
 
+double Mat4::Determinant3() const {
+  const Mat4& w = *this;
+  return double(w(0, 0)) * (double(w(1, 1)) * w(2, 2) - double(w(1, 2)) * w(2, 1)) -
+         double(w(0, 1)) * (double(w(1, 0)) * w(2, 2) - double(w(1, 2)) * w(2, 0)) +
+         double(w(0, 2)) * (double(w(1, 0)) * w(2, 1) - double(w(1, 1)) * w(2, 0));
+}
+
 Mat4 Mat4::Transpose() const {
   Mat4 r;
   for (int i = 0; i < 4; ++i)

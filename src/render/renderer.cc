@@ -190,13 +190,8 @@ void RenderInto(const Scene& scene, Image* out, const RenderOptions& options, Re
       } else {
         TransformVerts(model.mesh, transforms.back(), &streams[m]);
       }
-      // The determinant of the linear part, its sign only: below zero the transform mirrors.
-      const Mat4& w = worldFromObject;
-      const double det = double(w(0, 0)) * (double(w(1, 1)) * w(2, 2) - double(w(1, 2)) * w(2, 1)) -
-                         double(w(0, 1)) * (double(w(1, 0)) * w(2, 2) - double(w(1, 2)) * w(2, 0)) +
-                         double(w(0, 2)) * (double(w(1, 0)) * w(2, 1) - double(w(1, 1)) * w(2, 0));
       inputs.push_back({&model.mesh, &transforms.back(), perCorner ? nullptr : &streams[m], uint16_t(m),
-                        det < 0 ? Winding::kReversed : Winding::kAsStored});
+                        worldFromObject.Determinant3() < 0 ? Winding::kReversed : Winding::kAsStored});
     }
     const auto t1 = Clock::now();
     const raster::TileGrid grid = raster::TileGrid::ForImage(scene.width, scene.height);

@@ -74,10 +74,16 @@ inline TransformedVertex ShadeVertex(const VertexTransform& t, Vec3 p, Vec3 obje
   // Adaptive shading: a vertex leaves out each light's specular term below its cutoff
   // (half a level in all), which moves every interpolated pixel by less than that.
   const float* cut = lighting.specularCutoff;
-  const shade::FrameMaterial own = color ? shade::WithColor(*lighting.material, *color, lighting.sceneAmbient) : shade::FrameMaterial{};
-  const shade::FrameMaterial& m = color ? own : *lighting.material;
-  v.colorFront = shade::ShadeBlinnPhong(v.normal, m, lighting.lights, lighting.numLights, cut);
-  if (lighting.twoSided) v.colorBack = shade::ShadeBlinnPhong(-v.normal, m, lighting.lights, lighting.numLights, cut);
+  const auto light = [&](const shade::FrameMaterial& m) {
+    v.colorFront = shade::ShadeBlinnPhong(v.normal, m, lighting.lights, lighting.numLights, cut);
+    if (lighting.twoSided) v.colorBack = shade::ShadeBlinnPhong(-v.normal, m, lighting.lights, lighting.numLights, cut);
+  };
+  // Only a coloured vertex builds a material of its own.
+  if (color) {
+    light(shade::WithColor(*lighting.material, *color, lighting.sceneAmbient));
+  } else {
+    light(*lighting.material);
+  }
   if (cut)
     v.fullModel = uint8_t(shade::SpecularKept(v.normal, lighting.lights, lighting.numLights, cut) |
                           (lighting.twoSided && shade::SpecularKept(-v.normal, lighting.lights, lighting.numLights, cut))
