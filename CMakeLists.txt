@@ -110,7 +110,7 @@ target_link_libraries(fastshade
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
 
 add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc tools/fastshade/methods.cc tools/fastshade/formats.cc
-  tools/fastshade/huge_pages.cc)
+  tools/fastshade/huge_pages.cc tools/fastshade/render_file.cc tools/fastshade/thumbnail.cc)
 set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags hwy::hwy)
@@ -126,6 +126,14 @@ install(TARGETS fastshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plots of `fastshade brdf --samples` and `fastshade bench --method all --json` (matplotlib).
 install(PROGRAMS bench/plot_brdf.py bench/plot_quality_speed.py DESTINATION ${CMAKE_INSTALL_DATADIR}/fastshade)
 install(DIRECTORY include/fastshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Desktop thumbnails (freedesktop): the thumbnailer entry, whose Exec names the installed
+# command under the prefix given at install time (cmake --install --prefix), and the MIME
+# types Debian's shared-mime-info lacks (then: update-mime-database PREFIX/share/mime).
+install(CODE "set(FASTSHADE_THUMBNAILER_EXEC \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/fastshade\")
+  configure_file(\"${CMAKE_CURRENT_SOURCE_DIR}/data/fastshade.thumbnailer.in\"
+                 \"${CMAKE_CURRENT_BINARY_DIR}/fastshade.thumbnailer\" @ONLY)")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fastshade.thumbnailer DESTINATION ${CMAKE_INSTALL_DATADIR}/thumbnailers)
+install(FILES data/fastshade-mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages RENAME fastshade.xml)
 install(EXPORT fastshadeTargets NAMESPACE fastshade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fastshade)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/fastshadeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/fastshadeConfig.cmake

@@ -20,6 +20,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libgl-dev
   hyperfine
+  bubblewrap  # the thumbnailer test runs the installed entry in a sandbox, as GNOME does
   clang-14 libclang-rt-14-dev
   python3-matplotlib
 )

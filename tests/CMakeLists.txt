@@ -75,3 +75,8 @@ src/io/loader\\.cc:2: io must not include shade/s\\.h \\(shade\\)
 src/raster/stale\\.cc:1: stale include raster/gone\\.h \\(no such file src/raster/gone\\.h\\)
 include/fastshade/api\\.h:2: fastshade must not include util/u\\.h \\(util\\)
 layer check failed: 7 problem")
+
+# --- the installed thumbnailer, run by its Exec line inside bubblewrap (tests/thumbnailer_sandbox.py) ---
+add_test(NAME thumbnailer_sandbox
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/thumbnailer_sandbox.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(thumbnailer_sandbox PROPERTIES TIMEOUT 300)

@@ -448,5 +448,79 @@ TEST_F(CliTest, PlotScriptsDrawTheCommandsOutput) {
   EXPECT_FALSE(fs::exists(dir_ / "wrong.png"));
 }
 
+// The thumbnailer's side of the freedesktop convention: SIZExSIZE, RGBA, written as PNG
+// whatever the output's name (desktops pick names of their own).
+TEST_F(CliTest, ThumbnailIsASquareRgbaPngWhateverTheName) {
+  const fs::path out = dir_ / "thumb.tmp-by-desktop";
+  const Result r = Run("thumbnail -s 64 " + Data("models/cube.obj") + " " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const Image thumb = ReadImage(out.string());
+  EXPECT_EQ(thumb.width, 64);
+  EXPECT_EQ(thumb.height, 64);
+  ASSERT_EQ(thumb.alpha.size(), size_t(64 * 64));
+  EXPECT_EQ(thumb.alpha[0], 0);  // a corner: the transparent background
+  size_t covered = 0, partial = 0;
+  for (uint8_t a : thumb.alpha) {
+    covered += a == 255;
+    partial += a > 0 && a < 255;
+  }
+  EXPECT_GT(covered, 64u * 64u / 10);
+  EXPECT_GT(partial, 0u);  // anti-aliased
+}
+
+TEST_F(CliTest, ThumbnailReadsFileUris) {
+  const fs::path spaced = dir_ / "a model%.obj";
+  fs::copy_file(Data("models/cube.obj"), spaced);
+  const fs::path byPath = dir_ / "path.png", byUri = dir_ / "uri.png";
+  ASSERT_EQ(Run("thumbnail -s 32 '" + spaced.string() + "' " + byPath.string()).status, 0);
+  // file:///...a%20model%25.obj, as a desktop passes %u.
+  std::string uri = "file://";
+  for (char c : spaced.string()) uri += c == ' ' ? std::string("%20") : c == '%' ? std::string("%25") : std::string(1, c);
+  const Result r = Run("thumbnail -s 32 '" + uri + "' " + byUri.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(ReadImage(byUri.string()).rgb, ReadImage(byPath.string()).rgb);
+  const std::string out = " " + (dir_ / "never.png").string();
+  ExpectFailure("thumbnail file://elsewhere/x.obj" + out, 2, {"file://elsewhere/x.obj", "this machine"});
+  ExpectFailure("thumbnail file:///x%2.obj" + out, 2, {"file:///x%2.obj", "hex"});
+  ExpectFailure("thumbnail " + Data("bad/truncated_binary.stl") + out, 1, {"truncated_binary.stl"});
+  EXPECT_FALSE(fs::exists(dir_ / "never.png"));
+}
+
+// STL and 3MF are Z-up unless --up says otherwise; the rest Y-up: the thumbnail of an STL
+// is the render with --up +Z.
+TEST_F(CliTest, ThumbnailTakesTheUpAxisOfTheFormat) {
+  const fs::path thumb = dir_ / "thumb.png", zUp = dir_ / "z.png", yUp = dir_ / "y.png";
+  ASSERT_EQ(Run("thumbnail -s 48 " + Data("models/cube_binary.stl") + " " + thumb.string()).status, 0);
+  const std::string render = "render " + Data("models/cube_binary.stl") +
+                             " --size 48x48 --background transparent --samples 4 --view iso -o ";
+  ASSERT_EQ(Run(render + zUp.string() + " --up +Z").status, 0);
+  ASSERT_EQ(Run(render + yUp.string() + " --up +Y").status, 0);
+  EXPECT_EQ(ReadImage(thumb.string()).rgb, ReadImage(zUp.string()).rgb);
+  EXPECT_NE(ReadImage(thumb.string()).rgb, ReadImage(yUp.string()).rgb);
+  const fs::path thumbY = dir_ / "thumb_y.png";
+  ASSERT_EQ(Run("thumbnail -s 48 --up +Y " + Data("models/cube_binary.stl") + " " + thumbY.string()).status, 0);
+  EXPECT_EQ(ReadImage(thumbY.string()).rgb, ReadImage(yUp.string()).rgb);
+}
+
+// The time budget: past it, one error line, exit 1 and no file (nor a temporary one).
+TEST_F(CliTest, TimeoutExitsWithoutAFile) {
+  // A 4096x4096 frame of 4 samples takes far longer than 50 ms on any machine.
+  ExpectFailure("thumbnail --timeout 0.05 -s 4096 " + Data("models/cube.obj") + " " + (dir_ / "t.png").string(), 1,
+                {"cube.obj", "--timeout 0.05"});
+  ExpectFailure("render --timeout 0.05 --size 4096x4096 " + Data("models/cube.obj") + " -o " +
+                    (dir_ / "r.png").string(),
+                1, {"cube.obj", "--timeout 0.05"});
+  size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir_)) files += entry.path().filename() != "stderr.txt";
+  EXPECT_EQ(files, 0u);
+  // Within the budget the picture is written as without one.
+  EXPECT_EQ(Run("render --timeout 60 --size 32x32 " + Data("models/cube.obj") + " -o " + (dir_ / "ok.png").string())
+                .status,
+            0);
+  EXPECT_TRUE(fs::exists(dir_ / "ok.png"));
+  ExpectFailure("render --timeout -1 " + Data("models/cube.obj"), 2, {"--timeout"});
+}
+
 }  // namespace
 }  // namespace fastshade

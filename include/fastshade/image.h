@@ -29,6 +29,8 @@ ImageFormat ImageFormatFromPath(const std::string& path);
 // Writes to a temporary file beside `path` and renames it over `path` only on success,
 // so a failure never leaves a partial file. PNG uses a fast compression setting.
 void WriteImage(const Image& image, const std::string& path);
+// The same in `format` whatever the extension (a thumbnailer's output name is the caller's).
+void WriteImage(const Image& image, const std::string& path, ImageFormat format);
 // Encodes without touching the file system.
 std::vector<uint8_t> EncodePng(const Image& image);
 std::vector<uint8_t> EncodePpm(const Image& image);

@@ -279,9 +279,10 @@ std::vector<uint8_t> EncodePpm(const Image& image) {
   return EncodePpmChecked(image, "image");
 }
 
-void WriteImage(const Image& image, const std::string& path) {
+void WriteImage(const Image& image, const std::string& path) { WriteImage(image, path, ImageFormatFromPath(path)); }
+
+void WriteImage(const Image& image, const std::string& path, ImageFormat format) {
   // Everything that can fail without the file system fails before we create a file.
-  const ImageFormat format = ImageFormatFromPath(path);
   CheckImage(image, path);
   const std::vector<uint8_t> bytes =
       format == ImageFormat::kPng ? EncodePngChecked(image, path) : EncodePpmChecked(image, path);

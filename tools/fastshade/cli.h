@@ -1,8 +1,12 @@
 // Shared pieces of the fastshade command line: scene loading with overrides.
 #pragma once
 
+#include <condition_variable>
+#include <functional>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fastshade/fastshade.h"
@@ -35,6 +39,8 @@ struct SceneOverrides {
   float creaseAngle = 180.0f;
   size_t maxTriangles = LoadOptions{}.max_triangles;  // budget for the whole scene
   size_t maxFaceVertices = LoadOptions{}.max_face_vertices;
+  // Where the loaders' warnings go (LoadOptions::warning); empty: stderr.
+  std::function<void(const std::string&)> warning;
 };
 
 // `fastshade render`'s samples per pixel where neither the scene nor --samples sets them:
@@ -48,9 +54,74 @@ struct UsageError : Error {
 
 Scene LoadSceneWithOverrides(const SceneOverrides& o);
 
-// Fails early on an output path that cannot work: an unknown extension (a usage error), a
-// directory, or a directory that does not exist.
-void CheckOutputPath(const std::string& output);
+// Fails early on an output path that cannot work: an unknown extension (a usage error,
+// where the format comes from it), a directory, or a directory that does not exist.
+enum class CheckExtension { kYes, kNo };
+void CheckOutputPath(const std::string& output, CheckExtension extension = CheckExtension::kYes);
+
+// A time budget for the whole process (--timeout): past `seconds` it prints one error line
+// naming `what` and exits with status 1. Disarm() before writing the output, so that the
+// budget never leaves half a file: a file write is short and runs to its end.
+class Watchdog {
+ public:
+  Watchdog(double seconds, std::string what);  // seconds <= 0: no budget
+  ~Watchdog();
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+  void Disarm();
+
+ private:
+  enum class State { kArmed, kDisarmed, kFired };
+  std::string what_;
+  double seconds_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  State state_ = State::kArmed;
+  std::thread thread_;
+};
+
+// What to do with a picture in which nothing was drawn (every triangle culled or outside
+// the view): write it (and warn), or fail without a file (a thumbnail of nothing is no use).
+enum class EmptyPicture { kWrite, kRefuse };
+
+// One input rendered to one image file: `render`, `thumbnail`, and each file of `batch`.
+struct RenderJob {
+  SceneOverrides scene;
+  std::string output;
+  std::optional<ImageFormat> format;  // empty: from the output's extension
+  int threads = 0;
+  bool scalarReference = false;
+  EmptyPicture emptyPicture = EmptyPicture::kWrite;
+};
+struct RenderResult {
+  RenderStats stats;
+  double msLoad = 0, msRender = 0, msEncode = 0;
+  bool adaptive = false;
+};
+// Throws Error (UsageError for a bad combination of options) and writes nothing on failure.
+// `watchdog`, where given, is disarmed just before the file is written.
+RenderResult RenderToFile(const RenderJob& job, Watchdog* watchdog = nullptr);
+void PrintTimings(const RenderResult& result);  // --timings, on stderr
+// The warning for a picture in which nothing was drawn, or empty.
+std::string NothingVisibleWarning(const RenderResult& result, const std::string& output);
+
+// A thumbnailer's input: a path, or a file:// URI of this machine (the desktop's %u),
+// percent-decoded. A URI of another host is a UsageError.
+std::string InputPathFromArgument(const std::string& argument);
+// The up axis a model file is drawn with where nothing says: +Z for STL and 3MF (3D
+// printing and CAD), +Y for the rest.
+UpAxis DefaultUpAxis(const std::string& input);
+
+// fastshade thumbnail: the freedesktop thumbnailer (thumbnail.cc).
+struct ThumbnailOptions {
+  std::string input, output;
+  int size = 256;
+  double timeoutSeconds = 10;
+  std::optional<UpAxis> up;
+  size_t maxTriangles = LoadOptions{}.max_triangles;
+  int threads = 0;
+};
+int RunThumbnail(const ThumbnailOptions& options);
 
 // fastshade brdf: the error table of the specular evaluators, or the samples that
 // bench/plot_brdf.py plots (brdf.cc).

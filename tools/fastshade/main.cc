@@ -1,5 +1,6 @@
 // fastshade: the command line, a thin layer over the library.
 //   fastshade render [SCENE.json | MODEL] [-o out.png] [overrides]
+//   fastshade thumbnail [-s SIZE] INPUT OUTPUT
 //   fastshade bench  [SCENE.json | MODEL] [--frames N] [--json] [overrides]
 //   fastshade brdf   [--csv | --samples [--n N]]
 //   fastshade methods [--markdown]
@@ -38,16 +39,16 @@ std::string Lower(std::string s) {
 
 }  // namespace
 
-void CheckOutputPath(const std::string& output) {
+void CheckOutputPath(const std::string& output, CheckExtension extension) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path path(output);
   if (fs::is_directory(path, ec)) throw Error(output + ": is a directory");
-  try {
-    ImageFormatFromPath(output);
-  } catch (const Error& e) {
-    throw UsageError(std::string("-o: ") + e.what());
-  }
+  if (extension == CheckExtension::kYes) try {
+      ImageFormatFromPath(output);
+    } catch (const Error& e) {
+      throw UsageError(std::string("-o: ") + e.what());
+    }
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   if (!fs::is_directory(dir, ec))
     throw Error(output + ": cannot write: directory '" + dir.string() + "' does not exist");
@@ -59,6 +60,7 @@ Scene LoadSceneWithOverrides(const SceneOverrides& o) {
   load.crease_angle_deg = o.creaseAngle;
   load.max_triangles = o.maxTriangles;
   load.max_face_vertices = o.maxFaceVertices;
+  load.warning = o.warning;
   Scene scene;
   bool fromModelFile = false;
   if (o.input.empty()) {
@@ -320,10 +322,6 @@ void AddRemovedPlot(CLI::App* cmd, const std::string& instead) {
       ->check(CLI::Validator([instead](std::string&) { return "removed: " + instead; }, ""));
 }
 
-double MsSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -343,6 +341,36 @@ int main(int argc, char** argv) {
   render->add_option("--threads", renderThreads, "Worker threads (default 0: all cores)")->check(threadCount);
   render->add_flag("--timings", timings, "Print load, render and encode times to stderr");
   render->add_flag("--scalar-reference", renderScalar, "Use the scalar reference kernels instead of SIMD");
+  double renderTimeout = 0;
+  render->add_option("--timeout", renderTimeout,
+                     "Give up after this many seconds: exit 1, no output file (default 0: no limit)")
+      ->check(Rule(CLI::NonNegativeNumber, "must be 0 (no limit) or more seconds"));
+
+  cli::ThumbnailOptions thumbOpts;
+  CLI::App* thumbnail = app.add_subcommand(
+      "thumbnail",
+      "Desktop thumbnail (freedesktop: Exec=fastshade thumbnail -s %s %i %o): a SIZExSIZE PNG, transparent "
+      "background, anti-aliased, iso view, +Z up for STL and 3MF");
+  thumbnail->add_option("input", thumbOpts.input, "Model file, scene file or file:// URI")->required();
+  thumbnail->add_option("output", thumbOpts.output, "Output PNG (written as PNG whatever its extension)")->required();
+  thumbnail->add_option("-s,--size", thumbOpts.size, "Side of the square thumbnail in pixels (default 256)")
+      ->check(Rule(CLI::Range(1, kMaxImageSide), "must be in [1, " + std::to_string(kMaxImageSide) + "]"));
+  thumbnail
+      ->add_option("--timeout", thumbOpts.timeoutSeconds,
+                   "Give up after this many seconds: exit 1, no output file (default 10; 0: no limit)")
+      ->check(Rule(CLI::NonNegativeNumber, "must be 0 (no limit) or more seconds"));
+  thumbnail
+      ->add_option_function<std::string>(
+          "--up", [&thumbOpts](const std::string& name) { thumbOpts.up = ParseUpAxis(name); },
+          "The model's up axis (default +Z for STL and 3MF, +Y otherwise)")
+      ->check(CLI::Validator(
+          [](std::string& name) {
+            return ParseUpAxis(name) ? std::string() : "expected +X, -X, +Y, -Y, +Z or -Z, got '" + name + "'";
+          },
+          ""));
+  thumbnail->add_option("--max-triangles", thumbOpts.maxTriangles, "Refuse models with more triangles than this")
+      ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
+  thumbnail->add_option("--threads", thumbOpts.threads, "Worker threads (default 0: all cores)")->check(threadCount);
 
   cli::SceneOverrides benchOpts;
   int benchThreads = 0, frames = 20, warmup = 2;
@@ -412,7 +440,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fastshade: %s (see fastshade --help)\n", e.what());
     return 2;
   }
-  if (!*render && !*bench && !*brdf && !*methods && !*formats) {
+  if (!*render && !*thumbnail && !*bench && !*brdf && !*methods && !*formats) {
     std::fprintf(stderr, "%s", app.help().c_str());
     return 2;
   }
@@ -431,6 +459,7 @@ int main(int argc, char** argv) {
       if (!benchLevels.empty() && benchOpts.method != "all") throw cli::UsageError("--tolerances needs --method all");
       return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
     }
+    if (*thumbnail) return cli::RunThumbnail(thumbOpts);
     // The worker threads start on a thread of their own while this one checks the output
     // path and begins the load, so that the load's first parallel step need not wait for
     // them. (Where no thread can be started, the load's first parallel step starts them.)
@@ -446,49 +475,16 @@ int main(int argc, char** argv) {
         if (thread.joinable()) thread.join();
       }
     } startThreads;
-    const auto t0 = std::chrono::steady_clock::now();
-    cli::CheckOutputPath(output);  // before any work: a big model is not rendered in vain
-    Scene scene = cli::LoadSceneWithOverrides(renderOpts);
-    if (!scene.samples) scene.samples = cli::kRenderSamples;
-    if (scene.background_mode == BackgroundMode::kTransparent && ImageFormatFromPath(output) == ImageFormat::kPpm)
-      throw cli::UsageError("-o: " + output + ": PPM has no alpha channel; a transparent background needs .png");
-    const double msLoad = MsSince(t0);
-    const auto t1 = std::chrono::steady_clock::now();
-    RenderOptions options;
-    options.threads = renderThreads;
-    options.scalar_reference = renderScalar;
-    RenderStats stats;
-    const Image image = Render(scene, options, &stats);
-    const double msRender = MsSince(t1);
-    const auto t2 = std::chrono::steady_clock::now();
-    WriteImage(image, output);
-    const double msEncode = MsSince(t2);
-    if (stats.triangles_in > 0 && stats.triangles_setup == 0) {
-      std::fprintf(stderr,
-                   "fastshade: warning: %s: nothing visible: all %llu triangles were culled or outside the view\n",
-                   output.c_str(), static_cast<unsigned long long>(stats.triangles_in));
-    }
-    if (timings) {
-      // render includes starting the worker threads on the first frame; the three stages
-      // after it are the frame itself.
-      struct rusage usage {};
-      getrusage(RUSAGE_SELF, &usage);
-      std::fprintf(stderr,
-                   "load %.2f ms, render %.2f ms (transform %.2f, setup %.2f, raster+shade %.2f), "
-                   "encode %.2f ms; %llu triangles, %llu pixels shaded; peak memory %.1f MiB\n",
-                   msLoad, msRender, stats.ms_transform, stats.ms_setup, stats.ms_raster, msEncode,
-                   static_cast<unsigned long long>(stats.triangles_in),
-                   static_cast<unsigned long long>(stats.pixels_shaded), double(usage.ru_maxrss) / 1024.0);
-      if (scene.shading.adaptive)
-        std::fprintf(stderr, "adaptive: %llu of %llu triangles set up took the full model (%.1f%%)\n",
-                     static_cast<unsigned long long>(stats.triangles_full_model),
-                     static_cast<unsigned long long>(stats.triangles_setup),
-                     100.0 * double(stats.triangles_full_model) / double(std::max<uint64_t>(1, stats.triangles_setup)));
-      if (stats.triangles_split > 0)
-        std::fprintf(stderr, "highlight: %llu triangles split into %llu pieces\n",
-                     static_cast<unsigned long long>(stats.triangles_split),
-                     static_cast<unsigned long long>(stats.highlight_pieces));
-    }
+    cli::Watchdog watchdog(renderTimeout, renderOpts.input.empty() ? "the built-in scene" : renderOpts.input);
+    cli::RenderJob job;
+    job.scene = renderOpts;
+    job.output = output;
+    job.threads = renderThreads;
+    job.scalarReference = renderScalar;
+    const cli::RenderResult result = cli::RenderToFile(job, &watchdog);
+    const std::string nothing = cli::NothingVisibleWarning(result, output);
+    if (!nothing.empty()) std::fprintf(stderr, "fastshade: warning: %s\n", nothing.c_str());
+    if (timings) cli::PrintTimings(result);
     return 0;
   } catch (const cli::UsageError& e) {
     std::fprintf(stderr, "fastshade: %s\n", e.what());
