@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -501,6 +502,17 @@ TEST_F(CliTest, ThumbnailTakesTheUpAxisOfTheFormat) {
   const fs::path thumbY = dir_ / "thumb_y.png";
   ASSERT_EQ(Run("thumbnail -s 48 --up +Y " + Data("models/cube_binary.stl") + " " + thumbY.string()).status, 0);
   EXPECT_EQ(ReadImage(thumbY.string()).rgb, ReadImage(yUp.string()).rgb);
+}
+
+// A FIFO (or a device) in place of a model or a scene is refused at once: reading it could
+// block forever.
+TEST_F(CliTest, FifoInputsAreRefusedNotWaitedOn) {
+  for (const std::string name : {"model.obj", "model.stl", "model.fbx", "scene.json"}) {
+    const fs::path fifo = dir_ / name;
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    ExpectFailure("render " + fifo.string() + " -o " + (dir_ / "out.png").string(), 1, {name, "not a regular file"});
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out.png"));
 }
 
 // The time budget: past it, one error line, exit 1 and no file (nor a temporary one).

@@ -70,6 +70,8 @@ Mesh Load(const std::string& path, const LoadOptions& options, ReaderChoice choi
   const auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) Fail(path, "no such file");
   if (std::filesystem::is_directory(status)) Fail(path, "is a directory, not a model file");
+  // A FIFO or a device would block the read or never end it.
+  if (!std::filesystem::is_regular_file(status)) Fail(path, "is not a regular file (a FIFO, device or socket)");
 
   const io::ModelReader* reader = ReaderFor(path);
   if (reader == nullptr) {
