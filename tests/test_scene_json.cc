@@ -506,8 +506,7 @@ TEST_F(SceneJsonTest, LoadSceneResolvesAgainstTheSceneFile) {
 TEST_F(SceneJsonTest, LoadSceneErrorsNameTheSceneFile) {
   const std::string missing = (dir_ / "nope.json").string();
   EXPECT_EQ(ErrorOf([&] { LoadScene(missing); }), missing + ": no such file");
-  EXPECT_EQ(ErrorOf([&] { LoadScene(dir_.string()); }).rfind(dir_.string() + ": cannot read: ", 0),
-            0u);
+  EXPECT_EQ(ErrorOf([&] { LoadScene(dir_.string()); }), dir_.string() + ": is a directory");
   const fs::path bad = dir_ / "bad.json";
   WriteText(bad, R"({"models": [{"file": "../tri.obj"}], "colour": 1})");
   EXPECT_EQ(ErrorOf([&] { LoadScene(bad.string()); }),
