@@ -110,7 +110,8 @@ target_link_libraries(fastshade
 set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
 
 add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc tools/fastshade/methods.cc tools/fastshade/formats.cc
-  tools/fastshade/huge_pages.cc tools/fastshade/render_file.cc tools/fastshade/thumbnail.cc)
+  tools/fastshade/huge_pages.cc tools/fastshade/render_file.cc tools/fastshade/thumbnail.cc
+  tools/fastshade/batch.cc)
 set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags hwy::hwy)

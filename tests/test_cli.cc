@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -532,6 +534,207 @@ TEST_F(CliTest, TimeoutExitsWithoutAFile) {
             0);
   EXPECT_TRUE(fs::exists(dir_ / "ok.png"));
   ExpectFailure("render --timeout -1 " + Data("models/cube.obj"), 2, {"--timeout"});
+}
+
+// --- batch ---
+
+class BatchTest : public CliTest {
+ protected:
+  // in/: a/x.obj and b/x.obj (one name in two folders), c.stl, broken.obj, notes.txt (not
+  // a model) and sub/deep/d.ply.
+  void MakeInputs() {
+    in_ = dir_ / "in";
+    fs::create_directories(in_ / "a");
+    fs::create_directories(in_ / "b");
+    fs::create_directories(in_ / "sub" / "deep");
+    fs::copy_file(Data("models/cube.obj"), in_ / "a" / "x.obj");
+    fs::copy_file(Data("models/tetra_nonormals.obj"), in_ / "b" / "x.obj");
+    fs::copy_file(Data("models/cube_binary.stl"), in_ / "c.stl");
+    fs::copy_file(Data("bad/garbage.obj"), in_ / "broken.obj");
+    fs::copy_file(Data("models/cube_ascii.ply"), in_ / "sub" / "deep" / "d.ply");
+    std::ofstream(in_ / "notes.txt") << "not a model\n";
+  }
+
+  // The report's lines by input file name relative to in/.
+  std::map<std::string, nlohmann::json> Report(const fs::path& path) {
+    std::map<std::string, nlohmann::json> lines;
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) {
+      const nlohmann::json j = nlohmann::json::parse(line);
+      lines[fs::path(j["file"].get<std::string>()).lexically_relative(in_).string()] = j;
+    }
+    return lines;
+  }
+
+  fs::path in_;
+};
+
+TEST_F(BatchTest, RendersFoldersIntoTheirPathsAndReportsEveryFile) {
+  MakeInputs();
+  const fs::path out = dir_ / "out", report = dir_ / "report.jsonl";
+  const std::string opts = " --size 40x30 --samples 4 -o " + out.string() + " --report " + report.string();
+  // Without --recursive only the folder's own model files.
+  Result r = Run("batch " + in_.string() + opts);
+  EXPECT_EQ(r.status, 1) << r.err;  // broken.obj failed
+  EXPECT_EQ(Report(report).size(), 2u);
+  fs::remove_all(out);
+  r = Run("batch -r " + in_.string() + opts);
+  EXPECT_EQ(r.status, 1) << r.err;
+  const auto lines = Report(report);
+  ASSERT_EQ(lines.size(), 5u);
+  for (const char* name : {"a/x.obj", "b/x.obj", "c.stl", "sub/deep/d.ply"}) {
+    SCOPED_TRACE(name);
+    ASSERT_EQ(lines.count(name), 1u);
+    const nlohmann::json& j = lines.at(name);
+    EXPECT_EQ(j["status"], "ok");
+    EXPECT_TRUE(j["error"].is_null());
+    EXPECT_GT(j["ms"].get<double>(), 0.0);
+    EXPECT_EQ(j["output"], (out / (std::string(name) + ".png")).string());
+    // The same picture as render with the same options.
+    const fs::path alone = dir_ / "alone.png";
+    ASSERT_EQ(Run("render " + (in_ / name).string() + " --size 40x30 --samples 4 -o " + alone.string()).status, 0);
+    EXPECT_EQ(ReadImage(j["output"].get<std::string>()).rgb, ReadImage(alone.string()).rgb);
+  }
+  ASSERT_EQ(lines.count("broken.obj"), 1u);
+  EXPECT_EQ(lines.at("broken.obj")["status"], "failed");
+  EXPECT_THAT(lines.at("broken.obj")["error"].get<std::string>(), HasSubstr("broken.obj"));
+  EXPECT_FALSE(fs::exists(out / "broken.obj.png"));
+  EXPECT_FALSE(fs::exists(out / "notes.txt.png"));
+  EXPECT_THAT(r.err, HasSubstr("5 files: 4 rendered, 0 skipped, 1 failed"));
+  // Not a terminal: a plain line per file.
+  EXPECT_THAT(r.err, HasSubstr("a/x.obj: ok"));
+  EXPECT_THAT(r.err, HasSubstr("broken.obj: failed: "));
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);
+  // Every file good: exit 0.
+  fs::remove(in_ / "broken.obj");
+  EXPECT_EQ(Run("batch -r " + in_.string() + opts).status, 0);
+}
+
+TEST_F(BatchTest, SkipExistingRendersOnlyWhatIsNewerThanItsPicture) {
+  MakeInputs();
+  fs::remove(in_ / "broken.obj");
+  const fs::path out = dir_ / "out", report = dir_ / "report.jsonl";
+  const std::string cmd = "batch -r " + in_.string() + " --size 24x24 -o " + out.string() + " --report " +
+                          report.string() + " --skip-existing";
+  ASSERT_EQ(Run(cmd).status, 0);
+  for (const auto& [name, j] : Report(report)) EXPECT_EQ(j["status"], "ok") << name;
+  const Result again = Run(cmd);
+  EXPECT_EQ(again.status, 0);
+  for (const auto& [name, j] : Report(report)) EXPECT_EQ(j["status"], "skipped") << name;
+  EXPECT_THAT(again.err, HasSubstr("4 files: 0 rendered, 4 skipped, 0 failed"));
+  // An input changed after its picture is rendered again.
+  fs::last_write_time(in_ / "c.stl", fs::last_write_time(out / "c.stl.png") + std::chrono::seconds(5));
+  ASSERT_EQ(Run(cmd).status, 0);
+  const auto lines = Report(report);
+  EXPECT_EQ(lines.at("c.stl")["status"], "ok");
+  EXPECT_EQ(lines.at("a/x.obj")["status"], "skipped");
+}
+
+// --shard I/N: the shards of one list are disjoint and together are the whole list.
+TEST_F(BatchTest, ShardsSplitTheListWithoutOverlap) {
+  MakeInputs();
+  std::set<std::string> seen;
+  size_t total = 0;
+  for (int i = 0; i < 3; ++i) {
+    const fs::path report = dir_ / ("shard" + std::to_string(i) + ".jsonl");
+    Run("batch -r " + in_.string() + " --size 16x16 -o " + (dir_ / "out").string() + " --report " + report.string() +
+        " --shard " + std::to_string(i) + "/3");
+    for (const auto& [name, j] : Report(report)) {
+      seen.insert(name);
+      ++total;
+    }
+  }
+  EXPECT_EQ(total, 5u);
+  EXPECT_EQ(seen.size(), 5u);
+  ExpectFailure("batch " + in_.string() + " -o " + (dir_ / "out").string() + " --shard 3/3", 2, {"--shard"});
+  ExpectFailure("batch " + in_.string() + " -o " + (dir_ / "out").string() + " --shard 1", 2, {"--shard"});
+}
+
+TEST_F(BatchTest, ListsAndBadArguments) {
+  MakeInputs();
+  const fs::path list = dir_ / "list.txt", report = dir_ / "report.jsonl";
+  std::ofstream(list) << "# models\n" << (in_ / "c.stl").string() << "\n\n" << (in_ / "a" / "x.obj").string() << "\n";
+  const Result r = Run("batch --from-list " + list.string() + " --size 16x16 -o " + (dir_ / "out").string() +
+                       " --report " + report.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Report(report).size(), 2u);
+  const std::string out = " -o " + (dir_ / "out2").string();
+  ExpectFailure("batch" + out, 2, {"no inputs"});
+  ExpectFailure("batch " + (dir_ / "missing").string() + out, 1, {"missing", "no such file"});
+  ExpectFailure("batch --from-list " + (dir_ / "nolist.txt").string() + out, 1, {"nolist.txt", "--from-list"});
+  ExpectFailure("batch " + (in_ / "a").string() + out + " --size 0x3", 2, {"--size"});
+  ExpectFailure("batch " + (in_ / "a").string() + out + " --jobs -1", 2, {"--jobs"});
+  const fs::path empty = dir_ / "empty";
+  fs::create_directories(empty);
+  ExpectFailure("batch " + empty.string() + out, 1, {"no model files"});
+}
+
+// The progress bar on a terminal (a pseudo-terminal from script(1)): redrawn in place, with
+// the count, the rate and the ETA.
+TEST_F(BatchTest, DrawsAProgressBarOnATerminal) {
+  MakeInputs();
+  const fs::path log = dir_ / "tty.txt";
+  const std::string cmd = std::string(FASTSHADE_CLI) + " batch -r " + in_.string() + " --size 16x16 -o " +
+                          (dir_ / "out").string();
+  ASSERT_EQ(std::system(("script -qec '" + cmd + "' " + log.string() + " >/dev/null 2>&1").c_str()) != -1, true);
+  const std::string tty = ReadText(log);
+  EXPECT_THAT(tty, HasSubstr("\r"));
+  EXPECT_THAT(tty, HasSubstr("5/5 files, 1 failed"));
+  EXPECT_THAT(tty, HasSubstr("files/s, ETA "));
+  EXPECT_THAT(tty, HasSubstr("fastshade: error: "));  // the failure, on a line of its own
+  EXPECT_THAT(tty, HasSubstr("broken.obj"));
+}
+
+// A file past --timeout is killed with its worker and reported; the files after it are
+// rendered by a new worker, and the killed one leaves no file behind.
+TEST_F(BatchTest, TimeoutKillsTheFileAndTheRunGoesOn) {
+  MakeInputs();
+  fs::remove(in_ / "broken.obj");
+  // A scene whose frame takes far longer than 3 s on any machine: 8192x8192 pixels of 16
+  // samples each (9 s on one core of a 2-core EPYC VM); the other files take milliseconds.
+  const fs::path slow = in_ / "slow.json";
+  std::ofstream(slow) << R"({"image": {"width": 8192, "height": 8192, "samples": 16},
+                             "models": [{"file": "c.stl"}]})";
+  const fs::path report = dir_ / "report.jsonl", out = dir_ / "out";
+  const Result r = Run("batch --jobs 1 --timeout 3 " + slow.string() + " " + in_.string() + " " +
+                       (in_ / "a" / "x.obj").string() + " -o " + out.string() + " --report " + report.string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  const auto lines = Report(report);
+  ASSERT_EQ(lines.count("slow.json"), 1u);
+  EXPECT_EQ(lines.at("slow.json")["status"], "failed");
+  EXPECT_THAT(lines.at("slow.json")["error"].get<std::string>(), HasSubstr("--timeout 3 s"));
+  EXPECT_EQ(lines.at("c.stl")["status"], "ok");
+  EXPECT_EQ(lines.at("a/x.obj")["status"], "ok");
+  for (const auto& entry : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+  EXPECT_FALSE(fs::exists(out / "slow.json.png"));
+}
+
+// A worker that dies on a file (a fault inside an importer, here a SIGSEGV sent to it) is
+// reported with its signal and replaced: the next file is still rendered.
+TEST_F(BatchTest, AWorkerThatDiesIsReportedAndReplaced) {
+  MakeInputs();
+  const fs::path slow = in_ / "a_slow.json";  // first in the sorted list
+  std::ofstream(slow) << R"({"image": {"width": 8192, "height": 8192, "samples": 16},
+                             "models": [{"file": "c.stl"}]})";
+  const fs::path report = dir_ / "report.jsonl", script = dir_ / "kill_worker.sh";
+  // The worker is the batch's child (/proc/PID/task/PID/children); it gets SIGSEGV while it
+  // renders the slow scene.
+  std::ofstream(script) << FASTSHADE_CLI << " batch --jobs 1 " << slow << " " << (in_ / "c.stl") << " -o "
+                        << (dir_ / "out") << " --report " << report << " 2>/dev/null &\n"
+                        << "batch=$!\n"
+                        << "for i in $(seq 200); do\n"
+                        << "  worker=$(cat /proc/$batch/task/$batch/children 2>/dev/null)\n"
+                        << "  [ -n \"$worker\" ] && break; sleep 0.02\n"
+                        << "done\n"
+                        << "sleep 0.3; kill -SEGV $worker; wait $batch\n";
+  const int raw = std::system(("bash " + script.string()).c_str());
+  EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 1);
+  const auto lines = Report(report);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines.at("a_slow.json")["status"], "failed");
+  EXPECT_THAT(lines.at("a_slow.json")["error"].get<std::string>(), HasSubstr("signal 11"));
+  EXPECT_EQ(lines.at("c.stl")["status"], "ok");
 }
 
 }  // namespace

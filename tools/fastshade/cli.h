@@ -123,6 +123,22 @@ struct ThumbnailOptions {
 };
 int RunThumbnail(const ThumbnailOptions& options);
 
+// fastshade batch: many model files to PNGs in worker processes (batch.cc).
+struct BatchOptions {
+  std::vector<std::string> inputs;  // files and folders
+  std::string outDir;
+  std::string fromList;  // a file of input paths, one a line ('#' comments)
+  bool recursive = false;
+  bool skipExisting = false;  // a file whose PNG is not older than it is skipped
+  std::string report;         // JSON lines: file, output, status, error, ms, warnings
+  int shardIndex = 0, shardCount = 1;  // --shard I/N: the files i with i % N == I
+  int jobs = 0;                        // worker processes; 0: one per CPU
+  int threads = 1;                     // render threads of each worker
+  double timeoutSeconds = 0;           // per file; 0: none
+  SceneOverrides scene;                // every render option but the input
+};
+int RunBatch(const BatchOptions& options);
+
 // fastshade brdf: the error table of the specular evaluators, or the samples that
 // bench/plot_brdf.py plots (brdf.cc).
 struct BrdfOptions {

@@ -1,6 +1,7 @@
 // fastshade: the command line, a thin layer over the library.
 //   fastshade render [SCENE.json | MODEL] [-o out.png] [overrides]
 //   fastshade thumbnail [-s SIZE] INPUT OUTPUT
+//   fastshade batch  INPUTS... -o OUTDIR [--recursive] [--report FILE] [overrides]
 //   fastshade bench  [SCENE.json | MODEL] [--frames N] [--json] [overrides]
 //   fastshade brdf   [--csv | --samples [--n N]]
 //   fastshade methods [--markdown]
@@ -210,8 +211,13 @@ std::string ParseBackground(const std::string& text, cli::SceneOverrides* o) {
 
 const std::map<std::string, CullMode> kCullModes{{"back", CullMode::kBack}, {"none", CullMode::kNone}};
 
-void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o) {
-  cmd->add_option("input", o->input,
+// Whether the command takes the one input of SceneOverrides as its argument (batch takes
+// many, of its own).
+enum class InputArgument { kOne, kNone };
+
+void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o, InputArgument input = InputArgument::kOne) {
+  if (input == InputArgument::kOne)
+    cmd->add_option("input", o->input,
                   "Scene file (.json) or model file (.obj .ply .stl .gltf .glb .fbx .dae .3ds ..., every "
                   "format assimp imports: `fastshade formats` lists them); none: the built-in teapot scene");
   cmd->add_option_function<std::string>(
@@ -372,6 +378,43 @@ int main(int argc, char** argv) {
       ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
   thumbnail->add_option("--threads", thumbOpts.threads, "Worker threads (default 0: all cores)")->check(threadCount);
 
+  cli::BatchOptions batchOpts;
+  CLI::App* batch = app.add_subcommand(
+      "batch", "Render many model files to PNGs in parallel: OUTDIR/<path below the inputs' common folder>.png");
+  batch->add_option("inputs", batchOpts.inputs, "Model files and folders (a folder: its model files)");
+  batch->add_option("-o,--output-dir", batchOpts.outDir, "Folder for the PNGs (created)")->required();
+  batch->add_option("--from-list", batchOpts.fromList, "Also render the files listed in FILE, one a line");
+  batch->add_flag("-r,--recursive", batchOpts.recursive, "Walk the folders' subfolders too");
+  batch->add_flag("--skip-existing", batchOpts.skipExisting, "Skip a file whose PNG exists and is not older");
+  batch->add_option("--report", batchOpts.report,
+                    "Write a JSON line per file: file, output, status (ok, skipped, failed), error, ms, warnings");
+  batch
+      ->add_option_function<std::string>(
+          "--shard",
+          [&batchOpts](const std::string& text) {
+            std::sscanf(text.c_str(), "%d/%d", &batchOpts.shardIndex, &batchOpts.shardCount);
+          },
+          "Render only every N-th file, from the I-th (0 <= I < N): a job array's task I of N")
+      ->type_name("I/N")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            int i = -1, n = 0;
+            char end = 0;
+            if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &end) != 2 || n < 1 || i < 0 || i >= n)
+              return "expected I/N with 0 <= I < N, got '" + text + "'";
+            return std::string();
+          },
+          ""));
+  batch->add_option("-j,--jobs", batchOpts.jobs, "Files rendered at once, each by a process (default 0: one per CPU)")
+      ->check(threadCount);
+  batch->add_option("--threads", batchOpts.threads, "Render threads per file (default 1; 0: all cores)")
+      ->check(threadCount);
+  batch
+      ->add_option("--timeout", batchOpts.timeoutSeconds,
+                   "Give up on a file after this many seconds: reported failed, no PNG (default 0: no limit)")
+      ->check(Rule(CLI::NonNegativeNumber, "must be 0 (no limit) or more seconds"));
+  AddSceneOptions(batch, &batchOpts.scene, InputArgument::kNone);
+
   cli::SceneOverrides benchOpts;
   int benchThreads = 0, frames = 20, warmup = 2;
   bool json = false, benchScalar = false;
@@ -440,7 +483,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fastshade: %s (see fastshade --help)\n", e.what());
     return 2;
   }
-  if (!*render && !*thumbnail && !*bench && !*brdf && !*methods && !*formats) {
+  if (!*render && !*thumbnail && !*batch && !*bench && !*brdf && !*methods && !*formats) {
     std::fprintf(stderr, "%s", app.help().c_str());
     return 2;
   }
@@ -459,7 +502,7 @@ int main(int argc, char** argv) {
       if (!benchLevels.empty() && benchOpts.method != "all") throw cli::UsageError("--tolerances needs --method all");
       return cli::RunBench(benchOpts, benchThreads, frames, warmup, json, benchScalar, benchAll);
     }
-    if (*thumbnail) return cli::RunThumbnail(thumbOpts);
+    if (*batch) return cli::RunBatch(batchOpts);  // before any thread starts: it forks its workers
     // The worker threads start on a thread of their own while this one checks the output
     // path and begins the load, so that the load's first parallel step need not wait for
     // them. (Where no thread can be started, the load's first parallel step starts them.)
@@ -475,6 +518,7 @@ int main(int argc, char** argv) {
         if (thread.joinable()) thread.join();
       }
     } startThreads;
+    if (*thumbnail) return cli::RunThumbnail(thumbOpts);
     cli::Watchdog watchdog(renderTimeout, renderOpts.input.empty() ? "the built-in scene" : renderOpts.input);
     cli::RenderJob job;
     job.scene = renderOpts;
