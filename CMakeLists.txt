@@ -63,7 +63,9 @@ if(FASTSHADE_FUZZ)
   target_link_options(fastshade_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
-add_library(fastshade STATIC
+# A shared library, so that the importers module (below) sits beside it and is found
+# there, whatever executable or Python module loads the library.
+add_library(fastshade SHARED
   # util <- geometry <- raster <- shade <- render; io beside them on geometry (docs/ARCHITECTURE.md)
   src/util/parallel.cc
   src/geometry/math.cc
@@ -89,9 +91,9 @@ add_library(fastshade STATIC
   src/render/triangle_stage.cc
   src/render/tile_worker.cc
   src/render/renderer.cc
-  src/io/model_loader.cc src/io/reader_util.cc src/io/assimp_reader.cc src/io/obj_reader.cc
+  src/io/model_loader.cc src/io/reader_util.cc src/io/obj_reader.cc
   src/io/ply_reader.cc src/io/stl_reader.cc src/io/gltf_reader.cc src/io/assimp_formats.cc
-  src/io/gltf_mesh.cc src/io/gltf_draco.cc
+  src/io/gltf_mesh.cc src/io/importers.cc
   src/io/scene_json.cc
   src/io/image_io.cc
   src/io/read_file.cc
@@ -103,11 +105,23 @@ target_include_directories(fastshade
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade
-  PRIVATE $<BUILD_INTERFACE:fastshade_flags> hwy::hwy hwy::hwy_contrib assimp::assimp tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::SPNG
-    simdjson::simdjson draco::draco
+  PRIVATE $<BUILD_INTERFACE:fastshade_flags> hwy::hwy hwy::hwy_contrib tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::SPNG
+    simdjson::simdjson ${CMAKE_DL_LIBS}
   PRIVATE Threads::Threads  # the std::thread backend of src/util/parallel.cc
   PUBLIC TBB::tbb)
-set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "")
+set_target_properties(fastshade PROPERTIES PUBLIC_HEADER "" VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# Calls inside the library bind to the library's own functions (no interposition through
+# the PLT), as they did when it was a static library.
+target_compile_options(fastshade PRIVATE -fno-semantic-interposition)
+target_link_options(fastshade PRIVATE -Wl,-Bsymbolic-functions)
+
+# The importers module: assimp (every format it reads) and draco (compressed glTF), loaded
+# by the library on the first file that needs them (src/io/importers.h), so that a process
+# that never meets such a file does not pay their start-up.
+add_library(fastshade_importers MODULE src/io/importers_module.cc src/io/assimp_reader.cc src/io/gltf_draco.cc)
+target_include_directories(fastshade_importers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(fastshade_importers PRIVATE fastshade fastshade_flags assimp::assimp draco::draco)
+set_target_properties(fastshade_importers PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 add_executable(fastshade_cli tools/fastshade/main.cc tools/fastshade/bench.cc tools/fastshade/brdf.cc tools/fastshade/methods.cc tools/fastshade/formats.cc
   tools/fastshade/huge_pages.cc tools/fastshade/render_file.cc tools/fastshade/thumbnail.cc
@@ -116,6 +130,9 @@ set_target_properties(fastshade_cli PROPERTIES OUTPUT_NAME fastshade)
 target_include_directories(fastshade_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fastshade_cli PRIVATE fastshade fastshade_flags hwy::hwy)
 target_link_libraries(fastshade_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(fastshade_cli fastshade_importers)  # what the command loads for most formats
+# Installed, the command finds the library (and the library its module) under its prefix.
+set_target_properties(fastshade_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 add_executable(fastshade_example examples/render_model.cc)
 target_link_libraries(fastshade_example PRIVATE fastshade fastshade_flags)
@@ -123,6 +140,7 @@ target_link_libraries(fastshade_example PRIVATE fastshade fastshade_flags)
 # Install: the library, its headers and a CMake package for find_package(fastshade).
 install(TARGETS fastshade EXPORT fastshadeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS fastshade_importers LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS fastshade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plots of `fastshade brdf --samples` and `fastshade bench --method all --json` (matplotlib).
 install(PROGRAMS bench/plot_brdf.py bench/plot_quality_speed.py DESTINATION ${CMAKE_INSTALL_DATADIR}/fastshade)

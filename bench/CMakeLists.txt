@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 # from `fastshade bench`; comparisons against llvmpipe live beside this file.
 add_executable(fastshade_microbench bench_pipeline.cc bench_gouraud_spans.cc)
 target_include_directories(fastshade_microbench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(fastshade_microbench PRIVATE fastshade fastshade_flags benchmark::benchmark)
+target_link_libraries(fastshade_microbench PRIVATE fastshade fastshade_flags hwy::hwy benchmark::benchmark)
 # tests/test_scenes.h (included above) finds the bunny from the tests' data folder.
 target_compile_definitions(fastshade_microbench PRIVATE FASTSHADE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 

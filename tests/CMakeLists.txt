@@ -10,6 +10,7 @@ function(fastshade_add_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE fastshade fastshade_flags hwy::hwy GTest::gmock GTest::gtest GTest::gtest_main)
+  add_dependencies(${name} fastshade_importers)  # loaded at run time for assimp's formats
   target_compile_definitions(${name} PRIVATE
     FASTSHADE_TEST_DATA="${FASTSHADE_TEST_DATA}" FASTSHADE_TEST_OUT="${FASTSHADE_TEST_OUT}"
     FASTSHADE_CLI="$<TARGET_FILE:fastshade_cli>")

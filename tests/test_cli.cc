@@ -506,6 +506,26 @@ TEST_F(CliTest, ThumbnailTakesTheUpAxisOfTheFormat) {
   EXPECT_EQ(ReadImage(thumbY.string()).rgb, ReadImage(yUp.string()).rgb);
 }
 
+// The importers module (assimp, draco; src/io/importers.h) is loaded only for a file that
+// needs it: the files that fastshade's own readers read start without it (OBJ, binary
+// STL, glTF 2 without draco); PLY and ASCII STL still go through assimp after their
+// prechecks.
+TEST_F(CliTest, TheImportersLoadOnlyForTheFilesThatNeedThem) {
+  auto loadsAssimp = [&](const std::string& model) {
+    const Result r = Run("render " + model + " --size 16x16 -o " + (dir_ / "out.png").string());
+    EXPECT_EQ(r.status, 0) << r.err;
+    // glibc's loader names every object it opens on stderr under LD_DEBUG=files.
+    const std::string cmd = "LD_DEBUG=files " + std::string(FASTSHADE_CLI) + " render " + model + " --size 16x16 -o " +
+                            (dir_ / "out.png").string() + " 2>&1 | grep -q 'file=.*libassimp'";
+    return std::system(cmd.c_str()) == 0;
+  };
+  for (const char* own : {"models/cube.obj", "models/cube_binary.stl", "models/scene.glb", "models/scene.gltf"})
+    EXPECT_FALSE(loadsAssimp(Data(own))) << own;
+  for (const char* other : {"models/other/cube.dae", "models/other/cube.3ds", "models/gltf/draco.gltf",
+                            "models/cube_ascii.ply", "models/cube_ascii.stl"})
+    EXPECT_TRUE(loadsAssimp(Data(other))) << other;
+}
+
 // A FIFO (or a device) in place of a model or a scene is refused at once: reading it could
 // block forever.
 TEST_F(CliTest, FifoInputsAreRefusedNotWaitedOn) {

@@ -1,14 +1,11 @@
-// Every other format assimp reads: the extensions come from the installed assimp
-// (Importer::GetExtensionList), so that LoadModel takes whatever it takes, and the reader
-// entry, which the loader consults after the direct readers' table. These files have no
+// Every other format assimp reads: the reader entry, which the loader consults after the
+// direct readers' table for the extensions the installed assimp takes (AssimpExtensions,
+// io/importers.cc), so that LoadModel takes whatever it takes. These files have no
 // precheck of their own: assimp's importer reads them, and ReadWithAssimp checks the raw
 // scene it makes (indices, finite numbers, the triangle budget) before any
 // post-processing trusts it (docs/ROBUSTNESS.md says what that leaves to assimp).
 
-#include <assimp/version.h>
-
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cstdint>
 #include <filesystem>
@@ -24,30 +21,6 @@
 namespace fastshade::io {
 
 namespace {
-
-// "*.3ds;*.obj;..." as [".3ds", ".obj", ...], lower case, sorted, without repeats.
-std::vector<std::string> ReadExtensionList() {
-  const Assimp::Importer importer;
-  std::string list;
-  importer.GetExtensionList(list);
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= list.size()) {
-    size_t end = list.find(';', start);
-    if (end == std::string::npos) end = list.size();
-    std::string ext = list.substr(start, end - start);
-    start = end + 1;
-    while (!ext.empty() && (ext.front() == '*' || ext.front() == ' ')) ext.erase(0, 1);
-    if (ext.empty()) continue;
-    if (ext.front() != '.') ext.insert(0, 1, '.');
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    out.push_back(std::move(ext));
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
 
 // The whitespace-separated tokens of a text head, '#' comments skipped.
 std::vector<std::string> HeadTokens(const std::string& head, size_t count) {
@@ -115,18 +88,6 @@ Prechecked PrecheckAssimp(const std::string& path, const LoadOptions&) {
 }
 
 }  // namespace
-
-const std::vector<std::string>& AssimpExtensions() {
-  // Built once: the importer registers every format, which is not free, and the list
-  // cannot change while the process runs.
-  static const std::vector<std::string> extensions = ReadExtensionList();
-  return extensions;
-}
-
-std::string AssimpVersion() {
-  return Str(aiGetVersionMajor()) + "." + Str(aiGetVersionMinor()) + "." +
-         Str(aiGetVersionPatch());
-}
 
 // Its extensions are assimp's, known only at run time (AssimpExtensions), so the span
 // is empty and the loader asks AssimpExtensions once no direct reader took the file.

@@ -27,6 +27,7 @@
 #include "fastshade/mesh.h"
 #include "geometry/weld.h"
 #include "io/ai_vector.h"
+#include "io/importers.h"
 #include "io/model_reader.h"
 #include "io/reader_util.h"
 
@@ -328,6 +329,8 @@ Mesh MergeInstances(const std::string& path, const aiScene* scene, const LoadOpt
 
 }  // namespace
 
+namespace importers {
+
 Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
   // No DefaultLogger is created: assimp then logs to its NullLogger, so nothing but our
   // error reaches stdout/stderr.
@@ -378,13 +381,11 @@ Mesh ReadWithAssimp(const std::string& path, const LoadOptions& options) {
   return mesh;
 }
 
-}  // namespace fastshade::io
-
-namespace fastshade::detail {
-
 bool AssimpMayOpen(const std::string& model, const std::string& file) {
-  const io::ModelIOSystem files(model, std::nullopt);
+  const ModelIOSystem files(model, std::nullopt);
   return files.Exists(file.c_str());
 }
 
-}  // namespace fastshade::detail
+}  // namespace importers
+
+}  // namespace fastshade::io

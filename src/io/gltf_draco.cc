@@ -8,6 +8,8 @@
 #include <memory>
 #include <new>
 
+#include "io/importers.h"
+
 namespace fastshade::io {
 
 namespace {
@@ -50,8 +52,8 @@ bool CopyAttribute(const draco::PointAttribute& attribute, uint64_t points, cons
 
 }  // namespace
 
-std::string DecodeDracoMesh(std::span<const uint8_t> bytes, std::span<const DracoAttributeRequest> requests,
-                            DracoMesh* mesh) {
+std::string importers::DecodeDracoMesh(std::span<const uint8_t> bytes,
+                                       std::span<const DracoAttributeRequest> requests, DracoMesh* mesh) {
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   draco::Decoder decoder;

@@ -23,6 +23,13 @@
 // normals). The tests hold the three to the same mesh (tests/test_loaders.cc,
 // tests/test_obj_reader.cc).
 
+// assimp's number parser is header-only but for one call: a warning to assimp's logger on
+// an integer part that overflows 64 bits. The library does not link assimp (its importers
+// are a module, io/importers.h), and assimp's own import logs to its NullLogger, since no
+// DefaultLogger is ever created: so the warning is dropped here, changing nothing.
+#include <assimp/DefaultLogger.hpp>
+#undef ASSIMP_LOG_WARN
+#define ASSIMP_LOG_WARN(...) ((void)0)
 #include <assimp/fast_atof.h>
 #include <assimp/types.h>  // aiVector3D and the matrices, with their inline operators
 #include <fcntl.h>

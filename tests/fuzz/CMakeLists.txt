@@ -9,6 +9,7 @@ function(fastshade_add_fuzzer name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE fastshade fastshade_flags)
+  add_dependencies(${name} fastshade_importers)  # loaded at run time for assimp's formats and draco
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
