@@ -7,7 +7,7 @@ source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build_dir" --prefix "$work/prefix" > "$work/install.log"
-# A sanitizer build's static library needs its runtime in the consumer's link as well.
+# A sanitizer build's library needs its runtime in the consumer's link as well.
 flags=()
 cache="$build_dir/CMakeCache.txt"
 if grep -q "^FASTSHADE_SANITIZE:BOOL=ON" "$cache"; then
