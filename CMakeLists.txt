@@ -12,6 +12,7 @@ endif()
 option(FASTSHADE_WERROR "Treat warnings as errors" OFF)
 option(FASTSHADE_BUILD_TESTS "Build the tests" ON)
 option(FASTSHADE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(FASTSHADE_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 option(FASTSHADE_SANITIZE "Build with ASan+UBSan" OFF)
 option(FASTSHADE_TSAN "Build with ThreadSanitizer" OFF)
 option(FASTSHADE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan+UBSan)" OFF)
@@ -91,6 +92,7 @@ add_library(fastshade SHARED
   src/render/triangle_stage.cc
   src/render/tile_worker.cc
   src/render/renderer.cc
+  src/render/overrides.cc
   src/io/model_loader.cc src/io/reader_util.cc src/io/obj_reader.cc
   src/io/ply_reader.cc src/io/stl_reader.cc src/io/gltf_reader.cc src/io/assimp_formats.cc
   src/io/gltf_mesh.cc src/io/importers.cc
@@ -160,6 +162,16 @@ configure_package_config_file(cmake/fastshadeConfig.cmake.in ${CMAKE_CURRENT_BIN
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fastshadeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fastshadeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fastshadeConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fastshade)
+
+# Debian's python3, for which python3-numpy and the rest are packaged, over an interpreter
+# earlier on PATH (pyenv, a venv) unless one is named with -DPython3_EXECUTABLE.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+if(FASTSHADE_BUILD_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
+  add_subdirectory(python)
+endif()
 
 if(FASTSHADE_BUILD_TESTS)
   enable_testing()

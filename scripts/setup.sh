@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One-step set-up on Debian 12: installs every dependency from Debian's packages, builds
 # fastshade in release mode, installs it into /usr/local (the command, the library with its
-# headers and CMake package, the plot scripts, the desktop thumbnailer and its MIME types) and renders the built-in scene to
+# headers and CMake package, the Python module, the plot scripts, the desktop thumbnailer and
+# its MIME types) and renders the built-in scene to
 # fastshade.png with the installed command.
 #   bash scripts/setup.sh            # deps + build + render
 #   bash scripts/setup.sh --deps     # only the packages (what CI and the tests need)
@@ -23,6 +24,7 @@ PACKAGES=(
   bubblewrap shared-mime-info  # the thumbnailer test: the installed entry in a sandbox, as GNOME runs it
   clang-14 libclang-rt-14-dev
   python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
 )
 
 SUDO=""
@@ -44,4 +46,5 @@ $SUDO cmake --install build/release --prefix /usr/local
 # The MIME types of share/mime/packages/fastshade.xml (PLY, Collada, FBX, ...) for the desktop's thumbnails.
 $SUDO update-mime-database /usr/local/share/mime
 /usr/local/bin/fastshade render -o fastshade.png
+/usr/bin/python3 -c "import fastshade" || { echo "setup: the installed Python module does not import" >&2; exit 1; }
 echo "Installed fastshade into /usr/local; rendered the built-in scene to $(pwd)/fastshade.png"

@@ -81,3 +81,11 @@ layer check failed: 7 problem")
 add_test(NAME thumbnailer_sandbox
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/thumbnailer_sandbox.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(thumbnailer_sandbox PROPERTIES TIMEOUT 300)
+
+# --- the Python module (python/tests, pytest): the build's package, against the command ---
+if(FASTSHADE_BUILD_PYTHON)
+  add_test(NAME python_tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_tests PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;FASTSHADE_CLI=$<TARGET_FILE:fastshade_cli>;FASTSHADE_TEST_DATA=${FASTSHADE_TEST_DATA}")
+endif()

@@ -51,4 +51,12 @@ class Error : public std::runtime_error {
   explicit Error(const char* message) : Error(std::string(message)) {}
 };
 
+// A setting that cannot work (an option out of range, a method the shading model lacks,
+// two settings that contradict each other), as opposed to a file that cannot be read: the
+// command line exits with status 2 for it, the Python module raises ValueError.
+class UsageError : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace fastshade

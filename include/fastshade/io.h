@@ -64,6 +64,9 @@ void AddModel(Scene& scene, Mesh mesh, const Transform& transform, const std::op
 // area front-facing: an open mesh seen from behind) gets both sides drawn and lit (cull
 // none, two_sided), so that it is not culled to an empty picture.
 Scene SceneFromModel(const std::string& path, const LoadOptions& options = {});
+// The same for a mesh already in memory (the Python module's numpy arrays), validated first;
+// `source` names it in messages.
+Scene SceneFromMesh(Mesh mesh, const std::string& source);
 
 // The Utah teapot, tessellated from its 32 public-domain Bezier patches with `segments`
 // steps per patch side, with analytic normals. Object space: z up as in the original

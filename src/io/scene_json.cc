@@ -541,11 +541,24 @@ void AddModel(Scene& scene, Mesh mesh, const Transform& transform, const std::op
   for (MaterialPart& part : SplitByMaterial(mesh, Material{})) add(std::move(part.mesh), part.material);
 }
 
-Scene SceneFromModel(const std::string& path, const LoadOptions& options) {
+namespace {
+
+Scene SceneOfValidMesh(Mesh mesh, const std::string& source) {
   Scene scene;  // automatic camera, one default light, the file's materials or the default
-  AddModel(scene, LoadModel(path, options), Transform{}, std::nullopt, path);
+  AddModel(scene, std::move(mesh), Transform{}, std::nullopt, source);
   DrawSidesForAutoView(scene);  // an open mesh seen from behind is not culled away
   return scene;
+}
+
+}  // namespace
+
+Scene SceneFromModel(const std::string& path, const LoadOptions& options) {
+  return SceneOfValidMesh(LoadModel(path, options), path);  // LoadModel validated it
+}
+
+Scene SceneFromMesh(Mesh mesh, const std::string& source) {
+  ValidateMesh(mesh, source);
+  return SceneOfValidMesh(std::move(mesh), source);
 }
 
 }  // namespace fastshade

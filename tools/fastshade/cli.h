@@ -10,49 +10,17 @@
 #include <vector>
 
 #include "fastshade/fastshade.h"
+#include "fastshade/overrides.h"
 
 namespace fastshade::cli {
-
-// Settings common to `render` and `bench` that override the scene.
-struct SceneOverrides {
-  std::string input;  // SCENE.json, a model file, or empty for the built-in scene
-  int width = 0, height = 0;  // --size WIDTHxHEIGHT; 0: the scene's
-  std::optional<ShadingModel> shading;
-  std::string method;
-  std::string specular;                    // --specular NAME[:PARAM]
-  std::optional<float> specularTolerance;  // --specular-tolerance
-  std::optional<float> tolerance;          // --tolerance (Phong methods)
-  std::optional<float> shininess;
-  std::vector<float> background;  // --background R,G,B; empty: the scene's
-  std::optional<BackgroundMode> backgroundMode;  // --background transparent (or R,G,B: opaque)
-  std::optional<int> samples;                    // --samples N
-  std::vector<float> color;                      // --color R,G,B; empty: the file's or the scene's
-  std::optional<CullMode> cull;
-  bool twoSided = false;
-  bool perspectiveCorrect = false;
-  bool orthographic = false;  // --orthographic
-  bool adaptive = false;  // --adaptive (METHODS.md §9)
-  // The automatic camera: --view PRESET, then --azimuth/--elevation over it; --zoom; --up.
-  std::string view;
-  std::optional<float> azimuth, elevation, zoom;
-  std::optional<UpAxis> up;
-  float creaseAngle = 180.0f;
-  size_t maxTriangles = LoadOptions{}.max_triangles;  // budget for the whole scene
-  size_t maxFaceVertices = LoadOptions{}.max_face_vertices;
-  // Where the loaders' warnings go (LoadOptions::warning); empty: stderr.
-  std::function<void(const std::string&)> warning;
-};
 
 // `fastshade render`'s samples per pixel where neither the scene nor --samples sets them:
 // smooth edges by default, at about 4 one-sample frames (docs/PERFORMANCE.md).
 inline constexpr int kRenderSamples = 4;
 
 // A command-line usage error (exit status 2), as opposed to a failure (status 1).
-struct UsageError : Error {
-  using Error::Error;
-};
-
-Scene LoadSceneWithOverrides(const SceneOverrides& o);
+using UsageError = fastshade::UsageError;
+using SceneOverrides = fastshade::SceneOverrides;
 
 // Fails early on an output path that cannot work: an unknown extension (a usage error,
 // where the format comes from it), a directory, or a directory that does not exist.

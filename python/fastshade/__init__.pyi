@@ -1,0 +1,39 @@
+from os import PathLike
+from typing import Any, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+class Error(RuntimeError): ...
+
+class Mesh:
+    def __init__(self, vertices: npt.ArrayLike, faces: npt.ArrayLike, normals: Optional[npt.ArrayLike] = ...,
+                 colors: Optional[npt.ArrayLike] = ..., crease_angle: float = ...) -> None: ...
+    @property
+    def vertices(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def faces(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def normals(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def colors(self) -> Optional[npt.NDArray[np.float32]]: ...
+
+_Model = Union[None, str, PathLike, dict, Mesh, Any]
+_RGB = Sequence[float]
+
+def render(model: _Model = ..., *, size: Optional[Tuple[int, int]] = ..., shading: Optional[str] = ...,
+           method: Optional[str] = ..., specular: Optional[str] = ..., samples: Optional[int] = ...,
+           background: Union[None, str, _RGB] = ..., color: Optional[_RGB] = ..., shininess: Optional[float] = ...,
+           view: Optional[str] = ..., azimuth: Optional[float] = ..., elevation: Optional[float] = ...,
+           zoom: Optional[float] = ..., up: Optional[str] = ..., orthographic: Optional[bool] = ...,
+           two_sided: Optional[bool] = ..., cull: Optional[str] = ..., crease_angle: Optional[float] = ...,
+           max_triangles: Optional[int] = ..., threads: int = ...) -> npt.NDArray[np.uint8]: ...
+
+class Renderer:
+    def __init__(self, **settings: Any) -> None: ...
+    def render(self, model: _Model = ..., **overrides: Any) -> npt.NDArray[np.uint8]: ...
+
+def load(path: Union[str, PathLike], *, crease_angle: Optional[float] = ...,
+         max_triangles: Optional[int] = ...) -> Mesh: ...
+def save(image: npt.ArrayLike, path: Union[str, PathLike]) -> None: ...
+def simd_target() -> str: ...
