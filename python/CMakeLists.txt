@@ -10,7 +10,7 @@ add_dependencies(fastshade_python fastshade_importers)
 set_target_properties(fastshade_python PROPERTIES OUTPUT_NAME _fastshade
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fastshade)
 
-set(FASTSHADE_PYTHON_FILES fastshade/__init__.py fastshade/__init__.pyi fastshade/py.typed)
+set(FASTSHADE_PYTHON_FILES fastshade/__init__.py fastshade/__init__.pyi fastshade/py.typed fastshade/batch.py)
 foreach(f ${FASTSHADE_PYTHON_FILES})
   configure_file(${f} ${CMAKE_CURRENT_BINARY_DIR}/${f} COPYONLY)
 endforeach()

@@ -290,6 +290,12 @@ py::array RenderScene(Scene scene, const Settings& settings, Image* into) {
 
 PYBIND11_MODULE(_fastshade, m) {
   m.doc() = "fastshade's library: see the fastshade package for the documented functions";
+  // numpy's C API is looked up once, by a function-local static in pybind11 that imports
+  // numpy: done here, while the import holds the GIL on one thread. Done first in a worker
+  // thread instead, it deadlocks with another thread that holds the GIL and waits for the
+  // same static (two renders finishing at once in a thread pool).
+  py::module_::import("numpy");
+  (void)py::array_t<uint8_t>(0);
   py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
   // After Error: pybind11 tries the newest translator first, so UsageError, an Error, is
   // a ValueError (a setting that cannot work with this model or scene).
@@ -403,6 +409,11 @@ PYBIND11_MODULE(_fastshade, m) {
       py::arg("image"), py::arg("path"));
 
   m.def("_simd_target", [] { return ActiveSimdTarget(); });
+  m.def("_model_extensions", [] {
+    std::vector<std::string> extensions;
+    for (const ModelFormat& f : ModelFormats()) extensions.push_back(f.extension);
+    return extensions;
+  });
 }
 
 }  // namespace fastshade::python
