@@ -753,7 +753,8 @@ TEST_F(BatchTest, AWorkerThatDiesIsReportedAndReplaced) {
   const auto lines = Report(report);
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_EQ(lines.at("a_slow.json")["status"], "failed");
-  EXPECT_THAT(lines.at("a_slow.json")["error"].get<std::string>(), HasSubstr("signal 11"));
+  // SIGSEGV itself, or SIGABRT where a sanitizer's handler catches it and aborts.
+  EXPECT_THAT(lines.at("a_slow.json")["error"].get<std::string>(), HasSubstr("the renderer died (signal "));
   EXPECT_EQ(lines.at("c.stl")["status"], "ok");
 }
 
