@@ -25,6 +25,7 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev
   python3-matplotlib
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
+  python3-distributed  # fastshade.batch on Dask
 )
 
 SUDO=""
