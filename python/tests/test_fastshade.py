@@ -168,9 +168,10 @@ def test_bad_meshes_name_the_argument():
 
 def test_the_gil_is_released_while_a_frame_renders():
     """Python code runs in another thread while render() works. A counter thread advances
-    only while it holds the GIL; the count read just before and just after the render
-    differs by far more than a thread switch interval's worth of counting (5 ms, after
-    which a thread waiting for the GIL forces a switch) when render releases it."""
+    only while it holds the GIL. Held by render() for the whole call, the GIL would let it
+    count for at most a thread switch interval (5 ms, after which a thread waiting for the
+    GIL forces a switch) of a render that takes hundreds of milliseconds; released, it
+    counts for most of the render (the render's thread and the counter share the cores)."""
     done = threading.Event()
     count = [0]
 
@@ -183,8 +184,8 @@ def test_the_gil_is_released_while_a_frame_renders():
     try:
         time_before = time.perf_counter()
         before = count[0]
-        # Long enough to see: 1920x1080 with 16 samples on one thread (about a second).
-        fastshade.render(STL, size=(1920, 1080), samples=16, threads=1)
+        # 4096x4096 with 16 samples on one thread: 0.5 s or more on any machine.
+        fastshade.render(STL, size=(4096, 4096), samples=16, threads=1)
         during = count[0] - before
         seconds = time.perf_counter() - time_before
         # The counter's own rate, alone, over 0.2 s.
@@ -194,10 +195,8 @@ def test_the_gil_is_released_while_a_frame_renders():
     finally:
         done.set()
         t.join()
-    # Held for the whole render, the GIL would let the counter run for at most a few switch
-    # intervals; released, it runs for most of the render.
-    assert during > 0.3 * rate * seconds, (during, rate, seconds)
-    assert during > 20 * 0.005 * rate, (during, rate)
+    assert seconds > 0.1, seconds  # long enough that 5 ms is a small part of it
+    assert during > 0.5 * rate * seconds, (during, rate, seconds)
 
 
 def test_two_renders_in_two_threads_give_their_own_pictures():
