@@ -14,7 +14,7 @@
 namespace fastshade {
 
 struct SceneOverrides {
-  std::string input;  // SCENE.json, a model file, or empty for the built-in scene
+  std::string input;          // SCENE.json, a model file, or empty for the built-in scene
   int width = 0, height = 0;  // --size WIDTHxHEIGHT; 0: the scene's
   std::optional<ShadingModel> shading;
   std::string method;
@@ -22,7 +22,7 @@ struct SceneOverrides {
   std::optional<float> specularTolerance;  // --specular-tolerance
   std::optional<float> tolerance;          // --tolerance (Phong methods)
   std::optional<float> shininess;
-  std::vector<float> background;  // --background R,G,B; empty: the scene's
+  std::vector<float> background;                 // --background R,G,B; empty: the scene's
   std::optional<BackgroundMode> backgroundMode;  // --background transparent (or R,G,B: opaque)
   std::optional<int> samples;                    // --samples N
   std::vector<float> color;                      // --color R,G,B; empty: the file's or the scene's
@@ -30,7 +30,7 @@ struct SceneOverrides {
   bool twoSided = false;
   bool perspectiveCorrect = false;
   bool orthographic = false;  // --orthographic
-  bool adaptive = false;  // --adaptive (METHODS.md §9)
+  bool adaptive = false;      // --adaptive (METHODS.md §9)
   // The automatic camera: --view PRESET, then --azimuth/--elevation over it; --zoom; --up.
   std::string view;
   std::optional<float> azimuth, elevation, zoom;
@@ -41,7 +41,6 @@ struct SceneOverrides {
   // Where the loaders' warnings go (LoadOptions::warning); empty: stderr.
   std::function<void(const std::string&)> warning;
 };
-
 
 // Where a scene came from: a model (a file or a mesh) gets the automatic light, which
 // turns with the view; a scene file's lights stay where the scene puts them.

@@ -63,8 +63,8 @@ std::vector<Vec3> Vectors(const py::handle& value, const std::string& argument, 
   const py::array a = Checked(value, argument, Kind::kReal, {3});
   const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
   if (expectRows != size_t(-1) && size_t(f.shape(0)) != expectRows)
-    BadValue(argument, "expected " + std::to_string(expectRows) + " rows (one per vertex), got " +
-                           std::to_string(f.shape(0)));
+    BadValue(argument,
+             "expected " + std::to_string(expectRows) + " rows (one per vertex), got " + std::to_string(f.shape(0)));
   std::vector<Vec3> out(size_t(f.shape(0)));
   const float* in = f.data();
   for (size_t i = 0; i < out.size(); ++i) out[i] = {in[3 * i], in[3 * i + 1], in[3 * i + 2]};
@@ -74,8 +74,8 @@ std::vector<Vec3> Vectors(const py::handle& value, const std::string& argument, 
   return out;
 }
 
-Mesh MakeMesh(const py::handle& vertices, const py::handle& faces, const py::handle& normals,
-              const py::handle& colors, float creaseAngle) {
+Mesh MakeMesh(const py::handle& vertices, const py::handle& faces, const py::handle& normals, const py::handle& colors,
+              float creaseAngle) {
   Mesh mesh;
   mesh.positions = Vectors(vertices, "vertices", size_t(-1));
   const py::array fa = Checked(faces, "faces", Kind::kIndex, {3});
@@ -139,7 +139,8 @@ T Get(const py::dict& d, const char* key, const char* type) {
   try {
     return d[key].cast<T>();
   } catch (const py::cast_error&) {
-    BadType(key, std::string("expected ") + type + ", got " + std::string(py::str(py::type::of(d[key]).attr("__name__"))));
+    BadType(key,
+            std::string("expected ") + type + ", got " + std::string(py::str(py::type::of(d[key]).attr("__name__"))));
   }
 }
 
@@ -312,29 +313,25 @@ PYBIND11_MODULE(_fastshade, m) {
 
   py::class_<Mesh>(m, "Mesh")
       .def(py::init([](const py::handle& vertices, const py::handle& faces, const py::handle& normals,
-                       const py::handle& colors, float creaseAngle) {
-             return MakeMesh(vertices, faces, normals, colors, creaseAngle);
-           }),
+                       const py::handle& colors,
+                       float creaseAngle) { return MakeMesh(vertices, faces, normals, colors, creaseAngle); }),
            py::arg("vertices"), py::arg("faces"), py::arg("normals") = py::none(), py::arg("colors") = py::none(),
            py::arg("crease_angle") = 180.0f)
-      .def_property_readonly(
-          "vertices",
-          [](py::object self) {
-            const Mesh& mesh = self.cast<const Mesh&>();
-            return View(&mesh.positions.data()->x, mesh.positions.size(), 3, self);
-          })
-      .def_property_readonly(
-          "faces",
-          [](py::object self) {
-            const Mesh& mesh = self.cast<const Mesh&>();
-            return View(mesh.indices.data(), mesh.TriangleCount(), 3, self);
-          })
-      .def_property_readonly(
-          "normals",
-          [](py::object self) {
-            const Mesh& mesh = self.cast<const Mesh&>();
-            return View(&mesh.normals.data()->x, mesh.normals.size(), 3, self);
-          })
+      .def_property_readonly("vertices",
+                             [](py::object self) {
+                               const Mesh& mesh = self.cast<const Mesh&>();
+                               return View(&mesh.positions.data()->x, mesh.positions.size(), 3, self);
+                             })
+      .def_property_readonly("faces",
+                             [](py::object self) {
+                               const Mesh& mesh = self.cast<const Mesh&>();
+                               return View(mesh.indices.data(), mesh.TriangleCount(), 3, self);
+                             })
+      .def_property_readonly("normals",
+                             [](py::object self) {
+                               const Mesh& mesh = self.cast<const Mesh&>();
+                               return View(&mesh.normals.data()->x, mesh.normals.size(), 3, self);
+                             })
       .def_property_readonly("colors",
                              [](py::object self) -> py::object {
                                const Mesh& mesh = self.cast<const Mesh&>();

@@ -45,8 +45,11 @@ std::string AssimpVersion() {
 
 extern "C" __attribute__((visibility("default"))) const fastshade::io::ImporterTable* fastshade_importers() {
   namespace m = fastshade::io::importers;
-  static constexpr fastshade::io::ImporterTable kTable{fastshade::io::kImportersVersion, m::ReadWithAssimp,
-                                                       m::AssimpExtensions,           m::AssimpVersion,
-                                                       m::AssimpMayOpen,              m::DecodeDracoMesh};
+  static constexpr fastshade::io::ImporterTable kTable{fastshade::io::kImportersVersion,
+                                                       m::ReadWithAssimp,
+                                                       m::AssimpExtensions,
+                                                       m::AssimpVersion,
+                                                       m::AssimpMayOpen,
+                                                       m::DecodeDracoMesh};
   return &kTable;
 }

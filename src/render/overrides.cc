@@ -88,7 +88,8 @@ void ApplyOverrides(Scene& scene, const SceneOverrides& o, SceneSource source) {
                                  : o.azimuth     ? "--azimuth"
                                  : o.elevation   ? "--elevation"
                                                  : "--zoom") +
-                     ": " + (o.input.empty() ? std::string("the scene") : o.input) + " sets its own camera; the view options place the automatic camera");
+                     ": " + (o.input.empty() ? std::string("the scene") : o.input) +
+                     " sets its own camera; the view options place the automatic camera");
   if (!o.view.empty()) scene.view = *ParseViewPreset(o.view);  // the validator checked the name
   if (o.azimuth) scene.view.azimuth_deg = *o.azimuth;
   if (o.elevation) scene.view.elevation_deg = *o.elevation;

@@ -15,8 +15,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +22,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
@@ -184,8 +183,8 @@ bool UpToDate(const BatchFile& f) {
 struct Worker {
   pid_t pid = -1;
   int commands = -1, answers = -1;
-  std::string pending;       // answer bytes read so far
-  long file = -1;            // the file it renders, or -1: idle
+  std::string pending;  // answer bytes read so far
+  long file = -1;       // the file it renders, or -1: idle
   Clock::time_point started;
 };
 
@@ -290,9 +289,12 @@ int RunBatch(const BatchOptions& o) {
     const std::string name = f.input.lexically_relative(root).string();
     progress.Finished(name, status, error, ms);
     if (report) {
-      nlohmann::json line{{"file", f.input.string()}, {"output", f.output.string()}, {"status", ToString(status)},
+      nlohmann::json line{{"file", f.input.string()},
+                          {"output", f.output.string()},
+                          {"status", ToString(status)},
                           {"error", error.empty() ? nlohmann::json(nullptr) : nlohmann::json(error)},
-                          {"ms", std::round(ms * 100) / 100}, {"warnings", warnings}};
+                          {"ms", std::round(ms * 100) / 100},
+                          {"warnings", warnings}};
       std::fprintf(report, "%s\n", line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
       std::fflush(report);
     }
@@ -401,8 +403,9 @@ int RunBatch(const BatchOptions& o) {
           if (!answer.is_discarded() && answer.contains("warnings"))
             warnings = answer["warnings"].get<std::vector<std::string>>();
           record(f, ok ? Status::kOk : Status::kFailed,
-                 ok ? "" : answer.is_discarded() ? f.input.string() + ": the worker's answer is garbled"
-                                                 : answer.value("error", "failed"),
+                 ok                      ? ""
+                 : answer.is_discarded() ? f.input.string() + ": the worker's answer is garbled"
+                                         : answer.value("error", "failed"),
                  ms, warnings);
           w.file = -1;
           give(w);
@@ -413,7 +416,8 @@ int RunBatch(const BatchOptions& o) {
           const int status = stop(w, false);
           std::string why = "the renderer died";
           if (WIFSIGNALED(status))
-            why += std::string(" (signal ") + std::to_string(WTERMSIG(status)) + ": " + strsignal(WTERMSIG(status)) + ")";
+            why +=
+                std::string(" (signal ") + std::to_string(WTERMSIG(status)) + ": " + strsignal(WTERMSIG(status)) + ")";
           else if (WIFEXITED(status))
             why += " (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
           removeTemporary(f, pid);

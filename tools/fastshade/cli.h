@@ -97,8 +97,8 @@ struct BatchOptions {
   std::string outDir;
   std::string fromList;  // a file of input paths, one a line ('#' comments)
   bool recursive = false;
-  bool skipExisting = false;  // a file whose PNG is not older than it is skipped
-  std::string report;         // JSON lines: file, output, status, error, ms, warnings
+  bool skipExisting = false;           // a file whose PNG is not older than it is skipped
+  std::string report;                  // JSON lines: file, output, status, error, ms, warnings
   int shardIndex = 0, shardCount = 1;  // --shard I/N: the files i with i % N == I
   int jobs = 0;                        // worker processes; 0: one per CPU
   int threads = 1;                     // render threads of each worker
@@ -135,7 +135,7 @@ struct BenchAllOptions {
   std::vector<float> tolerances{1.0f / 255.0f};
 };
 
-int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmup, bool json,
-             bool scalarReference, const BenchAllOptions& all = {});
+int RunBench(const SceneOverrides& overrides, int threads, int frames, int warmup, bool json, bool scalarReference,
+             const BenchAllOptions& all = {});
 
 }  // namespace fastshade::cli

@@ -129,8 +129,8 @@ enum class InputArgument { kOne, kNone };
 void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o, InputArgument input = InputArgument::kOne) {
   if (input == InputArgument::kOne)
     cmd->add_option("input", o->input,
-                  "Scene file (.json) or model file (.obj .ply .stl .gltf .glb .fbx .dae .3ds ..., every "
-                  "format assimp imports: `fastshade formats` lists them); none: the built-in teapot scene");
+                    "Scene file (.json) or model file (.obj .ply .stl .gltf .glb .fbx .dae .3ds ..., every "
+                    "format assimp imports: `fastshade formats` lists them); none: the built-in teapot scene");
   cmd->add_option_function<std::string>(
          "--size", [o](const std::string& text) { ParseImageSize(text, &o->width, &o->height); },
          "Image size WIDTHxHEIGHT")
@@ -259,8 +259,9 @@ int main(int argc, char** argv) {
   render->add_flag("--timings", timings, "Print load, render and encode times to stderr");
   render->add_flag("--scalar-reference", renderScalar, "Use the scalar reference kernels instead of SIMD");
   double renderTimeout = 0;
-  render->add_option("--timeout", renderTimeout,
-                     "Give up after this many seconds: exit 1, no output file (default 0: no limit)")
+  render
+      ->add_option("--timeout", renderTimeout,
+                   "Give up after this many seconds: exit 1, no output file (default 0: no limit)")
       ->check(Rule(CLI::NonNegativeNumber, "must be 0 (no limit) or more seconds"));
 
   cli::ThumbnailOptions thumbOpts;
