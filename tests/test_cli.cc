@@ -486,23 +486,37 @@ TEST_F(CliTest, ThumbnailReadsFileUris) {
   const std::string out = " " + (dir_ / "never.png").string();
   ExpectFailure("thumbnail file://elsewhere/x.obj" + out, 2, {"file://elsewhere/x.obj", "this machine"});
   ExpectFailure("thumbnail file:///x%2.obj" + out, 2, {"file:///x%2.obj", "hex"});
+  ExpectFailure("thumbnail http://example.com/x.stl" + out, 2, {"http://example.com/x.stl", "only file://"});
   ExpectFailure("thumbnail " + Data("bad/truncated_binary.stl") + out, 1, {"truncated_binary.stl"});
   EXPECT_FALSE(fs::exists(dir_ / "never.png"));
 }
 
 // STL and 3MF are Z-up unless --up says otherwise; the rest Y-up: the thumbnail of an STL
-// is the render with --up +Z.
+// is the render with --up +Z (and the thumbnail's crease angle, 60 degrees). A URL of
+// another scheme is refused as one.
 TEST_F(CliTest, ThumbnailTakesTheUpAxisOfTheFormat) {
+  // A tall spike along +Z (a cube would look the same either way up).
+  const fs::path spike = dir_ / "spike.stl";
+  {
+    std::ofstream out(spike);
+    const char* v[4] = {"0 0 0", "1 0 0", "0 1 0", "0.3 0.3 3"};
+    const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+    out << "solid spike\n";
+    for (const auto& f : faces)
+      out << " facet normal 0 0 0\n  outer loop\n   vertex " << v[f[0]] << "\n   vertex " << v[f[1]]
+          << "\n   vertex " << v[f[2]] << "\n  endloop\n endfacet\n";
+    out << "endsolid spike\n";
+  }
   const fs::path thumb = dir_ / "thumb.png", zUp = dir_ / "z.png", yUp = dir_ / "y.png";
-  ASSERT_EQ(Run("thumbnail -s 48 " + Data("models/cube_binary.stl") + " " + thumb.string()).status, 0);
-  const std::string render = "render " + Data("models/cube_binary.stl") +
-                             " --size 48x48 --background transparent --samples 4 --view iso -o ";
+  ASSERT_EQ(Run("thumbnail -s 48 " + spike.string() + " " + thumb.string()).status, 0);
+  const std::string render = "render " + spike.string() +
+                             " --size 48x48 --background transparent --samples 4 --view iso --crease-angle 60 -o ";
   ASSERT_EQ(Run(render + zUp.string() + " --up +Z").status, 0);
   ASSERT_EQ(Run(render + yUp.string() + " --up +Y").status, 0);
   EXPECT_EQ(ReadImage(thumb.string()).rgb, ReadImage(zUp.string()).rgb);
   EXPECT_NE(ReadImage(thumb.string()).rgb, ReadImage(yUp.string()).rgb);
   const fs::path thumbY = dir_ / "thumb_y.png";
-  ASSERT_EQ(Run("thumbnail -s 48 --up +Y " + Data("models/cube_binary.stl") + " " + thumbY.string()).status, 0);
+  ASSERT_EQ(Run("thumbnail -s 48 --up +Y " + spike.string() + " " + thumbY.string()).status, 0);
   EXPECT_EQ(ReadImage(thumbY.string()).rgb, ReadImage(yUp.string()).rgb);
 }
 
@@ -535,6 +549,35 @@ TEST_F(CliTest, FifoInputsAreRefusedNotWaitedOn) {
     ExpectFailure("render " + fifo.string() + " -o " + (dir_ / "out.png").string(), 1, {name, "not a regular file"});
   }
   EXPECT_FALSE(fs::exists(dir_ / "out.png"));
+}
+
+// A box from a file without normals (cube_binary.stl's are all zero) keeps its edges in a
+// thumbnail: flat faces, so three colours, one a visible face (the viewer is at
+// infinity), make nearly all of its opaque pixels; smooth normals, render's default,
+// shade it all over.
+TEST_F(CliTest, ThumbnailKeepsTheEdgesOfABox) {
+  auto shareOfThreeColours = [](const Image& image) {
+    std::map<uint32_t, int> count;
+    int opaque = 0;
+    for (size_t i = 0; i < image.alpha.size(); ++i)
+      if (image.alpha[i] == 255) {
+        ++opaque;
+        ++count[uint32_t(image.rgb[i * 3]) << 16 | uint32_t(image.rgb[i * 3 + 1]) << 8 | image.rgb[i * 3 + 2]];
+      }
+    std::vector<int> n;
+    for (const auto& [colour, c] : count) n.push_back(c);
+    std::sort(n.rbegin(), n.rend());
+    n.resize(3, 0);
+    return double(n[0] + n[1] + n[2]) / std::max(opaque, 1);
+  };
+  const fs::path thumb = dir_ / "thumb.png", smooth = dir_ / "smooth.png";
+  ASSERT_EQ(Run("thumbnail -s 96 " + Data("models/cube_binary.stl") + " " + thumb.string()).status, 0);
+  ASSERT_EQ(Run("render " + Data("models/cube_binary.stl") +
+                " --size 96x96 --background transparent --samples 4 --view iso --up +Z -o " + smooth.string())
+                .status,
+            0);
+  EXPECT_GT(shareOfThreeColours(ReadImage(thumb.string())), 0.9);   // 0.985 here
+  EXPECT_LT(shareOfThreeColours(ReadImage(smooth.string())), 0.5);  // 0.107 here
 }
 
 // The time budget: past it, one error line, exit 1 and no file (nor a temporary one).

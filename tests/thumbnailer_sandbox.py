@@ -160,9 +160,9 @@ def main():
                     ref = os.path.join(work, f"ref-{name}.png")
                     subprocess.run([os.path.join(prefix, "bin/fastshade"), "render", src, "-o", ref, "--size",
                                     f"{SIZE}x{SIZE}", "--background", "transparent", "--samples", "4", "--view",
-                                    "iso", "--up", up], check=True)
+                                    "iso", "--up", up, "--crease-angle", "60"], check=True)
                     check(read_png(ref)[3] == rows, f"{label}: the pixels of render --view iso --up {up} "
-                                                    "--background transparent --samples 4")
+                                                    "--background transparent --samples 4 --crease-angle 60")
 
         # A broken file: non-zero exit, one line naming the problem, nothing written.
         broken = os.path.join(work, "broken.stl")

@@ -19,18 +19,20 @@ frame renders, so renders in Python threads run at the same time.
 import json
 import os
 
-from ._fastshade import Error, Mesh, _Image, _load, _render_input, _render_mesh, _render_scene_json, _save
-from ._fastshade import _simd_target
+from ._fastshade import Error, Mesh, _Image, _check_settings, _load, _render_input, _render_mesh, _render_scene_json
+from ._fastshade import _save, _simd_target
 
-__all__ = ["Error", "Mesh", "Renderer", "load", "render", "save", "simd_target"]
+__all__ = ["Error", "Mesh", "Renderer", "check_settings", "load", "render", "save", "simd_target"]
 
 
 def _as_mesh(model):
     """A fastshade.Mesh from an object with .vertices and .faces (trimesh, Open3D)."""
-    vertices = getattr(model, "vertices")
+    vertices = model.vertices
     faces = getattr(model, "faces", None)
     if faces is None:
-        faces = getattr(model, "triangles")  # Open3D's TriangleMesh
+        faces = getattr(model, "triangles", None)  # Open3D's TriangleMesh
+    if faces is None:
+        raise TypeError(f"model: a {type(model).__name__} with .vertices needs .faces (or .triangles) too")
     normals = getattr(model, "vertex_normals", None)
     colors = getattr(model, "vertex_colors", None)
     # Open3D gives empty Vector3dVectors where a mesh has none; trimesh computes normals.
@@ -65,7 +67,8 @@ def _render(model, settings, into):
 
 def render(model=None, *, size=None, shading=None, method=None, specular=None, samples=None, background=None,
            color=None, shininess=None, view=None, azimuth=None, elevation=None, zoom=None, up=None,
-           orthographic=None, two_sided=None, cull=None, crease_angle=None, max_triangles=None, threads=0):
+           orthographic=None, two_sided=None, cull=None, crease_angle=None, max_triangles=None, threads=0,
+           perspective_correct=None, adaptive=None, tolerance=None, specular_tolerance=None):
     """Renders `model` and returns the image as a numpy uint8 array.
 
     model: a model file's path (any format `fastshade formats` lists), a scene file (.json),
@@ -84,7 +87,10 @@ def render(model=None, *, size=None, shading=None, method=None, specular=None, s
     view: the automatic camera's preset: front, back, left, right, top, bottom, iso or
         three-quarter; azimuth and elevation (degrees) and zoom move it.
     up: the model's up axis, "+X", "-X", "+Y", "-Y", "+Z" or "-Z" ("+Z" for most STL).
-    orthographic, two_sided: bools; cull: "back" or "none".
+    orthographic, two_sided, perspective_correct: bools; cull: "back" or "none".
+    adaptive: the diffuse-only model where no highlight can show (docs/HIGHLIGHTS.md).
+    tolerance: the error in (0, 1] an accelerated Phong method may add; specular_tolerance
+        that of the specular evaluator (docs/PHONG.md, docs/SPECULAR.md).
     crease_angle: degrees for computed normals (default 180: smooth).
     max_triangles: refuse a model with more triangles.
     threads: render threads (0: all cores); the image is the same at any count.
@@ -96,8 +102,19 @@ def render(model=None, *, size=None, shading=None, method=None, specular=None, s
     settings = dict(size=size, shading=shading, method=method, specular=specular, samples=samples,
                     background=background, color=color, shininess=shininess, view=view, azimuth=azimuth,
                     elevation=elevation, zoom=zoom, up=up, orthographic=orthographic, two_sided=two_sided, cull=cull,
-                    crease_angle=crease_angle, max_triangles=max_triangles, threads=threads)
+                    crease_angle=crease_angle, max_triangles=max_triangles, threads=threads,
+                    perspective_correct=perspective_correct, adaptive=adaptive, tolerance=tolerance,
+                    specular_tolerance=specular_tolerance)
     return _render(model, settings, _Image())
+
+
+def check_settings(**settings):
+    """Raises the TypeError or ValueError that render(**settings) would, without rendering:
+    an unknown keyword or a bad value."""
+    for key in settings:
+        if key not in render.__kwdefaults__:
+            raise TypeError(f"render() got an unexpected keyword argument '{key}'")
+    _check_settings(settings)
 
 
 class Renderer:
@@ -113,17 +130,12 @@ class Renderer:
     """
 
     def __init__(self, **settings):
+        check_settings(**settings)  # a bad setting fails here, not at the first frame
         self._settings = dict(settings)
         self._image = _Image()
-        render_settings = render.__kwdefaults__
-        for key in settings:
-            if key not in render_settings:
-                raise TypeError(f"Renderer() got an unexpected keyword argument '{key}'")
 
     def render(self, model=None, **overrides):
-        for key in overrides:
-            if key not in render.__kwdefaults__:
-                raise TypeError(f"render() got an unexpected keyword argument '{key}'")
+        check_settings(**overrides)
         settings = dict(render.__kwdefaults__)
         settings.update(self._settings)
         settings.update(overrides)

@@ -7,10 +7,11 @@
 
 Each task loads and renders one file on a worker and the worker writes the PNG, so only
 the file names and the report travel. A failing file is reported, never stops the run; a
-rerun skips the files whose PNG is newer than the file. The same from a shell, with a
-progress bar:
+rerun skips the files whose PNG is newer than the file (skip_existing=False renders them
+all). The same from a shell, with a progress line (folders are walked recursively):
 
     python3 -m fastshade.batch models/ -o thumbs/ --size 256x256 [--scheduler tcp://HOST:8786]
+        [--report FILE] [--force]
 
 The output names are those of `fastshade batch`: OUTDIR/<path below the inputs' common
 folder>.png, the model's extension kept.
@@ -67,12 +68,12 @@ def output_names(files, out_dir):
     return [os.path.join(out_dir, os.path.relpath(f, root) + ".png") for f in files]
 
 
-def render_one(path, output, settings):
+def render_one(path, output, settings, skip_existing=True):
     """Renders one file to `output` (on a worker): a report entry, never an exception."""
     start = time.perf_counter()
     entry = {"file": path, "output": output, "status": "ok", "error": None}
     try:
-        if os.path.exists(output) and os.path.getmtime(output) >= os.path.getmtime(path):
+        if skip_existing and os.path.exists(output) and os.path.getmtime(output) >= os.path.getmtime(path):
             entry["status"] = "skipped"
         else:
             os.makedirs(os.path.dirname(output), exist_ok=True)
@@ -84,21 +85,28 @@ def render_one(path, output, settings):
     return entry
 
 
-def render_all(inputs, out_dir, *, size=(256, 256), client=None, report=None, recursive=True, progress=None,
-               threads_per_file=1, **settings):
-    """Renders every model file of `inputs` (files and folders) to a PNG under `out_dir`.
+def render_all(inputs, out_dir, *, size=(256, 256), client=None, report=None, recursive=True, skip_existing=True,
+               progress=None, threads_per_file=1, **settings):
+    """Renders every model file of `inputs` (a file or folder, or a list of them) to a PNG
+    under `out_dir`.
 
     client: a dask.distributed.Client: each file is a task on its workers. None: threads
         here (one per core).
+    skip_existing: skip a file whose PNG is newer than it (a rerun does only what is left).
     report: a path: the report is also written there as JSON lines.
     progress: called with (done, total, entry) as each file finishes.
     The other keyword arguments are fastshade.render()'s.
     Returns the report: one dict per file with file, output, status ("ok", "skipped",
     "failed"), error and ms, in the order of the sorted file list.
     """
-    files = collect(inputs, recursive=recursive)
-    outputs = output_names(files, out_dir)
+    if isinstance(inputs, (str, os.PathLike)):
+        inputs = [inputs]
     settings = dict(settings, size=size, threads=threads_per_file)
+    fastshade.check_settings(**settings)  # a bad setting fails once, before any file
+    files = collect(inputs, recursive=recursive)
+    if not files:
+        raise fastshade.Error("no model files in the inputs (`fastshade formats` lists the extensions)")
+    outputs = output_names(files, out_dir)
     entries = [None] * len(files)
     done = 0
 
@@ -111,7 +119,7 @@ def render_all(inputs, out_dir, *, size=(256, 256), client=None, report=None, re
 
     if client is not None:
         from dask.distributed import as_completed
-        futures = {client.submit(render_one, f, o, settings, pure=False): i
+        futures = {client.submit(render_one, f, o, settings, skip_existing, pure=False): i
                    for i, (f, o) in enumerate(zip(files, outputs))}
         for future in as_completed(futures):
             i = futures[future]
@@ -123,7 +131,8 @@ def render_all(inputs, out_dir, *, size=(256, 256), client=None, report=None, re
             finished(i, entry)
     else:
         with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-            futures = {pool.submit(render_one, f, o, settings): i for i, (f, o) in enumerate(zip(files, outputs))}
+            futures = {pool.submit(render_one, f, o, settings, skip_existing): i
+                       for i, (f, o) in enumerate(zip(files, outputs))}
             for future in concurrent.futures.as_completed(futures):
                 finished(futures[future], future.result())
     if report is not None:
@@ -140,6 +149,7 @@ def _main(argv=None):
     ap.add_argument("--size", default="256x256", help="WIDTHxHEIGHT")
     ap.add_argument("--scheduler", help="a Dask scheduler's address, tcp://HOST:PORT; none: threads here")
     ap.add_argument("--report", help="write the report as JSON lines")
+    ap.add_argument("--force", action="store_true", help="render every file, also those whose PNG is up to date")
     args = ap.parse_args(argv)
     try:
         w, h = (int(v) for v in args.size.lower().split("x"))
@@ -165,10 +175,13 @@ def _main(argv=None):
 
     try:
         entries = render_all(args.inputs, args.output_dir, size=(w, h), client=client, report=args.report,
-                             progress=progress)
-    except (FileNotFoundError, ValueError, TypeError) as e:
+                             progress=progress, skip_existing=not args.force)
+    except (ValueError, TypeError) as e:  # a bad setting: a usage error, as the command's
         sys.stderr.write(f"fastshade: {e}\n")
         return 2
+    except (FileNotFoundError, fastshade.Error) as e:  # a missing input: as the command's
+        sys.stderr.write(f"fastshade: error: {e}\n")
+        return 1
     if terminal:
         sys.stderr.write("\r\033[K")
     failed = sum(e["status"] == "failed" for e in entries)

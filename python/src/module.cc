@@ -165,7 +165,7 @@ Settings ParseSettings(const py::dict& kw) {
     if (v.is_none()) continue;
     const std::string key = py::str(k);
     if (key == "size") {
-      const auto size = Get<std::vector<int>>(kw, "size", "(width, height)");
+      const auto size = Get<std::vector<int>>(kw, "size", "(width, height), two integers");
       if (size.size() != 2) BadValue("size", "expected (width, height)");
       if (size[0] < 1 || size[1] < 1 || size[0] > kMaxImageSide || size[1] > kMaxImageSide)
         BadValue("size", "each side must be in [1, " + std::to_string(kMaxImageSide) + "]");
@@ -214,6 +214,14 @@ Settings ParseSettings(const py::dict& kw) {
       const auto name = Get<std::string>(kw, "up", "a string");
       o.up = ParseUpAxis(name);
       if (!o.up) BadValue("up", "expected +X, -X, +Y, -Y, +Z or -Z, got '" + name + "'");
+    } else if (key == "perspective_correct") {
+      o.perspectiveCorrect = Get<bool>(kw, "perspective_correct", "a bool");
+    } else if (key == "adaptive") {
+      o.adaptive = Get<bool>(kw, "adaptive", "a bool");
+    } else if (key == "tolerance" || key == "specular_tolerance") {
+      const float t = Get<float>(kw, key.c_str(), "a number");
+      if (!(t > 0 && t <= 1)) BadValue(key, "must be in (0, 1]");
+      (key == "tolerance" ? o.tolerance : o.specularTolerance) = t;
     } else if (key == "orthographic") {
       o.orthographic = Get<bool>(kw, "orthographic", "a bool");
     } else if (key == "two_sided") {
@@ -406,6 +414,8 @@ PYBIND11_MODULE(_fastshade, m) {
       py::arg("image"), py::arg("path"));
 
   m.def("_simd_target", [] { return ActiveSimdTarget(); });
+  // The settings' own checks, before any work (Renderer, batch.render_all).
+  m.def("_check_settings", [](const py::dict& kw) { ParseSettings(kw); }, py::arg("settings"));
   m.def("_model_extensions", [] {
     std::vector<std::string> extensions;
     for (const ModelFormat& f : ModelFormats()) extensions.push_back(f.extension);

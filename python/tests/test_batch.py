@@ -81,4 +81,29 @@ def test_the_command_line(models, tmp_path):
     check_report([json.loads(l) for l in open(tmp_path / "r.jsonl")], models, out)
     r = subprocess.run([sys.executable, "-m", "fastshade.batch", str(tmp_path / "missing"), "-o", str(out)],
                        capture_output=True, text=True)
-    assert r.returncode == 2 and "missing: no such file" in r.stderr
+    assert r.returncode == 1 and "missing: no such file" in r.stderr  # as `fastshade batch`
+    r = subprocess.run([sys.executable, "-m", "fastshade.batch", str(models), "-o", str(out), "--size", "0x5"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "size" in r.stderr and "rendered" not in r.stderr  # before any file
+
+
+def test_arguments_are_checked_before_any_file(models, tmp_path):
+    out = tmp_path / "out"
+    with pytest.raises(ValueError, match="shading"):
+        fastshade.batch.render_all([models], out, shading="bad")
+    with pytest.raises(TypeError, match="colour"):
+        fastshade.batch.render_all([models], out, colour=(1, 0, 0))
+    with pytest.raises(ValueError, match="threads"):
+        fastshade.batch.render_all([models], out, threads_per_file=-1)
+    assert not out.exists()  # nothing started
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with pytest.raises(fastshade.Error, match="no model files"):
+        fastshade.batch.render_all(empty, out)
+    # One folder as a string, not a list of characters.
+    entries = fastshade.batch.render_all(str(models / "a"), out, size=(16, 16))
+    assert [e["status"] for e in entries] == ["ok"]
+    # skip_existing=False renders again what is up to date.
+    again = fastshade.batch.render_all(str(models / "a"), out, size=(16, 16), skip_existing=False)
+    assert [e["status"] for e in again] == ["ok"]
+    assert [e["status"] for e in fastshade.batch.render_all(str(models / "a"), out)] == ["skipped"]

@@ -49,6 +49,8 @@ def test_settings_give_the_commands_bytes(tmp_path):
          ["--azimuth", "120", "--elevation", "-10", "--zoom", "1.5", "--orthographic"]),
         (dict(shininess=8, specular="schlick", background=(1, 1, 1)),
          ["--shininess", "8", "--specular", "schlick", "--background", "1,1,1"]),
+        (dict(method="slerp", tolerance=4 / 255, adaptive=True, perspective_correct=True),
+         ["--method", "slerp", "--tolerance", str(4 / 255), "--adaptive", "--perspective-correct"]),
     ]
     for kwargs, args in cases:
         image = fastshade.render(STL, size=(80, 60), **kwargs)
@@ -103,6 +105,8 @@ def test_renderer_keeps_settings_and_gives_the_same_frames():
     assert np.array_equal(r.render(CUBE), a)  # a frame is not changed by the one before
     with pytest.raises(TypeError, match="colour"):
         fastshade.Renderer(colour=(1, 0, 0))
+    with pytest.raises(ValueError, match="samples"):  # at once, not at the first frame
+        fastshade.Renderer(samples=5)
 
 
 def test_library_errors_are_fastshade_errors(tmp_path):
@@ -135,6 +139,8 @@ def test_library_errors_are_fastshade_errors(tmp_path):
     (dict(threads=-1), ValueError, "threads"),
     (dict(cull="front"), ValueError, "cull"),
     (dict(specular="nonsense"), ValueError, "specular"),
+    (dict(tolerance=2), ValueError, "tolerance"),
+    (dict(size=(10.5, 10)), TypeError, "two integers"),
 ])
 def test_bad_settings_name_the_argument(kwargs, error, words):
     with pytest.raises(error, match=words):
@@ -162,6 +168,8 @@ def test_bad_meshes_name_the_argument():
         fastshade.Mesh("abc", f)
     with pytest.raises(TypeError, match="model: expected a path"):
         fastshade.render(42)
+    with pytest.raises(TypeError, match="needs .faces"):
+        fastshade.render(types.SimpleNamespace(vertices=v))
     with pytest.raises(ValueError, match="image"):
         fastshade.save(np.zeros((4, 4), dtype=np.uint8), "x.png")
 

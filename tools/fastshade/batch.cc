@@ -137,6 +137,13 @@ bool UpToDate(const BatchFile& f) {
 // until the pipe closes. Runs in a forked child and never returns.
 [[noreturn]] void WorkerMain(const BatchOptions& o, const std::vector<BatchFile>& files, int commands, int answers) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the batch
+  // What a third-party importer prints itself (openddl-parser's "nullptr returned by
+  // creating DDLNode.") would land in the progress bar; the library's own warnings come
+  // through LoadOptions::warning into the report.
+  if (const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC); null >= 0) {
+    ::dup2(null, STDERR_FILENO);
+    ::close(null);
+  }
   uint32_t index = 0;
   for (;;) {
     ssize_t got = 0;

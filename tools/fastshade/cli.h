@@ -81,6 +81,7 @@ std::string InputPathFromArgument(const std::string& argument);
 UpAxis DefaultUpAxis(const std::string& input);
 
 // fastshade thumbnail: the freedesktop thumbnailer (thumbnail.cc).
+inline constexpr float kThumbnailCreaseAngle = 60.0f;
 struct ThumbnailOptions {
   std::string input, output;
   int size = 256;
@@ -88,6 +89,9 @@ struct ThumbnailOptions {
   std::optional<UpAxis> up;
   size_t maxTriangles = LoadOptions{}.max_triangles;
   int threads = 0;
+  // Computed normals (files without them) keep edges sharper than this: a box from a CAD
+  // or 3D-printing file stays a box, which smooth normals (render's 180) turn into a blob.
+  float creaseAngle = kThumbnailCreaseAngle;
 };
 int RunThumbnail(const ThumbnailOptions& options);
 

@@ -268,7 +268,7 @@ int main(int argc, char** argv) {
   CLI::App* thumbnail = app.add_subcommand(
       "thumbnail",
       "Desktop thumbnail (freedesktop: Exec=fastshade thumbnail -s %s %i %o): a SIZExSIZE PNG, transparent "
-      "background, anti-aliased, iso view, +Z up for STL and 3MF");
+      "background, anti-aliased, iso view, +Z up for STL and 3MF, edges over 60 degrees kept");
   thumbnail->add_option("input", thumbOpts.input, "Model file, scene file or file:// URI")->required();
   thumbnail->add_option("output", thumbOpts.output, "Output PNG (written as PNG whatever its extension)")->required();
   thumbnail->add_option("-s,--size", thumbOpts.size, "Side of the square thumbnail in pixels (default 256)")
@@ -289,6 +289,10 @@ int main(int argc, char** argv) {
   thumbnail->add_option("--max-triangles", thumbOpts.maxTriangles, "Refuse models with more triangles than this")
       ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
   thumbnail->add_option("--threads", thumbOpts.threads, "Worker threads (default 0: all cores)")->check(threadCount);
+  thumbnail
+      ->add_option("--crease-angle", thumbOpts.creaseAngle,
+                   "Crease angle in degrees for computed normals (default 60: a box keeps its edges)")
+      ->check(Rule(CLI::Range(0.0, 180.0), "must be in [0, 180] degrees"));
 
   cli::BatchOptions batchOpts;
   CLI::App* batch = app.add_subcommand(

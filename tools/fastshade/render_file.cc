@@ -59,7 +59,17 @@ void Watchdog::Disarm() {
 Watchdog::~Watchdog() { Disarm(); }
 
 std::string InputPathFromArgument(const std::string& argument) {
-  if (Lower(argument.substr(0, 7)) != "file://") return argument;
+  if (Lower(argument.substr(0, 7)) != "file://") {
+    // Another URI scheme (RFC 3986: a letter, then letters, digits, '+', '-' or '.') is
+    // not a file name with a colon in it.
+    const size_t colon = argument.find("://");
+    bool scheme = colon != std::string::npos && colon > 0 && std::isalpha(static_cast<unsigned char>(argument[0]));
+    for (size_t i = 0; scheme && i < colon; ++i)
+      scheme = std::isalnum(static_cast<unsigned char>(argument[i])) || argument[i] == '+' || argument[i] == '-' ||
+               argument[i] == '.';
+    if (scheme) throw UsageError("input: " + argument + ": only file:// URIs are read");
+    return argument;
+  }
   // file://HOST/PATH with HOST empty or localhost (RFC 8089); the path percent-decoded.
   std::string rest = argument.substr(7);
   const size_t slash = rest.find('/');
