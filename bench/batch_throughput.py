@@ -34,7 +34,23 @@ def run_batch(binary, listfile, out, size, jobs, report=None):
     return time.perf_counter() - t
 
 
+def files_batch_renders(binary, root, size, work):
+    """(the files `fastshade batch -r ROOT` renders, sorted; how many model files it saw),
+    from one run's report."""
+    report = os.path.join(work, "probe.jsonl")
+    subprocess.run([binary, "batch", "-r", root, "-o", os.path.join(work, "probe"), "--size", size,
+                    "--report", report, "--timeout", "30"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    lines = [json.loads(l) for l in open(report)]
+    return sorted(l["file"] for l in lines if l["status"] == "ok"), len(lines)
+
+
+def f3d_rendered(f3d_list, root):
+    """The files a `bench/corpus_tally.py --renderer f3d --write-list` file says f3d rendered."""
+    return {os.path.join(root, l.split("\t", 1)[1].strip()) for l in open(f3d_list) if l.startswith("rendered\t")}
+
+
 def run_each(cmds, jobs, env=None):
+    """Seconds to run every command, `jobs` at a time."""
     def one(cmd):
         subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, timeout=120)
 
@@ -56,17 +72,11 @@ def main():
     side = args.size.lower().split("x")[0]
 
     work = tempfile.mkdtemp(prefix="fastshade-batch-bench-")
-    # The files batch renders: one recursive run with a report.
-    report = os.path.join(work, "report.jsonl")
-    subprocess.run([args.binary, "batch", "-r", args.root, "-o", os.path.join(work, "probe"), "--size", args.size,
-                    "--report", report, "--timeout", "30"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    lines = [json.loads(l) for l in open(report)]
-    files = sorted(l["file"] for l in lines if l["status"] == "ok")
-    print(f"{len(files)} of {len(lines)} model files under {args.root} render with fastshade batch")
+    files, seen = files_batch_renders(args.binary, args.root, args.size, work)
+    print(f"{len(files)} of {seen} model files under {args.root} render with fastshade batch")
     both = files
     if args.f3d_list:
-        f3d_ok = {os.path.join(args.root, l.split("\t", 1)[1].strip())
-                  for l in open(args.f3d_list) if l.startswith("rendered\t")}
+        f3d_ok = f3d_rendered(args.f3d_list, args.root)
         both = [f for f in files if f in f3d_ok]
         print(f"{len(both)} of them render with f3d too")
 

@@ -13,8 +13,6 @@ apart.
       --f3d-list /tmp/f3d256.tsv --count 200 --rounds 2
 """
 import argparse
-import concurrent.futures
-import json
 import os
 import shutil
 import statistics
@@ -26,15 +24,8 @@ import time
 import fastshade.batch
 from dask.distributed import Client, LocalCluster
 
-
-def run_each(cmds, jobs, env=None):
-    def one(cmd):
-        subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, timeout=120)
-
-    t = time.perf_counter()
-    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        list(pool.map(one, cmds))
-    return time.perf_counter() - t
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from batch_throughput import f3d_rendered, files_batch_renders, run_each  # noqa: E402
 
 
 def main():
@@ -48,17 +39,13 @@ def main():
     args = ap.parse_args()
     w, h = (int(v) for v in args.size.lower().split("x"))
     work = tempfile.mkdtemp(prefix="fastshade-pybatch-")
-    report = os.path.join(work, "probe.jsonl")
-    subprocess.run([args.binary, "batch", "-r", args.root, "-o", os.path.join(work, "probe"), "--size", args.size,
-                    "--report", report, "--timeout", "30"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    ok = [json.loads(l)["file"] for l in open(report) if json.loads(l)["status"] == "ok"]
+    ok, _ = files_batch_renders(args.binary, args.root, args.size, work)
     files = sorted(sorted(ok, key=os.path.getsize)[:args.count])
     print(f"{len(files)} smallest of the {len(ok)} files fastshade renders under {args.root} "
           f"(largest {max(os.path.getsize(f) for f in files) / 1024:.0f} KB)")
     f3d_files = []
     if args.f3d_list:
-        rendered = {os.path.join(args.root, l.split("\t", 1)[1].strip())
-                    for l in open(args.f3d_list) if l.startswith("rendered\t")}
+        rendered = f3d_rendered(args.f3d_list, args.root)
         f3d_files = [f for f in files if f in rendered]
         print(f"{len(f3d_files)} of them render with f3d too")
 

@@ -576,8 +576,8 @@ TEST_F(CliTest, ThumbnailKeepsTheEdgesOfABox) {
                 " --size 96x96 --background transparent --samples 4 --view iso --up +Z -o " + smooth.string())
                 .status,
             0);
-  EXPECT_GT(shareOfThreeColours(ReadImage(thumb.string())), 0.9);   // 0.985 here
-  EXPECT_LT(shareOfThreeColours(ReadImage(smooth.string())), 0.5);  // 0.107 here
+  EXPECT_GT(shareOfThreeColours(ReadImage(thumb.string())), 0.9);
+  EXPECT_LT(shareOfThreeColours(ReadImage(smooth.string())), 0.5);
 }
 
 // The time budget: past it, one error line, exit 1 and no file (nor a temporary one).
@@ -754,7 +754,7 @@ TEST_F(BatchTest, TimeoutKillsTheFileAndTheRunGoesOn) {
   MakeInputs();
   fs::remove(in_ / "broken.obj");
   // A scene whose frame takes far longer than 3 s on any machine: 8192x8192 pixels of 16
-  // samples each (9 s on one core of a 2-core EPYC VM); the other files take milliseconds.
+  // samples each; the other files take milliseconds.
   const fs::path slow = in_ / "slow.json";
   std::ofstream(slow) << R"({"image": {"width": 8192, "height": 8192, "samples": 16},
                              "models": [{"file": "c.stl"}]})";

@@ -1,9 +1,9 @@
 // The third-party importers, assimp (every format it reads) and draco (compressed glTF),
 // live in a module of their own, libfastshade_importers.so beside libfastshade.so, which
 // the library loads when the first file needs one of them. A process that never meets
-// such a file never loads assimp or draco: together they cost about 5 ms at every start
-// (their relocations and static initializers, docs/PERFORMANCE.md), more than a small
-// thumbnail's whole render.
+// such a file never pays their relocations and static initializers at its start, which
+// weigh as much as a small thumbnail's whole render (docs/PERFORMANCE.md, "Thumbnails and
+// batches").
 //
 // The module is built from this tree with the same compiler, so the table passes C++
 // types (std::string, Mesh) and exceptions (Error) across: it is an internal interface,

@@ -35,11 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 struct BatchFile {
   fs::path input;   // absolute, lexically normal
   fs::path output;  // OUTDIR / (input relative to the inputs' common folder) + ".png"

@@ -1,6 +1,7 @@
 // Shared pieces of the fastshade command line: scene loading with overrides.
 #pragma once
 
+#include <cctype>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -13,6 +14,12 @@
 #include "fastshade/overrides.h"
 
 namespace fastshade::cli {
+
+// ASCII lower case, for extensions and URI schemes.
+inline std::string Lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
 
 // `fastshade render`'s samples per pixel where neither the scene nor --samples sets them:
 // smooth edges by default, at about 4 one-sample frames (docs/PERFORMANCE.md).

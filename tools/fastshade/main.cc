@@ -120,6 +120,15 @@ std::string ParseBackground(const std::string& text, cli::SceneOverrides* o) {
   return "";
 }
 
+// --up's names, for render, bench, batch and thumbnail.
+CLI::Validator UpAxisRule() {
+  return CLI::Validator(
+      [](std::string& name) {
+        return ParseUpAxis(name) ? std::string() : "expected +X, -X, +Y, -Y, +Z or -Z, got '" + name + "'";
+      },
+      "");
+}
+
 const std::map<std::string, CullMode> kCullModes{{"back", CullMode::kBack}, {"none", CullMode::kNone}};
 
 // Whether the command takes the one input of SceneOverrides as its argument (batch takes
@@ -201,11 +210,7 @@ void AddSceneOptions(CLI::App* cmd, cli::SceneOverrides* o, InputArgument input 
   cmd->add_option_function<std::string>(
          "--up", [o](const std::string& name) { o->up = ParseUpAxis(name); },
          "The models' up axis, +X -X +Y -Y +Z -Z (default +Y; +Z for most STL and 3MF files)")
-      ->check(CLI::Validator(
-          [](std::string& name) {
-            return ParseUpAxis(name) ? std::string() : "expected +X, -X, +Y, -Y, +Z or -Z, got '" + name + "'";
-          },
-          ""));
+      ->check(UpAxisRule());
   cmd->add_option("--view", o->view, "Where the automatic camera stands: " + views + " (default three-quarter)")
       ->check(CLI::Validator(
           [views](std::string& name) {
@@ -281,11 +286,7 @@ int main(int argc, char** argv) {
       ->add_option_function<std::string>(
           "--up", [&thumbOpts](const std::string& name) { thumbOpts.up = ParseUpAxis(name); },
           "The model's up axis (default +Z for STL and 3MF, +Y otherwise)")
-      ->check(CLI::Validator(
-          [](std::string& name) {
-            return ParseUpAxis(name) ? std::string() : "expected +X, -X, +Y, -Y, +Z or -Z, got '" + name + "'";
-          },
-          ""));
+      ->check(UpAxisRule());
   thumbnail->add_option("--max-triangles", thumbOpts.maxTriangles, "Refuse models with more triangles than this")
       ->check(Rule(CLI::PositiveNumber, "must be at least 1"));
   thumbnail->add_option("--threads", thumbOpts.threads, "Worker threads (default 0: all cores)")->check(threadCount);

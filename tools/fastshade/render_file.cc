@@ -17,16 +17,16 @@ double MsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 int HexDigit(char c) {
   if (c >= '0' && c <= '9') return c - '0';
   if (c >= 'a' && c <= 'f') return c - 'a' + 10;
   if (c >= 'A' && c <= 'F') return c - 'A' + 10;
   return -1;
+}
+
+// What a frame in which no triangle reached the rasterizer is told as.
+std::string NothingVisible(const RenderStats& stats) {
+  return "nothing visible: all " + std::to_string(stats.triangles_in) + " triangles were culled or outside the view";
 }
 
 }  // namespace
@@ -116,8 +116,7 @@ RenderResult RenderToFile(const RenderJob& job, Watchdog* watchdog) {
   const Image image = Render(scene, options, &result.stats);
   result.msRender = MsSince(t1);
   if (job.emptyPicture == EmptyPicture::kRefuse && result.stats.triangles_setup == 0)
-    throw Error(job.scene.input + ": nothing visible: all " + std::to_string(result.stats.triangles_in) +
-                " triangles were culled or outside the view");
+    throw Error(job.scene.input + ": " + NothingVisible(result.stats));
   const auto t2 = std::chrono::steady_clock::now();
   if (watchdog) watchdog->Disarm();  // a file is never cut off halfway
   WriteImage(image, job.output, format);
@@ -151,8 +150,7 @@ void PrintTimings(const RenderResult& r) {
 
 std::string NothingVisibleWarning(const RenderResult& r, const std::string& output) {
   if (r.stats.triangles_in == 0 || r.stats.triangles_setup > 0) return "";
-  return output + ": nothing visible: all " + std::to_string(r.stats.triangles_in) +
-         " triangles were culled or outside the view";
+  return output + ": " + NothingVisible(r.stats);
 }
 
 }  // namespace fastshade::cli

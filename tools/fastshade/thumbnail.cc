@@ -18,9 +18,7 @@ int RunThumbnail(const ThumbnailOptions& t) {
   job.scene.samples = kRenderSamples;
   job.scene.maxTriangles = t.maxTriangles;
   job.scene.creaseAngle = t.creaseAngle;
-  std::string ext = std::filesystem::path(input).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".json") {  // a scene file places its own camera
+  if (Lower(std::filesystem::path(input).extension().string()) != ".json") {  // a scene file places its own camera
     job.scene.view = "iso";
     job.scene.up = t.up ? *t.up : DefaultUpAxis(input);
   } else if (t.up) {
